@@ -1,0 +1,67 @@
+"""Test robots and random states shared by the tests.
+
+Two robots with quite different parameters: the package default (a
+desktop-scale WIP) and a Segway-scale one defined here, so that no test
+passes only because of one robot's numbers.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+import wip_pin
+from wip_pin.parameters import box_inertia
+
+#: Range of pitch angles drawn in random states [rad] (the check's range).
+ALPHA_RANGE = 1.2
+
+
+def segway_parameters() -> wip_pin.WipParameters:
+    """A human-transporter-scale WIP: 45 kg body 0.55 m above 0.24 m wheels."""
+    return wip_pin.WipParameters(
+        body_mass=45.0,
+        com_distance=0.55,
+        body_inertia=box_inertia(45.0, 0.30, 0.60, 1.10),
+        wheel_mass=3.0,
+        wheel_radius=0.24,
+        wheel_inertia_axial=0.09,
+        wheel_inertia_diametral=0.05,
+        track_width=0.60,
+        gravity=9.81,
+    )
+
+
+ROBOTS = {
+    "default": wip_pin.WipParameters.default,
+    "segway": segway_parameters,
+}
+
+
+def random_state(wip: wip_pin.WipModel, rng: np.random.Generator, alpha_range: float = ALPHA_RANGE):
+    """A random (q, v in D, tau): any position, heading and wheel angles.
+
+    Velocities and torques are of order one in the body basis
+    (alpha_dot [rad/s], v [m/s], theta_dot [rad/s]) and [N m].
+    """
+    q = wip.configuration(
+        x=rng.uniform(-5, 5),
+        y=rng.uniform(-5, 5),
+        theta=rng.uniform(-np.pi, np.pi),
+        alpha=rng.uniform(-alpha_range, alpha_range),
+        phi_left=rng.uniform(-np.pi, np.pi),
+        phi_right=rng.uniform(-np.pi, np.pi),
+    )
+    S = wip_pin.compute_distribution_basis(wip, q, "body")
+    v = S @ rng.normal(size=3)
+    tau = rng.normal(size=2)
+    return q, v, tau
+
+
+def relative_difference(x, y) -> float:
+    """|x - y| / max(|x|, |y|) (0 when both vanish); NaN propagates as a failure."""
+    x, y = np.asarray(x, dtype=float), np.asarray(y, dtype=float)
+    scale = max(float(np.linalg.norm(x)), float(np.linalg.norm(y)))
+    diff = float(np.linalg.norm(x - y))
+    if not np.isfinite(diff) or not np.isfinite(scale):
+        return float("inf")
+    return diff / scale if scale > 0 else 0.0

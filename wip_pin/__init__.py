@@ -1,0 +1,100 @@
+"""wip_pin: the wheeled inverted pendulum in Pinocchio, checked against the paper.
+
+Public API (see the README for conventions)::
+
+    params = WipParameters.default()
+    wip = load_wip(params)                 # 6-DoF Pinocchio model
+    wip.reduced_accelerations(alpha, alpha_dot, v, yaw_rate, tau_l, tau_r)
+"""
+
+from .constraints import (
+    BASES,
+    compute_constraint_drift,
+    compute_constraint_matrix,
+    compute_contact_kinematics,
+    compute_contact_velocities,
+    compute_distribution_basis,
+)
+from .coordinates import (
+    WHEEL_ANGLE_CONVENTIONS,
+    absolute_wheel_angle,
+    build_configuration,
+    paper_configuration,
+    rates_from_velocity,
+    relative_wheel_angle,
+    velocity_from_rates,
+)
+from .dynamics import (
+    ConstrainedDynamics,
+    compute_constrained_dynamics,
+    compute_energy,
+    compute_kinetic_energy,
+    compute_kkt_dynamics,
+    compute_motor_power,
+    compute_nonholonomic_momenta,
+    compute_potential_energy,
+    compute_reduced_mass_matrix,
+)
+from .exceptions import (
+    ChoiceError,
+    ConstraintError,
+    NotExpressibleError,
+    OutputError,
+    ParameterError,
+    ParameterFileError,
+    StateError,
+    TrajectoryFileError,
+    UrdfError,
+    WipError,
+)
+from .model import WipModel, load_wip
+from .parameters import WipParameters, load_parameters, save_parameters
+from .urdf import build_urdf
+from .urdf_reader import WipStructure, inspect_urdf, read_parameters
+
+__version__ = "0.1.0"
+
+__all__ = [
+    "BASES",
+    "WHEEL_ANGLE_CONVENTIONS",
+    "ChoiceError",
+    "ConstrainedDynamics",
+    "ConstraintError",
+    "NotExpressibleError",
+    "OutputError",
+    "ParameterError",
+    "ParameterFileError",
+    "StateError",
+    "TrajectoryFileError",
+    "UrdfError",
+    "WipError",
+    "WipModel",
+    "WipParameters",
+    "WipStructure",
+    "__version__",
+    "absolute_wheel_angle",
+    "build_configuration",
+    "build_urdf",
+    "compute_constrained_dynamics",
+    "compute_constraint_drift",
+    "compute_constraint_matrix",
+    "compute_contact_kinematics",
+    "compute_contact_velocities",
+    "compute_distribution_basis",
+    "compute_energy",
+    "compute_kinetic_energy",
+    "compute_kkt_dynamics",
+    "compute_motor_power",
+    "compute_nonholonomic_momenta",
+    "compute_potential_energy",
+    "compute_reduced_mass_matrix",
+    "inspect_urdf",
+    "load_parameters",
+    "load_wip",
+    "paper_configuration",
+    "rates_from_velocity",
+    "read_parameters",
+    "relative_wheel_angle",
+    "save_parameters",
+    "velocity_from_rates",
+]

@@ -1,0 +1,58 @@
+"""Options and helpers shared by the subcommands."""
+
+from __future__ import annotations
+
+import argparse
+import os
+import sys
+from pathlib import Path
+
+from ..atomic import write_text_atomic
+from ..exceptions import OutputError
+from ..model import WipModel, load_wip
+from ..parameters import WipParameters, load_parameters
+
+
+def add_robot_options(parser: argparse.ArgumentParser) -> None:
+    """``--params FILE`` | ``--urdf FILE`` (default: the built-in robot)."""
+    group = parser.add_mutually_exclusive_group()
+    group.add_argument("--params", metavar="FILE", help="robot parameters as TOML (see 'wip-pin params')")
+    group.add_argument("--urdf", metavar="FILE", help="a two-wheeled robot's URDF")
+
+
+def load_robot_parameters(args: argparse.Namespace) -> WipParameters:
+    """The parameters named by ``--params``, or the default robot."""
+    if getattr(args, "params", None):
+        return load_parameters(args.params)
+    return WipParameters.default()
+
+
+def load_robot(args: argparse.Namespace) -> WipModel:
+    """The robot named by ``--params`` / ``--urdf``, or the default robot."""
+    if getattr(args, "urdf", None):
+        return load_wip(Path(args.urdf))
+    return load_wip(load_robot_parameters(args))
+
+
+def input_paths(args: argparse.Namespace) -> list[Path]:
+    """Files the command reads (never to be overwritten by its output)."""
+    names = ("params", "urdf", "check", "trajectory")
+    return [Path(p) for n in names if isinstance(p := getattr(args, n, None), str) and p]
+
+
+def check_output_path(args: argparse.Namespace, path: str) -> Path:
+    """Refuse an output path that is one of the command's inputs."""
+    out = Path(path)
+    for source in input_paths(args):
+        if out.exists() and source.exists() and os.path.samefile(out, source):
+            raise OutputError(path, f"is an input of this command ({source}); choose another output file")
+    return out
+
+
+def write_text_output(args: argparse.Namespace, path: str | None, text: str) -> None:
+    """Write ``text`` atomically to ``path``, or to standard output when None."""
+    if path is None or path == "-":
+        sys.stdout.write(text)
+        return
+    write_text_atomic(check_output_path(args, path), text)
+    print(f"wrote {path}", file=sys.stderr)

@@ -1,0 +1,90 @@
+"""``wip-pin dynamics``: reduced accelerations and momenta at one state."""
+
+from __future__ import annotations
+
+import argparse
+import json
+
+import numpy as np
+
+from ..dynamics import (
+    body_state,
+    compute_constrained_dynamics,
+    compute_energy,
+    compute_nonholonomic_momenta,
+)
+from .common import add_robot_options, load_robot
+
+
+def add_parser(subparsers) -> None:
+    parser = subparsers.add_parser(
+        "dynamics",
+        help="reduced accelerations and nonholonomic momenta at one state",
+        description=(
+            "Evaluate the Pinocchio reduced dynamics of the rolling WIP at one state: the accelerations "
+            "(alpha_ddot, v_dot, theta_ddot), the nonholonomic momenta p1, p2 of the paper's Case II, "
+            "the energy and the contact forces. Conventions: alpha > 0 tilts the COM forward, v is the "
+            "axle midpoint's speed along the heading, the yaw rate is counter-clockwise seen from above, "
+            "a positive motor torque drives its wheel forward (the body takes the reaction)."
+        ),
+    )
+    add_robot_options(parser)
+    parser.add_argument("--alpha", type=float, default=0.0, help="pitch alpha [rad] (default 0)")
+    parser.add_argument("--alpha-dot", type=float, default=0.0, help="pitch rate [rad/s] (default 0)")
+    parser.add_argument("--forward-velocity", type=float, default=0.0, help="forward speed v [m/s] (default 0)")
+    parser.add_argument("--yaw-rate", type=float, default=0.0, help="yaw rate theta_dot [rad/s] (default 0)")
+    parser.add_argument("--tau-left", type=float, default=0.0, help="left motor torque [N m] (default 0)")
+    parser.add_argument("--tau-right", type=float, default=0.0, help="right motor torque [N m] (default 0)")
+    parser.add_argument("--json", action="store_true", help="print JSON instead of a table")
+    parser.set_defaults(func=run)
+
+
+def run(args: argparse.Namespace) -> int:
+    wip = load_robot(args)
+    state = {
+        "alpha": args.alpha,
+        "alpha_dot": args.alpha_dot,
+        "forward_velocity": args.forward_velocity,
+        "yaw_rate": args.yaw_rate,
+        "tau_left": args.tau_left,
+        "tau_right": args.tau_right,
+    }
+    accelerations = wip.reduced_accelerations(**state)
+    q, v = body_state(wip, args.alpha, args.alpha_dot, args.forward_velocity, args.yaw_rate)
+    tau = np.array([args.tau_left, args.tau_right])
+    forces = compute_constrained_dynamics(wip, q, v, tau).multipliers
+    p1, p2 = compute_nonholonomic_momenta(wip, q, v)
+    result = {
+        "robot": wip.source,
+        "state": state,
+        "alpha_ddot": accelerations[0],
+        "forward_acceleration": accelerations[1],
+        "yaw_acceleration": accelerations[2],
+        "p1": float(p1),
+        "p2": float(p2),
+        "energy": compute_energy(wip, q, v),
+        "contact_forces": {
+            "left_longitudinal": float(forces[0]),
+            "right_longitudinal": float(forces[1]),
+            "lateral": float(forces[2]),
+        },
+    }
+    if args.json:
+        print(json.dumps(result, indent=2))
+        return 0
+    rows = [
+        ("alpha_ddot", result["alpha_ddot"], "rad/s^2", "pitch acceleration"),
+        ("v_dot", result["forward_acceleration"], "m/s^2", "forward acceleration"),
+        ("theta_ddot", result["yaw_acceleration"], "rad/s^2", "yaw acceleration"),
+        ("p1", result["p1"], "kg m^2/s", "forward nonholonomic momentum (Case II)"),
+        ("p2", result["p2"], "kg m^2/s", "yaw nonholonomic momentum (Case II)"),
+        ("E", result["energy"], "J", "mechanical energy (potential zero at the ground)"),
+        ("F_left", forces[0], "N", "longitudinal contact force, left wheel"),
+        ("F_right", forces[1], "N", "longitudinal contact force, right wheel"),
+        ("F_lateral", forces[2], "N", "lateral contact force, both wheels"),
+    ]
+    print(f"robot: {wip.source}")
+    print("state: " + ", ".join(f"{k} = {v:g}" for k, v in state.items()))
+    for name, value, unit, meaning in rows:
+        print(f"  {name:<11} {value: .9e}  {unit:<9} {meaning}")
+    return 0

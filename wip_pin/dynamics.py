@@ -1,0 +1,212 @@
+r"""Constrained and reduced dynamics of the rolling WIP, from Pinocchio's M and h.
+
+Full equations (Lagrange-d'Alembert, Pinocchio's velocity coordinates):
+
+    M(q) a + h(q, v) = B tau + A(q)^T lambda,        A(q) v = 0,
+
+with M the joint-space mass matrix (``pin.crba``), h the Coriolis,
+centrifugal and gravity terms (``pin.nonLinearEffects``), B the actuation
+matrix of the two wheel motors, A the rolling constraints
+(:mod:`wip_pin.constraints`) and lambda the constraint forces: lambda[0],
+lambda[1] the longitudinal friction forces at the left and right contact
+[N] (along the rolling direction), lambda[2] the total lateral force [N].
+
+Projection on D (v = S nu, a = S nu_dot + S_dot nu):
+
+    S^T M S nu_dot = S^T (B tau - h - M S_dot nu).
+
+The second, independent path is Pinocchio's own KKT solve
+(``pin.forwardDynamics`` with J = A and the drift A_dot v).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+import pinocchio as pin
+
+from .constraints import (
+    compute_constraint_drift,
+    compute_constraint_matrix,
+    compute_distribution_basis,
+    selection_matrix,
+)
+from .exceptions import StateError
+from .model import WipModel
+
+#: Largest constraint residual |A v| / (|v| + 1) accepted for a velocity said
+#: to lie in D [-]. Velocities built as S nu satisfy A v = 0 to rounding
+#: (1e-15); 1e-8 still accepts velocities integrated with tight tolerances.
+IN_DISTRIBUTION_TOLERANCE = 1e-8
+
+
+@dataclass(frozen=True)
+class ConstrainedDynamics:
+    """Solution of the constrained dynamics at one state.
+
+    Attributes:
+        a: Joint acceleration in Pinocchio's coordinates (nv,).
+        multipliers: Constraint forces lambda (3,) [N], M a + h = B tau + A^T lambda.
+        nu: Independent velocities in ``basis`` (3,).
+        nu_dot: Their time derivatives (3,).
+        basis: Name of the basis of D used.
+    """
+
+    a: np.ndarray
+    multipliers: np.ndarray
+    nu: np.ndarray
+    nu_dot: np.ndarray
+    basis: str
+
+
+def check_in_distribution(wip: WipModel, q: np.ndarray, v: np.ndarray, A: np.ndarray | None = None) -> None:
+    """Raise :class:`StateError` unless v satisfies the rolling constraints A(q) v = 0."""
+    A = compute_constraint_matrix(wip, q) if A is None else A
+    residual = float(np.linalg.norm(A @ v))
+    if not math.isfinite(residual) or residual > IN_DISTRIBUTION_TOLERANCE * (float(np.linalg.norm(v)) + 1.0):
+        raise StateError("v", np.round(v, 6).tolist(), f"a velocity that rolls without slipping (|A v| = {residual:.3g})")
+
+
+def compute_constrained_dynamics(
+    wip: WipModel,
+    q: np.ndarray,
+    v: np.ndarray,
+    tau: np.ndarray,
+    basis: str = "body",
+    wheel_angles: str = "absolute",
+) -> ConstrainedDynamics:
+    """Accelerations and constraint forces by projection on D.
+
+    Args:
+        wip: The loaded model.
+        q: Configuration (nq,).
+        v: Velocity in D (nv,).
+        tau: Motor torques (tau_left, tau_right) [N m] (2,).
+        basis: Basis of D for nu (``body``, ``case1``, ``case2``).
+        wheel_angles: Wheel-rate convention of ``case1``/``case2``.
+
+    Raises:
+        StateError: When v does not satisfy the rolling constraints.
+    """
+    model, data = wip.model, wip.data
+    v = np.asarray(v, dtype=float)
+    A = compute_constraint_matrix(wip, q)
+    check_in_distribution(wip, q, v, A)
+    E = selection_matrix(wip, basis, wheel_angles)
+    stacked = np.vstack([A, E])
+    S = np.linalg.solve(stacked, np.vstack([np.zeros((3, 3)), np.eye(3)]))
+    nu = E @ v
+    drift = compute_constraint_drift(wip, q, v)
+    S_dot_nu = np.linalg.solve(stacked, np.concatenate([-drift, np.zeros(3)]))
+    M = pin.crba(model, data, q)
+    h = pin.nonLinearEffects(model, data, q, v)
+    generalized_tau = wip.actuation_matrix() @ np.asarray(tau, dtype=float)
+    reduced_mass = S.T @ M @ S
+    nu_dot = np.linalg.solve(reduced_mass, S.T @ (generalized_tau - h - M @ S_dot_nu))
+    a = S @ nu_dot + S_dot_nu
+    multipliers = np.linalg.solve(A @ A.T, A @ (M @ a + h - generalized_tau))
+    return ConstrainedDynamics(a, multipliers, nu, nu_dot, basis)
+
+
+def compute_kkt_dynamics(wip: WipModel, q: np.ndarray, v: np.ndarray, tau: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Accelerations and constraint forces from Pinocchio's KKT solve.
+
+    ``pin.forwardDynamics(model, data, q, v, B tau, A, A_dot v, 0)``: an
+    independent second path (Cholesky of M and of the Delassus matrix),
+    undamped because A has full row rank.
+
+    Returns:
+        (a (nv,), lambda (3,)) with the sign convention of
+        :class:`ConstrainedDynamics`.
+    """
+    model, data = wip.model, wip.data
+    v = np.asarray(v, dtype=float)
+    A = compute_constraint_matrix(wip, q)
+    drift = compute_constraint_drift(wip, q, v)
+    generalized_tau = wip.actuation_matrix() @ np.asarray(tau, dtype=float)
+    a = pin.forwardDynamics(model, data, q, v, generalized_tau, A, drift, 0.0)
+    return np.array(a), np.array(data.lambda_c)
+
+
+def compute_reduced_mass_matrix(wip: WipModel, q: np.ndarray, basis: str = "body", wheel_angles: str = "absolute") -> np.ndarray:
+    """S^T M S (3 x 3), the kinetic-energy metric restricted to D in the named basis."""
+    S = compute_distribution_basis(wip, q, basis, wheel_angles)
+    M = pin.crba(wip.model, wip.data, q)
+    return S.T @ M @ S
+
+
+def compute_kinetic_energy(wip: WipModel, q: np.ndarray, v: np.ndarray) -> float:
+    """Kinetic energy 1/2 v^T M v [J] (Pinocchio)."""
+    return float(pin.computeKineticEnergy(wip.model, wip.data, q, v))
+
+
+def compute_potential_energy(wip: WipModel, q: np.ndarray) -> float:
+    """Gravitational potential energy [J] (Pinocchio; zero at the ground plane)."""
+    return float(pin.computePotentialEnergy(wip.model, wip.data, q))
+
+
+def compute_energy(wip: WipModel, q: np.ndarray, v: np.ndarray) -> float:
+    """Mechanical energy T + V [J]."""
+    return compute_kinetic_energy(wip, q, v) + compute_potential_energy(wip, q)
+
+
+def compute_motor_power(wip: WipModel, v: np.ndarray, tau: np.ndarray) -> float:
+    """Power delivered by the motors [W]: sum of tau_i times wheel rate relative to the body."""
+    left, right = wip.layout.wheel_v
+    return float(tau[0] * v[left] + tau[1] * v[right])
+
+
+def compute_group_generators(wip: WipModel, q: np.ndarray) -> np.ndarray:
+    r"""(xi_1)_Q and (xi_2)_Q (nv x 2): the paper's Case II sections of S_q.
+
+    (xi_1)_Q = r cos(theta) d/dx + r sin(theta) d/dy + d/dphi (both wheels
+    turn together, pitch and heading fixed) and (xi_2)_Q = d/dtheta with
+    phi fixed (the wheels counter-rotate as rolling demands), both as
+    velocities in D: the ``case2`` basis columns of phi_dot and theta_dot.
+    """
+    S = compute_distribution_basis(wip, q, "case2", "absolute")
+    return S[:, 1:3]
+
+
+def compute_nonholonomic_momenta(wip: WipModel, q: np.ndarray, v: np.ndarray) -> np.ndarray:
+    r"""(p1, p2) = <dL/dq_dot, (xi_i)_Q> of the paper's Case II, from Pinocchio's M.
+
+    dL/dq_dot is M v (the potential does not depend on velocities), paired
+    with the generators of :func:`compute_group_generators`. p1 [kg m^2/s]
+    is the forward (rolling) momentum, p2 [kg m^2/s] the yaw momentum.
+    """
+    M = pin.crba(wip.model, wip.data, q)
+    return compute_group_generators(wip, q).T @ (M @ np.asarray(v, dtype=float))
+
+
+def body_state(wip: WipModel, alpha: float, alpha_dot: float, forward_velocity: float, yaw_rate: float) -> tuple[np.ndarray, np.ndarray]:
+    """(q, v) at the origin, heading 0, wheels at 0, with the given reduced state."""
+    q = wip.configuration(alpha=alpha)
+    S = compute_distribution_basis(wip, q, "body")
+    return q, S @ np.array([alpha_dot, forward_velocity, yaw_rate], dtype=float)
+
+
+def compute_reduced_accelerations(
+    wip: WipModel,
+    alpha: float,
+    alpha_dot: float,
+    forward_velocity: float,
+    yaw_rate: float,
+    tau_left: float,
+    tau_right: float,
+) -> tuple[float, float, float]:
+    """(alpha_ddot, v_dot, theta_ddot); see :meth:`WipModel.reduced_accelerations`."""
+    wip.check_state(
+        alpha=alpha,
+        alpha_dot=alpha_dot,
+        forward_velocity=forward_velocity,
+        yaw_rate=yaw_rate,
+        tau_left=tau_left,
+        tau_right=tau_right,
+    )
+    q, v = body_state(wip, alpha, alpha_dot, forward_velocity, yaw_rate)
+    result = compute_constrained_dynamics(wip, q, v, np.array([tau_left, tau_right]), "body")
+    return (float(result.nu_dot[0]), float(result.nu_dot[1]), float(result.nu_dot[2]))
+

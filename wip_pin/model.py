@@ -1,0 +1,297 @@
+"""The 6-DoF Pinocchio model of the WIP: :func:`load_wip` and :class:`WipModel`.
+
+The URDF's root link (the body) is attached to the world by one composite
+root joint: a ``planar`` joint (x, y, theta of the axle midpoint on the
+ground) followed by a revolute joint about y lifted to axle height r (the
+pitch alpha). With the two wheel joints this gives nv = 6. See
+:mod:`wip_pin.coordinates` for the layout of q and v.
+"""
+
+from __future__ import annotations
+
+import math
+import xml.etree.ElementTree as ET
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+import pinocchio as pin
+
+from .coordinates import CoordinateLayout, build_configuration
+from .exceptions import NotExpressibleError, ParameterError, StateError, UrdfError
+from .parameters import WipParameters
+from .urdf import build_urdf
+from .urdf_reader import GEOMETRY_TOLERANCE, WipStructure, inspect_urdf, parameters_from_structure
+
+#: Name of the composite root joint (planar + pitch) in the Pinocchio model.
+ROOT_JOINT = "root_joint"
+#: Name of the link added when the URDF's body frame is not at the axle.
+AXLE_LINK = "wip_pin_axle"
+
+
+def _axle_at_origin(urdf_text: str, structure: WipStructure) -> str:
+    """URDF text whose root frame is at the axle midpoint (body axes kept)."""
+    if np.linalg.norm(structure.axle_midpoint) <= GEOMETRY_TOLERANCE:
+        return urdf_text
+    root = ET.fromstring(urdf_text)
+    offset = -structure.axle_midpoint
+    link = ET.Element("link", {"name": AXLE_LINK})
+    joint = ET.Element("joint", {"name": f"{AXLE_LINK}_to_{structure.body_link}", "type": "fixed"})
+    ET.SubElement(joint, "parent", {"link": AXLE_LINK})
+    ET.SubElement(joint, "child", {"link": structure.body_link})
+    ET.SubElement(joint, "origin", {"xyz": " ".join(repr(float(x)) for x in offset), "rpy": "0 0 0"})
+    root.insert(0, joint)
+    root.insert(0, link)
+    return ET.tostring(root, encoding="unicode")
+
+
+def build_root_joint(wheel_radius: float) -> pin.JointModelComposite:
+    """Planar joint on the ground, then the pitch joint about y at axle height [m]."""
+    root = pin.JointModelComposite()
+    root.addJoint(pin.JointModelPlanar())
+    root.addJoint(pin.JointModelRY(), pin.SE3(np.eye(3), np.array([0.0, 0.0, wheel_radius])))
+    return root
+
+
+@dataclass(frozen=True)
+class WheelFrames:
+    """Pinocchio ids of the two wheel joint frames (left = paper's wheel 1)."""
+
+    left: int
+    right: int
+
+
+class WipModel:
+    """The Pinocchio model and data of a WIP, with its geometry.
+
+    Attributes:
+        model: Pinocchio model (nq 9 for continuous wheels, nv 6).
+        data: Pinocchio data, reused by every computation on this model.
+        urdf: The URDF text that was loaded (with an axle link added when the
+            body frame is not at the axle).
+        source: Where the URDF came from (path, ``<URDF text>`` or
+            ``<WipParameters>``), for messages.
+        structure: Body and wheels as found in the URDF.
+        params: The robot's :class:`WipParameters`, or None when the URDF is
+            a robot they cannot express (see :attr:`params_unavailable_reason`).
+        params_unavailable_reason: Why ``params`` is None, else None.
+        layout: Where each coordinate lives in q and v.
+        wheel_frames: Frame ids of the wheel joints.
+        wheel_radius: Rolling radius r [m].
+        track_width: Distance between the contact points d [m].
+        gravity: Gravitational acceleration g [m/s^2].
+    """
+
+    def __init__(
+        self,
+        urdf: str,
+        source: str,
+        gravity: float,
+        params: WipParameters | None = None,
+        package_dirs: list[str | Path] | None = None,
+        base_dir: Path | None = None,
+    ):
+        structure = inspect_urdf(urdf, package_dirs=package_dirs, label=source, base_dir=base_dir)
+        self.structure = structure
+        self.source = source
+        self.urdf = _axle_at_origin(urdf, structure)
+        self.wheel_radius = structure.wheel_radius
+        self.track_width = structure.track_width
+        self.gravity = float(gravity)
+        self.params_unavailable_reason: str | None = None
+        if params is None:
+            try:
+                params = parameters_from_structure(structure, gravity, source)
+            except NotExpressibleError as exc:
+                self.params_unavailable_reason = exc.reason
+        self.params = params
+        try:
+            self.model = pin.buildModelFromXML(self.urdf, build_root_joint(self.wheel_radius), ROOT_JOINT)
+        except Exception as exc:  # Pinocchio's URDF parser raises RuntimeError/ValueError
+            raise UrdfError(source, f"Pinocchio cannot load this URDF ({exc})") from None
+        self.model.gravity.linear = np.array([0.0, 0.0, -self.gravity])
+        self.data = self.model.createData()
+        if self.model.nv != 6:
+            raise UrdfError(source, f"the Pinocchio model has nv = {self.model.nv}, expected 6")
+        joint_ids = [self.model.getJointId(w.joint) for w in (structure.left, structure.right)]
+        self.layout = CoordinateLayout(
+            nq=self.model.nq,
+            nv=self.model.nv,
+            wheel_q=(self.model.idx_qs[joint_ids[0]], self.model.idx_qs[joint_ids[1]]),
+            wheel_nq=(self.model.nqs[joint_ids[0]], self.model.nqs[joint_ids[1]]),
+            wheel_v=(self.model.idx_vs[joint_ids[0]], self.model.idx_vs[joint_ids[1]]),
+        )
+        self.wheel_frames = WheelFrames(
+            self.model.getFrameId(structure.left.joint), self.model.getFrameId(structure.right.joint)
+        )
+        self._outline = structure.body_outline - structure.axle_midpoint
+        self._com = structure.body.com - structure.axle_midpoint
+        self._basis_cache: dict = {}
+
+    def __repr__(self) -> str:
+        return f"WipModel(source={self.source!r}, nq={self.model.nq}, nv={self.model.nv})"
+
+    # -- coordinates -------------------------------------------------------
+
+    def configuration(
+        self,
+        x: float = 0.0,
+        y: float = 0.0,
+        theta: float = 0.0,
+        alpha: float = 0.0,
+        phi_left: float = 0.0,
+        phi_right: float = 0.0,
+        wheel_angles: str = "relative",
+    ) -> np.ndarray:
+        """Pinocchio q from the paper's coordinates (see :func:`build_configuration`)."""
+        return build_configuration(self.layout, x, y, theta, alpha, phi_left, phi_right, wheel_angles)
+
+    def actuation_matrix(self) -> np.ndarray:
+        """B (nv x 2): generalized force of the motor torques (tau_left, tau_right).
+
+        Each motor acts between the body and its wheel, so its torque enters
+        the wheel joint's (relative) coordinate only; in absolute wheel
+        angles this is +tau on the wheel and -tau on the pitch.
+        """
+        B = np.zeros((self.model.nv, 2))
+        B[self.layout.wheel_v[0], 0] = 1.0
+        B[self.layout.wheel_v[1], 1] = 1.0
+        return B
+
+    def generalized_torque(self, tau_left: float, tau_right: float) -> np.ndarray:
+        """B tau: the motor torques as a generalized force (nv,) [N m]."""
+        tau = np.zeros(self.model.nv)
+        tau[self.layout.wheel_v[0]] = tau_left
+        tau[self.layout.wheel_v[1]] = tau_right
+        return tau
+
+    # -- geometry checks ---------------------------------------------------
+
+    def ground_clearance(self, alpha: float) -> float:
+        """Height of the body's lowest point above the ground at pitch alpha [m].
+
+        Uses the corners of the body's collision primitives (or its centre of
+        mass when it has none). Negative means the body is through the floor.
+        """
+        points = self._outline if len(self._outline) else self._com[None, :]
+        c, s = math.cos(alpha), math.sin(alpha)
+        heights = -points[:, 0] * s + points[:, 2] * c
+        return self.wheel_radius + float(np.min(heights))
+
+    def check_state(self, **values: float) -> None:
+        """Raise :class:`StateError` unless every value is finite and the body clears the ground.
+
+        Args:
+            **values: Named scalars; ``alpha`` [rad] is also checked against the
+                ground.
+        """
+        for name, value in values.items():
+            if isinstance(value, bool) or not isinstance(value, (int, float, np.floating, np.integer)):
+                raise StateError(name, value, "a real number")
+            if not math.isfinite(float(value)):
+                raise StateError(name, value, "a finite number")
+        if "alpha" in values:
+            alpha = float(values["alpha"])
+            if self.ground_clearance(alpha) < 0.0:
+                limit = self.tilt_limit()
+                raise StateError(
+                    "alpha", alpha, f"|alpha| below the tilt at which the body reaches the ground (about {limit:.3f} rad)"
+                )
+
+    def tilt_limit(self) -> float:
+        """Smallest |alpha| at which the body reaches the ground, forward or back [rad]."""
+        limits = []
+        for sign in (1.0, -1.0):
+            lo, hi = 0.0, math.pi
+            if self.ground_clearance(sign * hi) >= 0.0:
+                limits.append(math.pi)
+                continue
+            for _ in range(60):
+                mid = 0.5 * (lo + hi)
+                if self.ground_clearance(sign * mid) >= 0.0:
+                    lo = mid
+                else:
+                    hi = mid
+            limits.append(lo)
+        return min(limits)
+
+    # -- dynamics shortcuts -------------------------------------------------
+
+    def reduced_accelerations(
+        self,
+        alpha: float,
+        alpha_dot: float,
+        forward_velocity: float,
+        yaw_rate: float,
+        tau_left: float,
+        tau_right: float,
+    ) -> tuple[float, float, float]:
+        """Reduced accelerations (alpha_ddot, v_dot, theta_ddot) of the rolling WIP.
+
+        From Pinocchio's M(q), h(q, v) projected on the constraint
+        distribution D in the body-velocity basis nu = (alpha_dot, v,
+        theta_dot): S^T M S nu_dot + S^T (M S_dot nu + h) = S^T B tau.
+
+        Args:
+            alpha: Pitch [rad], > 0 tilts the COM forward.
+            alpha_dot: Pitch rate [rad/s].
+            forward_velocity: Speed v of the axle midpoint along the heading [m/s].
+            yaw_rate: theta_dot, counter-clockwise seen from above [rad/s].
+            tau_left: Left motor torque [N m], > 0 drives the wheel forward
+                (the body receives the reaction).
+            tau_right: Right motor torque [N m].
+
+        Returns:
+            (alpha_ddot [rad/s^2], v_dot [m/s^2], theta_ddot [rad/s^2]).
+
+        Raises:
+            StateError: On a non-finite input or a tilt that puts the body
+                through the ground.
+        """
+        from .dynamics import compute_reduced_accelerations
+
+        return compute_reduced_accelerations(self, alpha, alpha_dot, forward_velocity, yaw_rate, tau_left, tau_right)
+
+
+def load_wip(
+    source: WipParameters | str | Path,
+    gravity: float | None = None,
+    package_dirs: list[str | Path] | None = None,
+) -> WipModel:
+    """Load a WIP into Pinocchio as the 6-DoF model q = (x, y, theta, alpha, phi1, phi2).
+
+    Args:
+        source: :class:`WipParameters` (the URDF is generated), a path to a
+            URDF file, or URDF text.
+        gravity: Gravitational acceleration [m/s^2]; defaults to the
+            parameters' value, or 9.81 for a URDF.
+        package_dirs: Directories for ``package://`` mesh paths.
+
+    Returns:
+        The loaded :class:`WipModel`.
+
+    Raises:
+        UrdfError: When the source is not a WIP URDF this tool can model.
+        ParameterError: When gravity is not a positive finite number.
+    """
+    if isinstance(source, WipParameters):
+        params = source if gravity is None else source.with_values(gravity=gravity)
+        return WipModel(build_urdf(params), "<WipParameters>", params.gravity, params, package_dirs)
+    g = 9.81 if gravity is None else gravity
+    if isinstance(g, bool) or not isinstance(g, (int, float)) or not math.isfinite(g) or g <= 0.0:
+        raise ParameterError("gravity", g, "a finite number > 0 [m/s^2]")
+    if isinstance(source, Path) or (isinstance(source, str) and "<" not in source):
+        path = Path(source)
+        try:
+            text = path.read_text(encoding="utf-8")
+        except FileNotFoundError:
+            raise UrdfError(str(path), "no such URDF file") from None
+        except (OSError, UnicodeDecodeError) as exc:
+            raise UrdfError(str(path), f"cannot read as UTF-8 text: {exc}") from None
+        return WipModel(text, str(path), g, None, package_dirs, path.resolve().parent)
+    if isinstance(source, str):
+        return WipModel(source, "<URDF text>", g, None, package_dirs)
+    raise TypeError(f"load_wip: source must be WipParameters, a path or URDF text, not {type(source).__name__}")
+
+
+__all__ = ["ROOT_JOINT", "WipModel", "build_root_joint", "load_wip"]
