@@ -6,8 +6,9 @@ import pytest
 
 sys.path.insert(0, str(Path(__file__).parent))
 
-import wip_pin  # noqa: E402
 from robots import ROBOTS  # noqa: E402
+
+import wip_pin  # noqa: E402
 
 
 @pytest.fixture(params=sorted(ROBOTS))

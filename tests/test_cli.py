@@ -52,8 +52,7 @@ def test_urdf_with_other_parameters(capsys, tmp_path):
 
 
 def test_dynamics_json_matches_the_api(capsys):
-    code, out, _ = run(capsys, "dynamics", "--alpha", "0.2", "--forward-velocity", "0.5", "--tau-left", "0.1",
-                       "--json")
+    code, out, _ = run(capsys, "dynamics", "--alpha", "0.2", "--forward-velocity", "0.5", "--tau-left", "0.1", "--json")
     assert code == 0
     result = json.loads(out)
     wip = wip_pin.load_wip(wip_pin.WipParameters.default())

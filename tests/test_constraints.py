@@ -27,8 +27,7 @@ def structural_constraint_matrix(wip):
     model = wip.model
     left_joint = model.getJointId(wip.structure.left.joint)
     right_joint = model.getJointId(wip.structure.right.joint)
-    root = model.joints[model.getJointId("root_joint")].extract()
-    r = root.jointPlacements[1].translation[2]  # the pitch axis height is the rolling radius
+    r = model.jointPlacements[model.getJointId("root_pitch")].translation[2]  # pitch axis height = rolling radius
     A = np.zeros((3, model.nv))
     for row, joint in ((0, left_joint), (1, right_joint)):
         offset = model.jointPlacements[joint].translation[1]

@@ -12,8 +12,9 @@ from wip_pin.coordinates import rates_matrix
 def test_configuration_round_trip(default_wip, rng, wheel_angles):
     layout = default_wip.layout
     for _ in range(20):
-        paper = np.array([*rng.uniform(-3, 3, 2), *rng.uniform(-np.pi, np.pi, 1), rng.uniform(-1, 1),
-                          *rng.uniform(-3, 3, 2)])
+        paper = np.array(
+            [*rng.uniform(-3, 3, 2), *rng.uniform(-np.pi, np.pi, 1), rng.uniform(-1, 1), *rng.uniform(-3, 3, 2)]
+        )
         q = wip_pin.build_configuration(layout, *paper, wheel_angles=wheel_angles)
         back = wip_pin.paper_configuration(layout, q, wheel_angles)
         wrap = lambda x: np.arctan2(np.sin(x), np.cos(x))  # noqa: E731

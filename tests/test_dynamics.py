@@ -201,3 +201,19 @@ def test_model_mass_and_potential_match_the_parameters(wip):
     r, b, g = params.wheel_radius, params.com_distance, params.gravity
     expected = g * (params.body_mass * (r + b) + 2 * params.wheel_mass * r)
     assert wip_pin.compute_potential_energy(wip, q) == pytest.approx(expected, rel=1e-14)
+
+
+def test_momentum_rates_match_differences_along_the_motion(wip, rng):
+    """p_dot from Pinocchio's Coriolis matrix equals d/dt p along the KKT solution."""
+    step = 1e-6  # [s] central differences: error ~ step^2 |p'''|, rounding ~ 1e-16 / step
+    for _ in range(30):
+        q, v, tau = random_state(wip, rng)
+        a, _ = wip_pin.compute_kkt_dynamics(wip, q, v, tau)
+
+        def momenta(s, q=q, v=v, a=a):
+            qs = pin.integrate(wip.model, q, s * v + 0.5 * s * s * a)
+            return wip_pin.compute_nonholonomic_momenta(wip, qs, v + s * a)
+
+        fd = (momenta(step) - momenta(-step)) / (2 * step)
+        rates = wip_pin.dynamics.compute_momentum_rates(wip, q, v, tau)
+        np.testing.assert_allclose(rates, fd, rtol=1e-6, atol=1e-7 * (1 + np.abs(fd).max()))

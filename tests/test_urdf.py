@@ -8,7 +8,7 @@ import pytest
 from robots import ROBOTS
 
 import wip_pin
-from wip_pin.model import ROOT_JOINT, build_root_joint
+from wip_pin.model import build_root_model
 
 ROOT = Path(__file__).resolve().parents[1]
 COMMITTED_URDF = ROOT / "urdf" / "wip.urdf"
@@ -57,7 +57,8 @@ def test_from_file_equals_from_string(tmp_path):
     path.write_text(text)
     a = wip_pin.load_wip(text)
     b = wip_pin.load_wip(path)
-    c = pin.buildModelFromUrdf(str(path), build_root_joint(0.05), ROOT_JOINT)
+    root, frame = build_root_model(0.05)
+    c = pin.appendModel(root, pin.buildModelFromUrdf(str(path)), frame, pin.SE3.Identity())
     q = a.configuration(alpha=0.3, theta=1.0, phi_left=0.5)
     for model in (b.model, c):
         np.testing.assert_allclose(pin.crba(a.model, a.data, q), pin.crba(model, model.createData(), q), atol=1e-15)

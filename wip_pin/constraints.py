@@ -123,9 +123,7 @@ def _select_rows(rows: np.ndarray) -> np.ndarray:
     lateral_left, lateral_right = rows[2], rows[3]
     scale = max(float(np.linalg.norm(lateral_left)), 1.0)
     if np.linalg.norm(lateral_left - lateral_right) > SHARED_ROW_TOLERANCE * scale:
-        raise ConstraintError(
-            "the lateral no-slip rows of the two wheels differ: the wheels do not share one axle"
-        )
+        raise ConstraintError("the lateral no-slip rows of the two wheels differ: the wheels do not share one axle")
     return rows[:3]
 
 

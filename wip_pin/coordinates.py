@@ -167,7 +167,9 @@ def rates_matrix(layout: CoordinateLayout, q: np.ndarray, wheel_angles: str = "r
     return P
 
 
-def rates_from_velocity(layout: CoordinateLayout, q: np.ndarray, v: np.ndarray, wheel_angles: str = "relative") -> np.ndarray:
+def rates_from_velocity(
+    layout: CoordinateLayout, q: np.ndarray, v: np.ndarray, wheel_angles: str = "relative"
+) -> np.ndarray:
     """Paper rates (x_dot, y_dot, theta_dot, alpha_dot, phi1_dot, phi2_dot) from v."""
     return rates_matrix(layout, q, wheel_angles) @ np.asarray(v, dtype=float)
 

@@ -33,7 +33,8 @@ from .constraints import (
     compute_distribution_basis,
     selection_matrix,
 )
-from .exceptions import StateError
+from .coordinates import Q_ALPHA
+from .exceptions import ConstraintError, StateError
 from .model import WipModel
 
 #: Largest constraint residual |A v| / (|v| + 1) accepted for a velocity said
@@ -66,7 +67,9 @@ def check_in_distribution(wip: WipModel, q: np.ndarray, v: np.ndarray, A: np.nda
     A = compute_constraint_matrix(wip, q) if A is None else A
     residual = float(np.linalg.norm(A @ v))
     if not math.isfinite(residual) or residual > IN_DISTRIBUTION_TOLERANCE * (float(np.linalg.norm(v)) + 1.0):
-        raise StateError("v", np.round(v, 6).tolist(), f"a velocity that rolls without slipping (|A v| = {residual:.3g})")
+        raise StateError(
+            "v", np.round(v, 6).tolist(), f"a velocity that rolls without slipping (|A v| = {residual:.3g})"
+        )
 
 
 def compute_constrained_dynamics(
@@ -130,7 +133,9 @@ def compute_kkt_dynamics(wip: WipModel, q: np.ndarray, v: np.ndarray, tau: np.nd
     return np.array(a), np.array(data.lambda_c)
 
 
-def compute_reduced_mass_matrix(wip: WipModel, q: np.ndarray, basis: str = "body", wheel_angles: str = "absolute") -> np.ndarray:
+def compute_reduced_mass_matrix(
+    wip: WipModel, q: np.ndarray, basis: str = "body", wheel_angles: str = "absolute"
+) -> np.ndarray:
     """S^T M S (3 x 3), the kinetic-energy metric restricted to D in the named basis."""
     S = compute_distribution_basis(wip, q, basis, wheel_angles)
     M = pin.crba(wip.model, wip.data, q)
@@ -181,7 +186,73 @@ def compute_nonholonomic_momenta(wip: WipModel, q: np.ndarray, v: np.ndarray) ->
     return compute_group_generators(wip, q).T @ (M @ np.asarray(v, dtype=float))
 
 
-def body_state(wip: WipModel, alpha: float, alpha_dot: float, forward_velocity: float, yaw_rate: float) -> tuple[np.ndarray, np.ndarray]:
+#: Largest change of A(q) between configurations, or of the drift, accepted
+#: for the constraints to count as constant in Pinocchio's velocity
+#: coordinates [-]: they are, exactly, up to the rounding of the frame
+#: Jacobians.
+CONSTANT_CONSTRAINT_TOLERANCE = 1e-12
+
+
+class ReducedDynamics:
+    r"""Fast evaluator of nu_dot = f(q, nu, tau) in the body basis (alpha_dot, v, theta_dot).
+
+    For loops (simulation, sweeps). In Pinocchio's velocity coordinates the
+    rolling constraints of a WIP do not depend on q, so S is constant and
+    S_dot = 0: the projection reduces to S^T M(q) S nu_dot = S^T (B tau -
+    h(q, S nu)), two Pinocchio calls and a 3 x 3 solve. The constancy is
+    not assumed: the constructor checks A(q) and the drift at sample states
+    and refuses the model otherwise; tests compare this evaluator with
+    :func:`compute_constrained_dynamics` and the KKT solve.
+
+    Args:
+        wip: The loaded model.
+        samples: Number of random configurations used for the check.
+        seed: Seed of those configurations.
+
+    Raises:
+        ConstraintError: When A(q) is not constant (use
+            :func:`compute_constrained_dynamics`).
+    """
+
+    def __init__(self, wip: WipModel, samples: int = 6, seed: int = 0):
+        self.wip = wip
+        self.model, self.data = wip.model, wip.data
+        q0 = wip.configuration()
+        A0 = compute_constraint_matrix(wip, q0)
+        rng = np.random.default_rng(seed)
+        for _ in range(samples):
+            q = wip.configuration(
+                *rng.uniform(-3.0, 3.0, 2), *rng.uniform(-math.pi, math.pi, 2), *rng.uniform(-3, 3, 2)
+            )
+            v = rng.normal(size=wip.model.nv)
+            changed = np.max(np.abs(compute_constraint_matrix(wip, q) - A0))
+            drift = np.max(np.abs(compute_constraint_drift(wip, q, v)))
+            if changed > CONSTANT_CONSTRAINT_TOLERANCE or drift > CONSTANT_CONSTRAINT_TOLERANCE * (
+                1 + np.abs(v).max() ** 2
+            ):
+                raise ConstraintError(
+                    "the rolling constraints of this model depend on q: use compute_constrained_dynamics"
+                )
+        self.S = compute_distribution_basis(wip, q0, "body")
+        self.S_T = np.ascontiguousarray(self.S.T)
+        self.S_T_B = self.S_T @ wip.actuation_matrix()
+        self._q = q0.copy()
+
+    def accelerations(self, q: np.ndarray, nu: np.ndarray, tau: np.ndarray) -> np.ndarray:
+        """nu_dot (3,) at configuration q, reduced velocity nu (3,), torques tau (2,)."""
+        M = pin.crba(self.model, self.data, q)
+        h = pin.nonLinearEffects(self.model, self.data, q, self.S @ nu)
+        return np.linalg.solve(self.S_T @ M @ self.S, self.S_T_B @ tau - self.S_T @ h)
+
+    def configuration_at_pitch(self, alpha: float) -> np.ndarray:
+        """A configuration at the origin, heading 0, wheels 0, pitch alpha (reused buffer)."""
+        self._q[Q_ALPHA] = alpha
+        return self._q
+
+
+def body_state(
+    wip: WipModel, alpha: float, alpha_dot: float, forward_velocity: float, yaw_rate: float
+) -> tuple[np.ndarray, np.ndarray]:
     """(q, v) at the origin, heading 0, wheels at 0, with the given reduced state."""
     q = wip.configuration(alpha=alpha)
     S = compute_distribution_basis(wip, q, "body")
@@ -206,7 +277,30 @@ def compute_reduced_accelerations(
         tau_left=tau_left,
         tau_right=tau_right,
     )
-    q, v = body_state(wip, alpha, alpha_dot, forward_velocity, yaw_rate)
-    result = compute_constrained_dynamics(wip, q, v, np.array([tau_left, tau_right]), "body")
-    return (float(result.nu_dot[0]), float(result.nu_dot[1]), float(result.nu_dot[2]))
+    evaluator = wip.reduced_dynamics
+    q = evaluator.configuration_at_pitch(alpha)
+    nu_dot = evaluator.accelerations(
+        q, np.array([alpha_dot, forward_velocity, yaw_rate]), np.array([tau_left, tau_right])
+    )
+    return (float(nu_dot[0]), float(nu_dot[1]), float(nu_dot[2]))
 
+
+def compute_momentum_rates(wip: WipModel, q: np.ndarray, v: np.ndarray, tau: np.ndarray) -> np.ndarray:
+    r"""(p1_dot, p2_dot) along the true constrained motion through (q, v), from Pinocchio.
+
+    With p_i = xi_i^T M v and generators xi_i constant in Pinocchio's velocity
+    coordinates (the constraints are), p_i_dot = xi_i^T (M_dot v + M a).
+    Pinocchio's Coriolis matrix C satisfies M_dot = C + C^T, and the motion
+    satisfies M a = B tau + A^T lambda - C v - g with xi_i^T A^T = 0, so
+
+        p_i_dot = xi_i^T (C^T v - g + B tau).
+
+    Raises:
+        ConstraintError: If the generators are not constant along the motion
+            (they are for every robot load_wip accepts).
+    """
+    v = np.asarray(v, dtype=float)
+    generators = compute_group_generators(wip, q)
+    C = pin.computeCoriolisMatrix(wip.model, wip.data, q, v)
+    g = pin.computeGeneralizedGravity(wip.model, wip.data, q)
+    return generators.T @ (C.T @ v - g + wip.actuation_matrix() @ np.asarray(tau, dtype=float))

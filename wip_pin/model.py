@@ -1,10 +1,16 @@
 """The 6-DoF Pinocchio model of the WIP: :func:`load_wip` and :class:`WipModel`.
 
-The URDF's root link (the body) is attached to the world by one composite
-root joint: a ``planar`` joint (x, y, theta of the axle midpoint on the
-ground) followed by a revolute joint about y lifted to axle height r (the
-pitch alpha). With the two wheel joints this gives nv = 6. See
+The URDF's root link (the body) is attached to the world through two joints:
+a ``planar`` joint ``root_planar`` (x, y, theta of the axle midpoint on the
+ground) and a revolute joint ``root_pitch`` about y, placed at axle height r
+(the pitch alpha). With the two wheel joints this gives nv = 6. See
 :mod:`wip_pin.coordinates` for the layout of q and v.
+
+Why two joints and not one ``JointModelComposite``: with a composite root,
+pin 4.1's ``computeCoriolisMatrix`` returns a wrong C (C v differs from
+``nonLinearEffects`` minus gravity by ~1e-2 at ordinary states) while CRBA,
+RNEA and ABA agree; with two plain joints every algorithm agrees (see
+``tests/test_model.py``).
 """
 
 from __future__ import annotations
@@ -23,8 +29,9 @@ from .parameters import WipParameters
 from .urdf import build_urdf
 from .urdf_reader import GEOMETRY_TOLERANCE, WipStructure, inspect_urdf, parameters_from_structure
 
-#: Name of the composite root joint (planar + pitch) in the Pinocchio model.
-ROOT_JOINT = "root_joint"
+#: Names of the root joints in the Pinocchio model.
+PLANAR_JOINT = "root_planar"
+PITCH_JOINT = "root_pitch"
 #: Name of the link added when the URDF's body frame is not at the axle.
 AXLE_LINK = "wip_pin_axle"
 
@@ -45,12 +52,26 @@ def _axle_at_origin(urdf_text: str, structure: WipStructure) -> str:
     return ET.tostring(root, encoding="unicode")
 
 
-def build_root_joint(wheel_radius: float) -> pin.JointModelComposite:
-    """Planar joint on the ground, then the pitch joint about y at axle height [m]."""
-    root = pin.JointModelComposite()
-    root.addJoint(pin.JointModelPlanar())
-    root.addJoint(pin.JointModelRY(), pin.SE3(np.eye(3), np.array([0.0, 0.0, wheel_radius])))
-    return root
+def build_root_model(wheel_radius: float) -> tuple[pin.Model, int]:
+    """Planar joint on the ground, then the pitch joint about y at axle height [m].
+
+    Returns:
+        The two-joint model and the id of the frame the body attaches to.
+    """
+    root = pin.Model()
+    planar = root.addJoint(0, pin.JointModelPlanar(), pin.SE3.Identity(), PLANAR_JOINT)
+    pitch = root.addJoint(
+        planar, pin.JointModelRY(), pin.SE3(np.eye(3), np.array([0.0, 0.0, wheel_radius])), PITCH_JOINT
+    )
+    frame = root.addFrame(pin.Frame("wip_pin_pitch_frame", pitch, 0, pin.SE3.Identity(), pin.FrameType.OP_FRAME))
+    return root, frame
+
+
+def build_pinocchio_model(urdf: str, wheel_radius: float) -> pin.Model:
+    """The 6-DoF model: the URDF (fixed-base parse) appended to the root joints."""
+    root, frame = build_root_model(wheel_radius)
+    body = pin.buildModelFromXML(urdf)
+    return pin.appendModel(root, body, frame, pin.SE3.Identity())
 
 
 @dataclass(frozen=True)
@@ -106,7 +127,7 @@ class WipModel:
                 self.params_unavailable_reason = exc.reason
         self.params = params
         try:
-            self.model = pin.buildModelFromXML(self.urdf, build_root_joint(self.wheel_radius), ROOT_JOINT)
+            self.model = build_pinocchio_model(self.urdf, self.wheel_radius)
         except Exception as exc:  # Pinocchio's URDF parser raises RuntimeError/ValueError
             raise UrdfError(source, f"Pinocchio cannot load this URDF ({exc})") from None
         self.model.gravity.linear = np.array([0.0, 0.0, -self.gravity])
@@ -126,7 +147,7 @@ class WipModel:
         )
         self._outline = structure.body_outline - structure.axle_midpoint
         self._com = structure.body.com - structure.axle_midpoint
-        self._basis_cache: dict = {}
+        self._reduced_dynamics = None
 
     def __repr__(self) -> str:
         return f"WipModel(source={self.source!r}, nq={self.model.nq}, nv={self.model.nv})"
@@ -195,7 +216,9 @@ class WipModel:
             if self.ground_clearance(alpha) < 0.0:
                 limit = self.tilt_limit()
                 raise StateError(
-                    "alpha", alpha, f"|alpha| below the tilt at which the body reaches the ground (about {limit:.3f} rad)"
+                    "alpha",
+                    alpha,
+                    f"|alpha| below the tilt at which the body reaches the ground (about {limit:.3f} rad)",
                 )
 
     def tilt_limit(self) -> float:
@@ -216,6 +239,15 @@ class WipModel:
         return min(limits)
 
     # -- dynamics shortcuts -------------------------------------------------
+
+    @property
+    def reduced_dynamics(self):
+        """The model's :class:`wip_pin.dynamics.ReducedDynamics` evaluator (built once)."""
+        if self._reduced_dynamics is None:
+            from .dynamics import ReducedDynamics
+
+            self._reduced_dynamics = ReducedDynamics(self)
+        return self._reduced_dynamics
 
     def reduced_accelerations(
         self,
@@ -294,4 +326,4 @@ def load_wip(
     raise TypeError(f"load_wip: source must be WipParameters, a path or URDF text, not {type(source).__name__}")
 
 
-__all__ = ["ROOT_JOINT", "WipModel", "build_root_joint", "load_wip"]
+__all__ = ["PITCH_JOINT", "PLANAR_JOINT", "WipModel", "build_pinocchio_model", "build_root_model", "load_wip"]

@@ -64,9 +64,7 @@ def _wheel_link(name: str, params: WipParameters) -> str:
     cylinder = f'<cylinder radius="{_num(r)}" length="{_num(width)}"/>'
     spoke = f'<box size="{_vec(1.6 * r, 1.02 * width, 0.12 * r)}"/>'
     return (
-        f'  <link name="{name}">\n'
-        + _inertial(params.wheel_mass, (0.0, 0.0, 0.0), inertia)
-        + "    <visual>\n"
+        f'  <link name="{name}">\n' + _inertial(params.wheel_mass, (0.0, 0.0, 0.0), inertia) + "    <visual>\n"
         f'      <origin xyz="0 0 0" rpy="{_HALF_PI} 0 0"/>\n'
         f"      <geometry>{cylinder}</geometry>\n"
         '      <material name="wheel_rubber"/>\n'
@@ -119,9 +117,7 @@ def build_urdf(params: WipParameters) -> str:
         '  <material name="wheel_spoke"><color rgba="0.95 0.65 0.1 1"/></material>\n'
     )
     body = (
-        f'  <link name="{BODY_LINK}">\n'
-        + _inertial(params.body_mass, body_com, params.body_inertia)
-        + "    <visual>\n"
+        f'  <link name="{BODY_LINK}">\n' + _inertial(params.body_mass, body_com, params.body_inertia) + "    <visual>\n"
         f'      <origin xyz="{_vec(*body_com)}" rpy="0 0 0"/>\n'
         f"      <geometry>{box_geometry}</geometry>\n"
         '      <material name="body_blue"/>\n'

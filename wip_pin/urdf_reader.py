@@ -219,7 +219,9 @@ def _resolve_mesh(filename: str, base_dir: Path | None, package_dirs: list[Path]
     return [(base_dir or Path.cwd()) / candidate]
 
 
-def _check_meshes(label: str, robot: yourdfpy.urdf.Robot, base_dir: Path | None, package_dirs: list[Path]) -> tuple[str, ...]:
+def _check_meshes(
+    label: str, robot: yourdfpy.urdf.Robot, base_dir: Path | None, package_dirs: list[Path]
+) -> tuple[str, ...]:
     found = []
     for link in robot.links:
         for element in list(link.visuals) + list(link.collisions):
@@ -341,7 +343,8 @@ def inspect_urdf(
         if joint.type not in ("continuous", "revolute"):
             raise UrdfError(
                 label,
-                f"joint '{joint.name}' is of type '{joint.type}': a WIP's wheel joints must be 'continuous' or 'revolute'",
+                f"joint '{joint.name}' is of type '{joint.type}': "
+                "a WIP's wheel joints must be 'continuous' or 'revolute'",
             )
     if len(movable) != 2:
         names = ", ".join(f"'{j.name}'" for j in movable) or "none"
@@ -364,7 +367,9 @@ def inspect_urdf(
         axis_local = np.asarray(joint.axis if joint.axis is not None else (1.0, 0.0, 0.0), dtype=float)
         norm = float(np.linalg.norm(axis_local))
         if not (math.isfinite(norm) and norm > 0.0):
-            raise UrdfError(label, f"wheel joint '{joint.name}' has axis {axis_local.tolist()}: expected a nonzero vector")
+            raise UrdfError(
+                label, f"wheel joint '{joint.name}' has axis {axis_local.tolist()}: expected a nonzero vector"
+            )
         axis = to_joint[:3, :3] @ (axis_local / norm)
         if np.linalg.norm(axis - np.array([0.0, 1.0, 0.0])) > GEOMETRY_TOLERANCE:
             raise UrdfError(
@@ -379,12 +384,15 @@ def inspect_urdf(
         if merged.mass <= 0.0:
             raise UrdfError(
                 label,
-                f"wheel link '{joint.child}' has no inertial or zero mass: every wheel needs a positive mass and inertia",
+                f"wheel link '{joint.child}' has no inertial or zero mass: "
+                "every wheel needs a positive mass and inertia",
             )
         rotation = to_joint[:3, :3]
         in_body_axes = RigidInertia(merged.mass, rotation @ merged.com, rotation @ merged.inertia_at_com @ rotation.T)
         wheels.append(
-            WheelInfo(joint.name, joint.child, joint.type, axis_local / norm, to_joint[:3, 3].copy(), radius, in_body_axes)
+            WheelInfo(
+                joint.name, joint.child, joint.type, axis_local / norm, to_joint[:3, 3].copy(), radius, in_body_axes
+            )
         )
 
     first, second = wheels
@@ -400,7 +408,8 @@ def inspect_urdf(
     if abs(first.radius - second.radius) > GEOMETRY_TOLERANCE:
         raise UrdfError(
             label,
-            f"wheel radii differ ({first.radius:g} m and {second.radius:g} m): this tool models two wheels of one radius",
+            f"wheel radii differ ({first.radius:g} m and {second.radius:g} m): "
+            "this tool models two wheels of one radius",
         )
     left, right = (first, second) if first.center[1] > second.center[1] else (second, first)
 
@@ -482,7 +491,10 @@ def parameters_from_structure(structure: WipStructure, gravity: float, label: st
             w[0, 0], w[2, 2], wheel_scale
         ):
             raise refuse(f"wheel '{wheel.link}' is not symmetric about its axle (need I_xx = I_zz, no products)")
-    if np.max(np.abs(left.inertia.inertia_at_com - right.inertia.inertia_at_com)) > INERTIA_RELATIVE_TOLERANCE * wheel_scale:
+    if (
+        np.max(np.abs(left.inertia.inertia_at_com - right.inertia.inertia_at_com))
+        > INERTIA_RELATIVE_TOLERANCE * wheel_scale
+    ):
         raise refuse("the two wheels have different inertias")
     if abs(left.center[1] + right.center[1]) > GEOMETRY_TOLERANCE:
         raise refuse("the wheels are not symmetric about the body origin")

@@ -48,5 +48,3 @@ def run(args: argparse.Namespace) -> int:
         return 0
     write_text_output(args, args.out, text)
     return 0
-
-

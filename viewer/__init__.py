@@ -1,0 +1,1 @@
+"""Meshcat replay of WIP trajectories (installed as ``wip_pin.viewer``)."""
