@@ -1,0 +1,610 @@
+r"""Simulation of the rolling WIP: reduced dynamics plus reconstruction of the configuration.
+
+The integrated state is a plain vector in R^9 (:data:`STATE_NAMES`)::
+
+    s = (x, y, theta, alpha, phi_left, phi_right, alpha_dot, v, theta_dot)
+
+with theta and the wheel angles (relative to the body) as unwrapped real
+numbers. Its derivative is the reconstruction plus the reduced dynamics::
+
+    x_dot = v cos(theta) - v_lat sin(theta),  y_dot = v sin(theta) + v_lat cos(theta),
+    (theta_dot, alpha_dot, phi_dot_rel) = rows of S nu,       nu_dot = f(q, nu, tau),
+
+with v = S nu the Pinocchio velocity (v_lat = 0 on the constraint) and f
+the Pinocchio projected dynamics ``wip.reduced_dynamics.accelerations``.
+Pinocchio's q is built from s with exact cos/sin at every evaluation: no
+angle is ever written into a cos/sin slot and the configuration stays on
+its manifold, so a classical RK4 on s keeps its fourth order.
+
+Integrators: ``rk4`` (fixed step dt, a sample at every step) and
+``adaptive`` (``scipy.integrate.solve_ivp`` with DOP853 and rtol/atol,
+sampled every dt by its dense output). The ground ends a run: the event
+``ground_clearance(alpha) = 0`` (a solve_ivp terminal event; for RK4 a sign
+change over a step is bracketed and bisected) stops it with the trajectory
+up to the contact kept and ``metadata["events"]`` saying what happened. A
+non-finite state raises :class:`SimulationError` instead of reaching a
+trajectory.
+
+The right-hand side is a plug-in (:class:`ReducedSystem`): the Pinocchio
+system here, and later the paper's corrected Case II system (state alpha,
+alpha_dot, p1, p2 plus reconstruction) for an independent integration.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+import time
+from collections.abc import Callable
+from dataclasses import dataclass
+from typing import Any, Protocol
+
+import numpy as np
+import scipy.integrate
+
+from .constraints import compute_contact_velocities
+from .control import Controller, ZeroTorque
+from .coordinates import V_FORWARD, V_LATERAL, V_PITCH, V_YAW, paper_configuration
+from .dynamics import compute_energy, compute_motor_power
+from .exceptions import ChoiceError, StateError, WipError
+from .invariants import MomentumEvaluator, RunQuadratures, compute_run_invariants
+from .model import WipModel
+from .trajectory import Trajectory
+
+#: Integrators understood by :class:`SimulationOptions`.
+INTEGRATORS = ("rk4", "adaptive")
+#: The solve_ivp method of the adaptive integrator: an explicit 8th-order
+#: Runge-Kutta with a 7th-order dense output, good down to rtol ~ 1e-13.
+ADAPTIVE_METHOD = "DOP853"
+
+#: Default step of RK4, and sample interval of the adaptive integrator [s].
+DEFAULT_DT = 2e-3
+#: Default relative and absolute tolerances of the adaptive integrator [-].
+DEFAULT_RTOL = 1e-9
+DEFAULT_ATOL = 1e-10
+
+#: Largest number of samples of one run: 1e6 samples of 9 states is 72 MB
+#: and a few minutes of post-processing; beyond that the run is refused.
+MAX_SAMPLES = 1_000_000
+
+#: Width of the final bracket of the RK4 ground-contact bisection [s]: the
+#: contact time is found to far below any step, so the last sample's
+#: clearance is ~ |alpha_dot| * 1e-12 m.
+EVENT_TIME_TOLERANCE = 1e-12
+
+#: Fraction of dt below which the last grid interval is merged into the
+#: previous one instead of making a tiny last step [-].
+GRID_MERGE_FRACTION = 1e-9
+
+#: RHS evaluations between two progress updates of the adaptive integrator.
+PROGRESS_EVERY = 256
+
+#: Names of the integrated state, in order.
+STATE_NAMES = ("x", "y", "theta", "alpha", "phi_left", "phi_right", "alpha_dot", "forward_velocity", "yaw_rate")
+S_X, S_Y, S_THETA, S_ALPHA, S_PHI_LEFT, S_PHI_RIGHT, S_ALPHA_DOT, S_V, S_YAW_RATE = range(9)
+
+
+class SimulationError(WipError):
+    """A run that cannot go on: a non-finite state, or the adaptive integrator failing."""
+
+
+@dataclass(frozen=True)
+class InitialState:
+    """Where a run starts, in the paper's coordinates (wheel angles relative to the body).
+
+    Attributes:
+        x: Axle midpoint x [m].
+        y: Axle midpoint y [m].
+        theta: Heading [rad].
+        alpha: Pitch [rad], > 0 tilts the COM forward.
+        phi_left: Left wheel angle relative to the body [rad].
+        phi_right: Right wheel angle relative to the body [rad].
+        alpha_dot: Pitch rate [rad/s].
+        forward_velocity: v [m/s].
+        yaw_rate: theta_dot [rad/s].
+    """
+
+    x: float = 0.0
+    y: float = 0.0
+    theta: float = 0.0
+    alpha: float = 0.0
+    phi_left: float = 0.0
+    phi_right: float = 0.0
+    alpha_dot: float = 0.0
+    forward_velocity: float = 0.0
+    yaw_rate: float = 0.0
+
+    def check(self, wip: WipModel) -> None:
+        """Raise :class:`StateError` unless every value is finite and the body clears the ground."""
+        wip.check_state(**dataclasses.asdict(self))
+
+    def to_dict(self) -> dict[str, float]:
+        """The fields as floats."""
+        return {k: float(v) for k, v in dataclasses.asdict(self).items()}
+
+
+def _check_positive(name: str, value: Any, unit: str) -> float:
+    if isinstance(value, bool) or not isinstance(value, (int, float, np.floating, np.integer)):
+        raise StateError(name, value, f"a number > 0 [{unit}]")
+    if not (math.isfinite(float(value)) and float(value) > 0.0):
+        raise StateError(name, value, f"a finite number > 0 [{unit}]")
+    return float(value)
+
+
+@dataclass(frozen=True)
+class SimulationOptions:
+    """How to integrate a run.
+
+    Attributes:
+        duration: Simulated time T [s], > 0.
+        dt: RK4 step, or sample interval of the adaptive integrator [s], 0 < dt <= T.
+        integrator: ``rk4`` or ``adaptive``.
+        rtol: Relative tolerance of the adaptive integrator [-], > 0.
+        atol: Absolute tolerance of the adaptive integrator, > 0.
+    """
+
+    duration: float
+    dt: float = DEFAULT_DT
+    integrator: str = "rk4"
+    rtol: float = DEFAULT_RTOL
+    atol: float = DEFAULT_ATOL
+
+    def __post_init__(self) -> None:
+        duration = _check_positive("duration", self.duration, "s")
+        dt = _check_positive("dt", self.dt, "s")
+        if dt > duration:
+            raise StateError("dt", dt, f"a step <= duration = {duration:g} s")
+        if duration / dt > MAX_SAMPLES:
+            raise StateError("dt", dt, f"a step >= duration / {MAX_SAMPLES} = {duration / MAX_SAMPLES:g} s")
+        if self.integrator not in INTEGRATORS:
+            raise ChoiceError("integrator", self.integrator, INTEGRATORS)
+        _check_positive("rtol", self.rtol, "-")
+        _check_positive("atol", self.atol, "state units")
+
+    def to_dict(self) -> dict[str, Any]:
+        """The options, plus the adaptive method's name."""
+        out = dataclasses.asdict(self)
+        if self.integrator == "adaptive":
+            out["method"] = ADAPTIVE_METHOD
+        return out
+
+
+class ReducedSystem(Protocol):
+    """A right-hand side the simulator can integrate (the plug-in boundary).
+
+    A second implementation (the paper's corrected Case II equations, state
+    (alpha, alpha_dot, p1, p2) plus reconstruction) only has to provide
+    these five members to be integrated, sampled and checked like the
+    Pinocchio one.
+    """
+
+    name: str
+
+    def initial_state(self, initial: InitialState) -> np.ndarray:
+        """The integrated state at the start of the run."""
+        ...
+
+    def derivative(self, state: np.ndarray, tau: np.ndarray) -> np.ndarray:
+        """D state / dt at torques tau (tau_left, tau_right) [N m]."""
+        ...
+
+    def pitch(self, state: np.ndarray) -> float:
+        """Alpha [rad]."""
+        ...
+
+    def reduced_velocity(self, state: np.ndarray) -> np.ndarray:
+        """Nu = (alpha_dot [rad/s], v [m/s], theta_dot [rad/s]), a fresh array."""
+        ...
+
+    def configuration(self, state: np.ndarray, out: np.ndarray | None = None) -> np.ndarray:
+        """Pinocchio q (nq,), written into ``out`` when given, else a fresh array."""
+        ...
+
+
+class PinocchioReducedSystem:
+    """The Pinocchio reduced dynamics with the reconstruction of x, y, theta and the wheel angles.
+
+    State :data:`STATE_NAMES`. One configuration buffer is reused by every
+    evaluation; the model's ``reduced_dynamics`` evaluator (its Pinocchio
+    data, S) is built once.
+
+    Args:
+        wip: The loaded model.
+    """
+
+    name = "pinocchio"
+
+    def __init__(self, wip: WipModel):
+        self.wip = wip
+        self.dynamics = wip.reduced_dynamics
+        S = self.dynamics.S
+        self._body_rows = np.ascontiguousarray(S[[V_FORWARD, V_LATERAL, V_YAW, V_PITCH]])
+        self._wheel_rows = np.ascontiguousarray(S[list(wip.layout.wheel_v)])
+        self._wheel_slots = tuple(zip(wip.layout.wheel_q, wip.layout.wheel_nq, strict=True))
+        self._q = wip.configuration()
+
+    def initial_state(self, initial: InitialState) -> np.ndarray:
+        """s0 from the initial state."""
+        return np.array([getattr(initial, name) for name in STATE_NAMES], dtype=float)
+
+    def fill_configuration(self, q: np.ndarray, state: np.ndarray) -> np.ndarray:
+        """Write Pinocchio's q for ``state`` into ``q`` (exact cos/sin) and return it."""
+        q[0] = state[S_X]
+        q[1] = state[S_Y]
+        q[2] = math.cos(state[S_THETA])
+        q[3] = math.sin(state[S_THETA])
+        q[4] = state[S_ALPHA]
+        for (index, size), angle in zip(self._wheel_slots, (state[S_PHI_LEFT], state[S_PHI_RIGHT]), strict=True):
+            if size == 2:
+                q[index] = math.cos(angle)
+                q[index + 1] = math.sin(angle)
+            else:
+                q[index] = angle
+        return q
+
+    def derivative(self, state: np.ndarray, tau: np.ndarray) -> np.ndarray:
+        """(reconstruction, nu_dot): see the module docstring."""
+        q = self.fill_configuration(self._q, state)
+        nu = state[S_ALPHA_DOT:]
+        nu_dot = self.dynamics.accelerations(q, nu, tau)
+        forward, lateral, yaw, pitch = self._body_rows @ nu
+        c, s = q[2], q[3]
+        out = np.empty(9)
+        out[S_X] = c * forward - s * lateral
+        out[S_Y] = s * forward + c * lateral
+        out[S_THETA] = yaw
+        out[S_ALPHA] = pitch
+        out[S_PHI_LEFT:S_ALPHA_DOT] = self._wheel_rows @ nu
+        out[S_ALPHA_DOT:] = nu_dot
+        return out
+
+    def pitch(self, state: np.ndarray) -> float:
+        """Alpha [rad]."""
+        return float(state[S_ALPHA])
+
+    def reduced_velocity(self, state: np.ndarray) -> np.ndarray:
+        """Nu (3,), a copy."""
+        return np.array(state[S_ALPHA_DOT:], dtype=float)
+
+    def configuration(self, state: np.ndarray, out: np.ndarray | None = None) -> np.ndarray:
+        """Pinocchio q (nq,), written into ``out`` when given, else a fresh array."""
+        return self.fill_configuration(np.zeros(self.wip.model.nq) if out is None else out, state)
+
+
+@dataclass(frozen=True)
+class GroundContact:
+    """The body reached the ground: where the run stopped."""
+
+    time: float
+    alpha: float
+
+    def to_dict(self) -> dict[str, Any]:
+        """The event as metadata, with a sentence for people."""
+        return {
+            "kind": "ground_contact",
+            "time": self.time,
+            "alpha": self.alpha,
+            "message": (
+                f"the body reached the ground at t = {self.time:.4g} s (alpha = {self.alpha:.4g} rad); "
+                "the run stops there"
+            ),
+        }
+
+
+def build_time_grid(duration: float, dt: float) -> np.ndarray:
+    """0, dt, 2 dt, ..., ending exactly at duration (a shorter last step if dt does not divide it)."""
+    steps = int(math.floor(duration / dt))
+    times = dt * np.arange(steps + 1, dtype=float)
+    if duration - times[-1] > GRID_MERGE_FRACTION * dt:
+        times = np.append(times, duration)
+    else:
+        times[-1] = duration
+    return times
+
+
+RightHandSide = Callable[[float, np.ndarray], np.ndarray]
+
+
+#: Number of quadrature states appended to the system's state: W, int p1_dot, int p2_dot.
+QUADRATURE_STATES = 3
+
+
+class ClosedLoop:
+    r"""The integrated field: the system under its controller, plus the invariants' quadratures.
+
+    For y = (s, W, I1, I2), with tau = controller.torque(t, alpha, nu):
+    s_dot = system.derivative(s, tau), W_dot = P (motor power), I_dot =
+    p_dot (:meth:`MomentumEvaluator.rates`). A non-finite derivative
+    raises :class:`SimulationError`.
+
+    Args:
+        wip: The robot.
+        system: The right-hand side.
+        controller: The torque law.
+        size: Length of the system's state.
+    """
+
+    def __init__(self, wip: WipModel, system: ReducedSystem, controller: Controller, size: int):
+        self.system = system
+        self.controller = controller
+        self.size = size
+        self.evaluations = 0
+        self.S = wip.reduced_dynamics.S
+        self.momentum = MomentumEvaluator(wip)
+        self.wip = wip
+        self._q = wip.configuration()
+
+    def __call__(self, t: float, y: np.ndarray) -> np.ndarray:
+        """dy/dt at (t, y)."""
+        self.evaluations += 1
+        system = self.system
+        n = self.size
+        state = y[:n]
+        nu = system.reduced_velocity(state)
+        tau = self.controller.torque(t, system.pitch(state), nu)
+        out = np.empty(n + QUADRATURE_STATES)
+        out[:n] = system.derivative(state, tau)
+        q = system.configuration(state, self._q)
+        v = self.S @ nu
+        out[n] = compute_motor_power(self.wip, v, tau)
+        out[n + 1 :] = self.momentum.rates(q, v, tau)
+        if not math.isfinite(float(out.sum())):
+            raise SimulationError(
+                f"the dynamics became non-finite at t = {t:.6g} s (the integration blew up; "
+                "try a smaller dt or tighter tolerances)"
+            )
+        return out
+
+
+def _rk4_step(f: RightHandSide, t: float, s: np.ndarray, h: float) -> np.ndarray:
+    k1 = f(t, s)
+    k2 = f(t + 0.5 * h, s + (0.5 * h) * k1)
+    k3 = f(t + 0.5 * h, s + (0.5 * h) * k2)
+    k4 = f(t + h, s + h * k3)
+    return s + (h / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4)
+
+
+def integrate_rk4(
+    f: RightHandSide,
+    clearance: Callable[[np.ndarray], float],
+    s0: np.ndarray,
+    times: np.ndarray,
+    progress: Callable[[float], None] | None = None,
+) -> tuple[np.ndarray, np.ndarray, GroundContact | None]:
+    """Classical RK4 on the grid ``times``, stopping at the first ground contact.
+
+    Returns:
+        (times (M,), states (M, n), the contact or None).
+    """
+    times = np.array(times, dtype=float)
+    n = times.shape[0]
+    states = np.empty((n, s0.shape[0]))
+    states[0] = s0
+    report_every = max(1, (n - 1) // 200)
+    for k in range(n - 1):
+        t = float(times[k])
+        h = float(times[k + 1]) - t
+        s_next = _rk4_step(f, t, states[k], h)
+        if not math.isfinite(float(s_next.sum())):
+            raise SimulationError(f"the state became non-finite at t = {t + h:.6g} s (RK4 blew up: try a smaller dt)")
+        if clearance(s_next) < 0.0:
+            h_hit, s_hit = _bisect_contact(f, clearance, t, states[k], h)
+            times[k + 1] = t + h_hit
+            states[k + 1] = s_hit
+            contact = GroundContact(float(times[k + 1]), float(s_hit[S_ALPHA]))
+            return times[: k + 2], states[: k + 2], contact
+        states[k + 1] = s_next
+        if progress is not None and k % report_every == 0:
+            progress(t + h)
+    return times, states, None
+
+
+def _bisect_contact(
+    f: RightHandSide, clearance: Callable[[np.ndarray], float], t: float, s: np.ndarray, h: float
+) -> tuple[float, np.ndarray]:
+    """Sub-step in (0, h] at which one RK4 step from (t, s) reaches clearance 0 (from below)."""
+    lo, hi = 0.0, h
+    s_hi = _rk4_step(f, t, s, hi)
+    while hi - lo > EVENT_TIME_TOLERANCE:
+        mid = 0.5 * (lo + hi)
+        if mid <= lo or mid >= hi:
+            break
+        s_mid = _rk4_step(f, t, s, mid)
+        if clearance(s_mid) < 0.0:
+            hi, s_hi = mid, s_mid
+        else:
+            lo = mid
+    return hi, s_hi
+
+
+def integrate_adaptive(
+    f: RightHandSide,
+    clearance: Callable[[np.ndarray], float],
+    s0: np.ndarray,
+    times: np.ndarray,
+    rtol: float,
+    atol: float,
+    progress: Callable[[float], None] | None = None,
+) -> tuple[np.ndarray, np.ndarray, GroundContact | None]:
+    """solve_ivp (DOP853) sampled at ``times``, with the ground as a terminal event.
+
+    Raises:
+        SimulationError: When solve_ivp fails (step size underflow...).
+    """
+    counter = [0]
+
+    def rhs(t: float, s: np.ndarray) -> np.ndarray:
+        if progress is not None:
+            counter[0] += 1
+            if counter[0] % PROGRESS_EVERY == 0:
+                progress(t)
+        return f(t, s)
+
+    def ground(t: float, s: np.ndarray) -> float:
+        return clearance(s)
+
+    ground.terminal = True  # type: ignore[attr-defined]
+    ground.direction = -1.0  # type: ignore[attr-defined]
+    solution = scipy.integrate.solve_ivp(
+        rhs,
+        (float(times[0]), float(times[-1])),
+        s0,
+        method=ADAPTIVE_METHOD,
+        t_eval=times,
+        rtol=rtol,
+        atol=atol,
+        events=ground,
+    )
+    if solution.status == -1:
+        raise SimulationError(f"the adaptive integrator failed: {solution.message}")
+    out_times = np.array(solution.t, dtype=float)
+    states = np.array(solution.y.T, dtype=float)
+    contact = None
+    if solution.status == 1 and len(solution.t_events[0]):
+        t_hit = float(solution.t_events[0][0])
+        s_hit = np.array(solution.y_events[0][0], dtype=float)
+        if out_times.size and t_hit - out_times[-1] <= GRID_MERGE_FRACTION * max(abs(t_hit), 1.0):
+            out_times, states = out_times[:-1], states[:-1]
+        out_times = np.append(out_times, t_hit)
+        states = np.vstack([states, s_hit])
+        contact = GroundContact(t_hit, float(s_hit[S_ALPHA]))
+    if not np.all(np.isfinite(states)):
+        raise SimulationError("the adaptive integrator returned non-finite states")
+    return out_times, states, contact
+
+
+def compute_samples(
+    wip: WipModel,
+    system: ReducedSystem,
+    controller: Controller,
+    times: np.ndarray,
+    states: np.ndarray,
+) -> dict[str, np.ndarray]:
+    """The trajectory arrays at every sample: q, q_paper, nu, tau, energy, momenta, contact residual."""
+    n = times.shape[0]
+    S = wip.reduced_dynamics.S
+    momentum = MomentumEvaluator(wip)
+    out = {
+        "q": np.empty((n, wip.model.nq)),
+        "q_paper": np.empty((n, 6)),
+        "nu": np.empty((n, 3)),
+        "tau": np.empty((n, 2)),
+        "energy": np.empty(n),
+        "momenta": np.empty((n, 2)),
+        "constraint_residual": np.empty(n),
+    }
+    for k in range(n):
+        state = states[k]
+        q = system.configuration(state)
+        nu = system.reduced_velocity(state)
+        v = S @ nu
+        out["q"][k] = q
+        out["q_paper"][k] = paper_configuration(wip.layout, q)
+        out["nu"][k] = nu
+        out["tau"][k] = controller.torque(float(times[k]), system.pitch(state), nu)
+        out["energy"][k] = compute_energy(wip, q, v)
+        out["momenta"][k] = momentum.momenta(q, v)
+        out["constraint_residual"][k] = float(np.max(np.linalg.norm(compute_contact_velocities(wip, q, v), axis=1)))
+    for name, values in out.items():
+        if not np.all(np.isfinite(values)):
+            raise SimulationError(f"non-finite '{name}' along the run")
+    return out
+
+
+def simulate(
+    wip: WipModel,
+    initial: InitialState,
+    options: SimulationOptions,
+    controller: Controller | None = None,
+    system: ReducedSystem | None = None,
+    progress: Callable[[float], None] | None = None,
+    metadata: dict[str, Any] | None = None,
+) -> Trajectory:
+    """Integrate one run of the WIP and return it as a :class:`Trajectory` with its invariants.
+
+    Args:
+        wip: The robot (the true plant).
+        initial: The initial state.
+        options: Duration, step, integrator and tolerances.
+        controller: Torque law; default zero torque.
+        system: Right-hand side; default :class:`PinocchioReducedSystem`.
+        progress: Called now and then with the simulated time reached [s].
+        metadata: Extra facts to store (scenario name...).
+
+    Returns:
+        The trajectory, with ``metadata`` holding ``integrator``,
+        ``controller``, ``initial_state``, ``events``, ``outcome``
+        (``completed`` or ``ground_contact``) and ``invariants`` (see
+        :func:`wip_pin.invariants.compute_run_invariants`).
+
+    Raises:
+        StateError: On an invalid initial state.
+        SimulationError: When the integration blows up.
+    """
+    initial.check(wip)
+    controller = controller if controller is not None else ZeroTorque()
+    system = system if system is not None else PinocchioReducedSystem(wip)
+    s0 = system.initial_state(initial)
+    size = s0.shape[0]
+    closed_loop = ClosedLoop(wip, system, controller, size)
+
+    def clearance(y: np.ndarray) -> float:
+        return wip.ground_clearance(system.pitch(y[:size]))
+
+    y0 = np.concatenate([s0, np.zeros(QUADRATURE_STATES)])
+    grid = build_time_grid(options.duration, options.dt)
+    started = time.perf_counter()
+    if options.integrator == "rk4":
+        times, ys, contact = integrate_rk4(closed_loop, clearance, y0, grid, progress)
+    else:
+        times, ys, contact = integrate_adaptive(closed_loop, clearance, y0, grid, options.rtol, options.atol, progress)
+    states = ys[:, :size]
+    quadratures = RunQuadratures(ys[:, size].copy(), ys[:, size + 1 :].copy())
+    integration_time = time.perf_counter() - started
+    if progress is not None:
+        progress(float(times[-1]))
+    samples = compute_samples(wip, system, controller, times, states)
+    events = [contact.to_dict()] if contact is not None else []
+    info: dict[str, Any] = {
+        "integrator": options.to_dict(),
+        "system": system.name,
+        "controller": controller.describe(),
+        "initial_state": initial.to_dict(),
+        "events": events,
+        "outcome": "ground_contact" if contact is not None else "completed",
+        "rhs_evaluations": closed_loop.evaluations,
+        "integration_wall_time": integration_time,
+    }
+    info.update(metadata or {})
+    trajectory = Trajectory(
+        time=times,
+        **samples,
+        urdf=wip.urdf,
+        params=wip.params,
+        gravity=wip.gravity,
+        metadata=info,
+    )
+    invariants = compute_run_invariants(wip, trajectory, quadratures)
+    return dataclasses.replace(trajectory, metadata={**info, "invariants": invariants.to_dict()})
+
+
+__all__ = [
+    "ADAPTIVE_METHOD",
+    "DEFAULT_ATOL",
+    "DEFAULT_DT",
+    "DEFAULT_RTOL",
+    "INTEGRATORS",
+    "STATE_NAMES",
+    "ClosedLoop",
+    "GroundContact",
+    "InitialState",
+    "PinocchioReducedSystem",
+    "ReducedSystem",
+    "SimulationError",
+    "SimulationOptions",
+    "build_time_grid",
+    "compute_samples",
+    "integrate_adaptive",
+    "integrate_rk4",
+    "simulate",
+]
