@@ -8,6 +8,7 @@ torque limits are drawn when the trajectory's metadata has them (runs of
 
 from __future__ import annotations
 
+import textwrap
 from pathlib import Path
 from typing import Any
 
@@ -19,6 +20,25 @@ from .trajectory import Trajectory
 #: Size of the figure [in] and its resolution [dots per inch].
 FIGURE_SIZE = (12.0, 13.0)
 FIGURE_DPI = 100
+
+#: Smallest vertical span of a time plot, in its unit (rad, m/s, rad/s):
+#: below it the axis would magnify rounding noise (1e-16) into a curve.
+MIN_SPAN = 0.02
+#: Smallest vertical span of the energy plot, relative to |E| [-].
+MIN_ENERGY_SPAN = 1e-3
+#: Smallest vertical span of the momentum plot, relative to the run's
+#: momentum scale (``invariants["momentum_scale"]``) [-].
+MIN_MOMENTUM_SPAN = 1e-3
+#: Characters per line of the summary panel.
+SUMMARY_WIDTH = 58
+
+
+def _floor_span(ax, values: np.ndarray, span: float) -> None:
+    """Widen the y-axis to at least ``span`` around the data when the data are flatter than that."""
+    low, high = float(np.min(values)), float(np.max(values))
+    if high - low < span:
+        centre = 0.5 * (low + high)
+        ax.set_ylim(centre - 0.5 * span, centre + 0.5 * span)
 
 
 def _reference(trajectory: Trajectory) -> np.ndarray | None:
@@ -77,6 +97,7 @@ def build_figure(trajectory: Trajectory):
 
     ax = axes[0, 0]
     ax.plot(t, trajectory.q_paper[:, 3], color="tab:blue", label="alpha")
+    _floor_span(ax, trajectory.q_paper[:, 3], MIN_SPAN)
     ax.set_ylabel("alpha [rad]")
     ax.set_title("pitch (> 0: COM forward)")
 
@@ -84,6 +105,7 @@ def build_figure(trajectory: Trajectory):
     ax.plot(t, trajectory.nu[:, 1], color="tab:blue", label="v")
     if reference is not None:
         ax.plot(t, reference[:, 0], color="black", linestyle="--", linewidth=1.0, label="v_ref")
+    _floor_span(ax, trajectory.nu[:, 1], MIN_SPAN)
     ax.set_ylabel("v [m/s]")
     ax.set_title("forward speed")
     ax.legend(loc="best", fontsize="small")
@@ -92,6 +114,7 @@ def build_figure(trajectory: Trajectory):
     ax.plot(t, trajectory.nu[:, 2], color="tab:blue", label="theta_dot")
     if reference is not None:
         ax.plot(t, reference[:, 1], color="black", linestyle="--", linewidth=1.0, label="theta_dot_ref")
+    _floor_span(ax, trajectory.nu[:, 2], MIN_SPAN)
     ax.set_ylabel("theta_dot [rad/s]")
     ax.set_title("yaw rate")
     ax.legend(loc="best", fontsize="small")
@@ -109,6 +132,7 @@ def build_figure(trajectory: Trajectory):
 
     ax = axes[2, 0]
     ax.plot(t, trajectory.energy, color="tab:purple")
+    _floor_span(ax, trajectory.energy, MIN_ENERGY_SPAN * max(float(np.max(np.abs(trajectory.energy))), 1.0))
     ax.set_ylabel("E [J]")
     ax.set_title("mechanical energy")
     ax.ticklabel_format(useOffset=False, axis="y")
@@ -116,6 +140,10 @@ def build_figure(trajectory: Trajectory):
     ax = axes[2, 1]
     ax.plot(t, trajectory.momenta[:, 0], color="tab:brown", label="p1 (forward)")
     ax.plot(t, trajectory.momenta[:, 1], color="tab:cyan", label="p2 (yaw)")
+    invariants = trajectory.metadata.get("invariants") or {}
+    scale = invariants.get("momentum_scale") if isinstance(invariants, dict) else None
+    if isinstance(scale, (int, float)) and scale > 0:
+        _floor_span(ax, trajectory.momenta, MIN_MOMENTUM_SPAN * scale)
     ax.set_ylabel("p [kg m^2/s]")
     ax.set_title("nonholonomic momenta")
     ax.legend(loc="best", fontsize="small")
@@ -133,7 +161,8 @@ def build_figure(trajectory: Trajectory):
 
     ax = axes[3, 1]
     ax.axis("off")
-    ax.text(0.0, 1.0, "\n".join(_summary_lines(trajectory)), va="top", ha="left", family="monospace", fontsize=9)
+    lines = [part for line in _summary_lines(trajectory) for part in textwrap.wrap(line, SUMMARY_WIDTH)]
+    ax.text(0.0, 1.0, "\n".join(lines), va="top", ha="left", family="monospace", fontsize=9)
 
     for ax in (axes[0, 0], axes[0, 1], axes[1, 0], axes[1, 1], axes[2, 0], axes[2, 1]):
         ax.set_xlabel("t [s]")

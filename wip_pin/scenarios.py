@@ -306,9 +306,9 @@ class ScenarioResult:
         return out
 
 
-def _steady_mask(time: np.ndarray, figures: ScenarioFigures | None, duration: float, robust: bool) -> np.ndarray:
-    if figures is None:
-        return time >= time[0] + FREE_RUN_STEADY_FRACTION * duration
+def _steady_mask(time: np.ndarray, figures: ScenarioFigures | None, robust: bool) -> np.ndarray:
+    if figures is None:  # the last fifth of what was run (a fall may end it early)
+        return time >= time[0] + FREE_RUN_STEADY_FRACTION * (time[-1] - time[0])
     mask = time >= figures.deadline(robust)
     for start, end in figures.windows:
         mask |= (time >= start) & (time <= end)
@@ -350,7 +350,7 @@ def evaluate_scenario(
     else:
         last = int(np.nonzero(outside)[0][-1])
         settling_time = float(time[last + 1])
-    mask = _steady_mask(time, figures, scenario.duration, robust)
+    mask = _steady_mask(time, figures, robust)
     steady = errors[mask] if np.any(mask) else np.full((1, 3), np.inf)
     peak_torque = float(np.max(np.abs(trajectory.tau)))
     saturated = float(np.mean(np.any(np.abs(trajectory.tau) >= torque_limit * (1.0 - 1e-9), axis=1)))

@@ -180,7 +180,7 @@ def print_table(facts: dict[str, Any], scenario: Scenario) -> None:
         (
             "settling time",
             _format_value(figures["settling_time"], "s"),
-            required and f"<= {required.settle_within:g} s",
+            required and f"<= {required.settle_within:.4g} s",
         ),
         ("steady |alpha|", _format_value(figures["alpha_error"], "rad"), required and f"< {required.alpha_band:g} rad"),
         (
