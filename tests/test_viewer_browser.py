@@ -130,6 +130,12 @@ def project_to_screen(page, path: list[str]) -> np.ndarray:
     return np.array([x, y])
 
 
+def left_wheel_centre(wip, x: float, y: float, theta: float) -> list[float]:
+    """World position of the left wheel's centre, d/2 left of the axle midpoint (x, y) at height r."""
+    half = wip.track_width / 2
+    return [x - half * math.sin(theta), y + half * math.cos(theta), wip.wheel_radius]
+
+
 def describe_robot(page) -> list:
     """Every robot node: name, geometry (type, sizes in single precision as the file holds them), colour."""
     return page.evaluate(
@@ -166,6 +172,14 @@ def test_html_plays_from_file_with_no_other_request_and_its_controls_work(html_p
     screenshot(page)
     assert requests == [replay[3].as_uri()]
     assert errors == []
+
+
+def test_missing_chromium_fails_with_the_install_hint(monkeypatch, tmp_path):
+    import browser as browser_module
+
+    monkeypatch.setattr(browser_module, "CHROMIUM", tmp_path / "chromium")
+    with pytest.raises(pytest.fail.Exception, match="apt-get install -y chromium"):
+        browser_module.require_chromium()
 
 
 def test_robot_is_visible(html_page):
@@ -232,6 +246,18 @@ def test_live_page_renders_the_same_robot_and_its_server_stops(browser, replay, 
         overlap = np.sum(live_mask & html_mask) / np.sum(live_mask | html_mask)
         assert live_mask.sum() >= MIN_ROBOT_PIXELS and overlap >= MIN_SAME_ROBOT_OVERLAP
         live.context.close()
+        # A page opened after the playback gets the final pose, then the animation controls.
+        late = open_page(browser, url)
+        final = rolling_pose(replay[0], DURATION, SPEED, 0.0, HEADING)
+        wheel = ["meshcat", "pinocchio", "visuals", "left_wheel_0"]
+        np.testing.assert_allclose(
+            node_matrix(late, wheel)[:3, 3], left_wheel_centre(replay[0], *final[:3]), atol=PAGE_POSE_TOLERANCE
+        )
+        seek(late, 0.0)
+        np.testing.assert_allclose(
+            node_matrix(late, wheel)[:3, 3], left_wheel_centre(replay[0], 0.0, 0.0, HEADING), atol=PAGE_POSE_TOLERANCE
+        )
+        late.context.close()
         command.process.send_signal(signal.SIGTERM)
         code, _ = command.finish()
         assert code == 143

@@ -20,6 +20,14 @@ midpoint's trail, the wheel contact points, the centre of mass and velocity
 arrows (see :class:`SceneOptions`), framed by the camera.
 """
 
+import warnings
+
+with warnings.catch_warnings():
+    # meshcat 0.3.2 imports pyzmq's deprecated zmq.eventloop.ioloop: its
+    # business, not our users'.
+    warnings.filterwarnings("ignore", message="zmq.eventloop.ioloop is deprecated", category=DeprecationWarning)
+    import meshcat  # noqa: F401
+
 from .errors import HostError, ViewerError
 from .export import DEFAULT_EXPORT_FPS, build_html, build_scene, export_html
 from .live import DEFAULT_LIVE_FPS, LiveViewer, PlaybackReport
