@@ -122,7 +122,10 @@ def build_figure(trajectory: Trajectory):
     ax = axes[1, 1]
     ax.plot(t, trajectory.tau[:, 0], color="tab:orange", label="left")
     ax.plot(t, trajectory.tau[:, 1], color="tab:green", linestyle="-.", label="right")
-    limit = trajectory.metadata.get("torque_limit")
+    controller = trajectory.metadata.get("controller") or {}
+    limit = trajectory.metadata.get(
+        "torque_limit", controller.get("torque_limit") if isinstance(controller, dict) else None
+    )
     if isinstance(limit, (int, float)):
         for sign in (1.0, -1.0):
             ax.axhline(sign * limit, color="tab:red", linestyle=":", linewidth=1.0)

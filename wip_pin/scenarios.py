@@ -5,11 +5,15 @@ Pinocchio dynamics (:func:`wip_pin.simulate.simulate`), never on the linear
 model, and is judged by :func:`evaluate_scenario`:
 
 =================  ==========================================================
-``recover``        from alpha0 = 0.3 rad at rest, back to upright and still
-``drive``          ramp to v = 1 m/s (0.5 m/s^2) and hold it
-``turn``           turn in place at theta_dot = 1 rad/s
+``recover``        from alpha0 = 0.3 rad at rest, back to upright and still,
+                   settled within 2.5 s (4 s with a wrong model)
+``drive``          ramp to v = 1 m/s (0.5 m/s^2) and hold it, settled within
+                   5 s (6.5 s)
+``turn``           turn in place at theta_dot = 1 rad/s, settled within 1.5 s
+                   (2.5 s)
 ``figure_eight``   v = 0.5 m/s with theta_dot = +-v/R (R = 1 m), switching
-                   after each full circle: the path must close
+                   after each full circle: tracked on both circles and the
+                   path closed within 5 cm
 =================  ==========================================================
 
 The figures (named constants below) are requirements stated up front, the
@@ -19,12 +23,18 @@ yaw-rate errors below :data:`VELOCITY_TOLERANCE` and
 every motor within its torque limit at every sample, and for the figure
 eight a closed path. The settling time, steady-state tracking error and
 peak torque are reported for every run.
+
+Robustness: :func:`robustness_corners` builds controller models with every
+parameter of :class:`WipParameters` off by +-20 % (all low, all high and
+random corners); the LQR designed on such a model, run on the true robot,
+must meet the same bands by the scenario's robust deadline.
 """
 
 from __future__ import annotations
 
 import dataclasses
 import math
+from collections.abc import Callable
 from dataclasses import dataclass, field, fields
 from typing import Any
 
@@ -47,24 +57,26 @@ YAW_RATE_TOLERANCE = 0.01
 #: controller clips exactly, so only rounding may exceed it.
 TORQUE_LIMIT_SLACK = 1e-12
 
-#: Recovery: initial tilt [rad], and settled within [s].
+#: Recovery: initial tilt [rad], settled within [s], run length [s].
 RECOVER_ALPHA0 = 0.3
 RECOVER_SETTLE = 2.5
 #: ... and within [s] when the controller's model is off by +-20 % in every parameter.
 RECOVER_ROBUST_SETTLE = 4.0
 RECOVER_DURATION = 5.0
 
-#: Drive: commanded speed [m/s], ramp acceleration [m/s^2], settled within [s].
+#: Drive: commanded speed [m/s], ramp acceleration [m/s^2], settled within [s], run length [s].
 DRIVE_SPEED = 1.0
 DRIVE_ACCELERATION = 0.5
 DRIVE_SETTLE = 5.0
+#: ... with a wrong model [s].
 DRIVE_ROBUST_SETTLE = 6.5
 DRIVE_DURATION = 8.0
 
-#: Turn in place: commanded yaw rate [rad/s], ramp time [s], settled within [s].
+#: Turn in place: commanded yaw rate [rad/s], ramp time [s], settled within [s], run length [s].
 TURN_RATE = 1.0
 TURN_RAMP = 0.5
 TURN_SETTLE = 1.5
+#: ... with a wrong model [s].
 TURN_ROBUST_SETTLE = 2.5
 TURN_DURATION = 5.0
 
@@ -416,7 +428,8 @@ def run_scenario(
     atol: float | None = None,
     torque_limit: float | None = None,
     model_wip: WipModel | None = None,
-    progress=None,
+    progress: Callable[[float], None] | None = None,
+    robust: bool | None = None,
 ) -> tuple[Trajectory, ScenarioResult]:
     """Run a scenario on the full Pinocchio dynamics of ``wip`` and evaluate it.
 
@@ -430,6 +443,8 @@ def run_scenario(
         torque_limit: Per-motor limit [N m] (default :func:`compute_torque_limit` of ``wip``).
         model_wip: The controller's model (default ``wip`` itself).
         progress: Progress callback (simulated time [s]).
+        robust: Judge against the robust settling deadline; default: when
+            ``model_wip`` is given (the controller's model is deliberately wrong).
 
     Returns:
         (trajectory, result); the result is also in ``metadata["scenario_result"]``.
@@ -448,7 +463,8 @@ def run_scenario(
         progress=progress,
         metadata={"scenario": scenario.name, "scenario_description": scenario.description, "torque_limit": limit},
     )
-    result = evaluate_scenario(trajectory, scenario, limit, robust=model_wip is not None and model_wip is not wip)
+    robust = model_wip is not None if robust is None else robust
+    result = evaluate_scenario(trajectory, scenario, limit, robust=robust)
     metadata = {**trajectory.metadata, "scenario_result": result.to_dict()}
     return dataclasses.replace(trajectory, metadata=metadata), result
 
