@@ -254,3 +254,15 @@ def test_html_export_errors_leave_nothing(tmp_path):
     with pytest.raises(wip_pin.StateError, match="speed"):
         build_html(trajectory, speed=0.0)
     assert os.listdir(tmp_path) == []
+
+
+def test_grid_cells_are_round_and_the_ground_covers_the_motion(robot_params):
+    wip, trajectory = rolling_trajectory(robot_params, speed=1.3, yaw_rate=0.3, duration=5.0, rate=20.0)
+    scene = ReplayScene(wip, trajectory, 10.0)
+    mantissa = scene.grid_cell / 10.0 ** math.floor(math.log10(scene.grid_cell))
+    assert min(abs(mantissa - m) for m in (1.0, 2.0, 5.0)) <= POSE_TOLERANCE
+    half_side = 20 * scene.grid_cell  # the ground and the grid: 40 cells
+    centre = 0.5 * (scene.framing.lower + scene.framing.upper)
+    placed_in_the_world = [t for t in scene.tracks if not t.path.endswith(("/shaft", "/head"))]  # others: local
+    for track in placed_in_the_world:
+        assert np.all(np.abs(track.position[:, :2] - centre[:2]) <= half_side), track.path

@@ -92,7 +92,10 @@ def build_html(
     visualizer = meshcat.Visualizer(window=window)
     scene.draw(visualizer)
     window.send(SetAnimationAfterScene(scene.animation(), play=autoplay, repetitions=1))
-    caption = f"{title} ({scene.duration:.2f} s). Open Controls > Animations: play, pause, time (seek), timeScale."
+    caption = (
+        f"{title} ({scene.duration:.2f} s, grid {scene.grid_cell:g} m). "
+        "Open Controls > Animations: play, pause, time (seek), timeScale."
+    )
     return build_static_html(window, title=title, caption=caption, script=_PAGE_SCRIPT.format(speed=json.dumps(speed)))
 
 

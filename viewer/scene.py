@@ -7,7 +7,9 @@ r"""What the replay draws, and where each drawn thing is at each frame.
 ``pinocchio/visuals/<geometry>``       the robot: the URDF's visual geometries, loaded
                                        by ``pinocchio.visualize.MeshcatVisualizer``
                                        under the names it uses (its root "pinocchio")
-``wip_pin/ground``                     a grey slab whose top lies just below z = 0
+``wip_pin/ground``                     a grey slab whose top lies just below z = 0,
+                                       tiled by meshcat's grid (cells of 1, 2 or 5
+                                       times a power of ten metres: see the caption)
 ``wip_pin/trail``                      the axle midpoint's whole path, a flat ribbon
 ``wip_pin/contacts/{left,right}``      the wheels' ground contact points (red discs
                                        on the ground, wider than the tyres)
@@ -28,6 +30,7 @@ would be that much later at constant velocity.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import meshcat.geometry as mg
@@ -57,7 +60,7 @@ COM_VELOCITY = f"{OVERLAY_ROOT}/velocity/com"
 
 #: Colours (0xRRGGBB): the robot keeps its URDF materials.
 COLOURS = {
-    "ground": 0xE3E6E9,
+    "ground": 0xD3D7DB,  # unlit: the same grey at any distance from the lights
     "trail": 0x17A589,
     "contact": 0xD62728,
     "com": 0x222222,
@@ -81,8 +84,9 @@ ARROW_HEAD_LENGTH = 0.5
 LAYER_GAP = 2e-4
 #: Ground slab margin around the motion, in robot sizes [-].
 GROUND_MARGIN = 1.5
-#: meshcat's default grid: 20 m wide [m].
+#: meshcat's default grid: 20 m wide, in 40 cells [m] / [-].
 GRID_SIZE = 20.0
+GRID_CELLS = 40
 #: Smallest scale factor given to an arrow part, so that no transform is
 #: singular when a velocity vanishes [-].
 MIN_SCALE = 1e-4
@@ -173,7 +177,10 @@ class ReplayScene:
         q: (K, nq) configurations at those instants.
         nu: (K, 3) reduced velocities (alpha_dot, v, theta_dot) at those instants.
         tracks: Node tracks, robot geometries first.
+        contact_points: (2, K, 3) wheel contact points, left then right [m].
+        com: (K, 3) centre of mass of the robot [m].
         robot_radius: Radius about the axle midpoint that contains the robot [m].
+        scale: Length unit of the markers: the wheel radius [m].
         framing: Scene offset and camera.
     """
 
@@ -195,6 +202,7 @@ class ReplayScene:
         self.scale = wip.wheel_radius
         self.robot_radius = self._compute_robot_radius()
         self.tracks: list[NodeTrack] = []
+        self._arrow_tips: list[np.ndarray] = []
         self._compute_tracks()
         self.framing = self._compute_framing()
 
@@ -222,10 +230,9 @@ class ReplayScene:
                 quaternions[i, k] = pin.Quaternion(placement.rotation).coeffs()
             for side, frame in enumerate(wheel_frames):
                 contacts[side, k] = data.oMf[frame].translation + down
-            if self.options.com or self.options.velocity:
-                v = compute_distribution_basis(self.wip, q, "body") @ self.nu[k]
-                com[k] = pin.centerOfMass(model, data, q, v)
-                com_velocity[k] = data.vcom[0]
+            v = compute_distribution_basis(self.wip, q, "body") @ self.nu[k]
+            com[k] = pin.centerOfMass(model, data, q, v)
+            com_velocity[k] = data.vcom[0]
         for i, geometry in enumerate(objects):
             self.tracks.append(
                 NodeTrack(robot_node_path(geometry), positions[i], continuous_quaternions(quaternions[i]))
@@ -248,6 +255,7 @@ class ReplayScene:
     def _arrow_tracks(self, path: str, base: np.ndarray, velocity: np.ndarray) -> list[NodeTrack]:
         """Group (base, orientation), shaft (length) and head (position, size) of one arrow."""
         count = len(base)
+        self._arrow_tips.append(base + velocity * self.options.velocity_arrow_time)
         length = np.linalg.norm(velocity, axis=1) * self.options.velocity_arrow_time
         head_length = ARROW_HEAD_LENGTH * self.scale
         head_scale = np.clip(length / head_length, MIN_SCALE, 1.0)
@@ -292,15 +300,9 @@ class ReplayScene:
         positions = np.array([t.position for t in self.tracks[: len(radii)]])  # (n, K, 3)
         lower = np.min(positions - radii[:, None, None], axis=(0, 1))
         upper = np.max(positions + radii[:, None, None], axis=(0, 1))
-        if self.options.velocity:
-            for track_index in range(len(self.tracks)):
-                track = self.tracks[track_index]
-                if track.path in (AXLE_VELOCITY, COM_VELOCITY):
-                    tips = np.array([track.matrix(k)[:3, 1] for k in range(len(track))])
-                    tip_length = self.tracks[track_index + 1].scale[:, 1:2] + ARROW_HEAD_LENGTH * self.scale
-                    ends = track.position + tips * tip_length
-                    lower = np.minimum(lower, ends.min(axis=0))
-                    upper = np.maximum(upper, ends.max(axis=0))
+        for tips in self._arrow_tips:  # arrows may reach beyond the robot
+            lower = np.minimum(lower, tips.min(axis=0))
+            upper = np.maximum(upper, tips.max(axis=0))
         lower[2] = min(lower[2], 0.0)
         theta0 = float(np.arctan2(self.q[0, 3], self.q[0, 2]))
         return compute_framing(lower, upper, self.q[:, :2], theta0)
@@ -317,8 +319,8 @@ class ReplayScene:
         offset[:3, 3] = self.framing.offset
         visualizer.set_transform(offset)
         grid = offset.copy()
-        grid_scale = max(1.0, self._ground_side() / GRID_SIZE)
-        grid[:3, :3] *= grid_scale
+        grid[:3, :3] *= GRID_CELLS * self.grid_cell / GRID_SIZE
+        grid[:2, 3] += self._ground_centre()[:2]
         visualizer["/Grid"].set_transform(grid)
         visualizer["/Axes"].set_transform(offset)
         visualizer["/Background"].set_property("top_color", BACKGROUND[0])
@@ -329,8 +331,21 @@ class ReplayScene:
         camera.set_property("fov", self.framing.field_of_view)
         self.show_frame(visualizer, 0)
 
+    @property
+    def grid_cell(self) -> float:
+        """Side of one grid cell [m]: 1, 2 or 5 times a power of ten, so that the grid covers the ground."""
+        needed = (
+            float(np.max(self.framing.upper[:2] - self.framing.lower[:2])) + 2.0 * GROUND_MARGIN * self.robot_radius
+        )
+        decade = 10.0 ** math.floor(math.log10(needed / GRID_CELLS))
+        return next(m * decade for m in (1.0, 2.0, 5.0, 10.0) if m * decade * GRID_CELLS >= needed)
+
     def _ground_side(self) -> float:
-        return float(np.max(self.framing.upper[:2] - self.framing.lower[:2])) + 2.0 * GROUND_MARGIN * self.robot_radius
+        """Side of the ground slab [m]: the grid's."""
+        return GRID_CELLS * self.grid_cell
+
+    def _ground_centre(self) -> np.ndarray:
+        return 0.5 * (self.framing.lower + self.framing.upper)
 
     def _draw_overlays(self, visualizer) -> None:
         s = self.scale
@@ -339,9 +354,9 @@ class ReplayScene:
         if options.ground:
             side = self._ground_side()
             thickness = 0.02 * side
-            centre = 0.5 * (self.framing.lower + self.framing.upper)
+            centre = self._ground_centre()
             visualizer[GROUND].set_object(
-                mg.Box([side, side, thickness]), mg.MeshLambertMaterial(color=COLOURS["ground"])
+                mg.Box([side, side, thickness]), mg.MeshBasicMaterial(color=COLOURS["ground"])
             )
             T = np.eye(4)
             T[:3, 3] = [centre[0], centre[1], -gap - thickness / 2.0]
