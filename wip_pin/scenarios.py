@@ -44,7 +44,7 @@ from .control import LqrController, LqrWeights, SpeedProfile, ZeroTorque, comput
 from .exceptions import ChoiceError, ParameterError
 from .model import WipModel
 from .parameters import WipParameters
-from .simulate import InitialState, SimulationOptions, simulate
+from .simulate import DEFAULT_ATOL, DEFAULT_DT, DEFAULT_RTOL, InitialState, SimulationOptions, simulate
 from .trajectory import Trajectory
 
 #: |alpha| below which the body counts as upright [rad] (0.57 degree).
@@ -451,14 +451,17 @@ def run_scenario(
     """
     limit = compute_torque_limit(wip) if torque_limit is None else torque_limit
     controller = build_controller(scenario, limit, model_wip if model_wip is not None else wip)
-    options = {"duration": scenario.duration, "integrator": integrator}
-    for name, value in (("dt", dt), ("rtol", rtol), ("atol", atol)):
-        if value is not None:
-            options[name] = value
+    options = SimulationOptions(
+        scenario.duration,
+        DEFAULT_DT if dt is None else dt,
+        integrator,
+        DEFAULT_RTOL if rtol is None else rtol,
+        DEFAULT_ATOL if atol is None else atol,
+    )
     trajectory = simulate(
         wip,
         scenario.initial,
-        SimulationOptions(**options),
+        options,
         controller,
         progress=progress,
         metadata={"scenario": scenario.name, "scenario_description": scenario.description, "torque_limit": limit},

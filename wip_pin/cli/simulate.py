@@ -158,6 +158,22 @@ def _format_value(value: float | None, unit: str) -> str:
     return f"{value:.4g} {unit}".rstrip()
 
 
+def requirement_texts(scenario: Scenario) -> dict[str, str]:
+    """What each tracking figure must be, as text, by row name (empty for a free run)."""
+    figures = scenario.figures
+    if figures is None:
+        return {}
+    texts = {
+        "settling time": f"<= {figures.settle_within:.4g} s",
+        "steady |alpha|": f"< {figures.alpha_band:g} rad",
+        "steady |v - v_ref|": f"< {figures.velocity_tolerance:g} m/s",
+        "steady |yaw err|": f"< {figures.yaw_rate_tolerance:g} rad/s",
+    }
+    if figures.closure_times is not None:
+        texts["path closure"] = f"<= {figures.closure_tolerance:g} m"
+    return texts
+
+
 def print_table(facts: dict[str, Any], scenario: Scenario) -> None:
     """The summary as a table on stdout."""
     integrator = facts["integrator"]
@@ -174,43 +190,22 @@ def print_table(facts: dict[str, Any], scenario: Scenario) -> None:
     for name, value, unit, meaning in RunInvariants.from_dict(facts["invariants"]).rows():
         print(f"  {name:<20} {value: .3e} {unit:<9} {meaning}")
     figures = facts["figures"]
-    required = scenario.figures
+    required = requirement_texts(scenario)
     print("tracking figures:" + ("" if required else " (free run: measured, not judged)"))
     rows = [
-        (
-            "settling time",
-            _format_value(figures["settling_time"], "s"),
-            required and f"<= {required.settle_within:.4g} s",
-        ),
-        ("steady |alpha|", _format_value(figures["alpha_error"], "rad"), required and f"< {required.alpha_band:g} rad"),
-        (
-            "steady |v - v_ref|",
-            _format_value(figures["velocity_error"], "m/s"),
-            required and f"< {required.velocity_tolerance:g} m/s",
-        ),
-        (
-            "steady |yaw err|",
-            _format_value(figures["yaw_rate_error"], "rad/s"),
-            required and f"< {required.yaw_rate_tolerance:g} rad/s",
-        ),
-        (
-            "peak torque",
-            _format_value(figures["peak_torque"], "N m"),
-            f"<= {figures['torque_limit']:.4g} N m (limit)",
-        ),
-        ("saturated", f"{100.0 * figures['saturated_fraction']:.2f} % of samples", None),
-        ("peak |alpha|", _format_value(figures["peak_alpha"], "rad"), None),
+        ("settling time", _format_value(figures["settling_time"], "s")),
+        ("steady |alpha|", _format_value(figures["alpha_error"], "rad")),
+        ("steady |v - v_ref|", _format_value(figures["velocity_error"], "m/s")),
+        ("steady |yaw err|", _format_value(figures["yaw_rate_error"], "rad/s")),
+        ("peak torque", _format_value(figures["peak_torque"], "N m")),
+        ("saturated", f"{100.0 * figures['saturated_fraction']:.2f} % of samples"),
+        ("peak |alpha|", _format_value(figures["peak_alpha"], "rad")),
     ]
+    required["peak torque"] = f"<= {figures['torque_limit']:.4g} N m (limit)"
     if figures["closure_distance"] is not None:
-        rows.append(
-            (
-                "path closure",
-                _format_value(figures["closure_distance"], "m"),
-                required and f"<= {required.closure_tolerance:g} m",
-            )
-        )
-    for name, value, requirement in rows:
-        print(f"  {name:<20} {value:<24} {requirement or ''}".rstrip())
+        rows.append(("path closure", _format_value(figures["closure_distance"], "m")))
+    for label, shown in rows:
+        print(f"  {label:<20} {shown:<24} {required.get(label, '')}".rstrip())
     if figures["judged"]:
         print("verdict: " + ("PASS" if figures["passed"] else "FAIL: " + "; ".join(figures["failures"])))
 
