@@ -56,6 +56,12 @@ YAW_RATE_TOLERANCE = 0.01
 #: Slack on the torque limit when checking the peak torque [N m]: the
 #: controller clips exactly, so only rounding may exceed it.
 TORQUE_LIMIT_SLACK = 1e-12
+#: A motor counts as saturated within this fraction of its limit [-]
+#: (the clipped value equals the limit up to rounding).
+SATURATION_MARGIN = 1e-9
+#: Relative shortfall of a run's end time that counts as ending early [-]
+#: (the grid ends exactly at the duration, up to rounding).
+END_TIME_TOLERANCE = 1e-9
 
 #: Recovery: initial tilt [rad], settled within [s], run length [s].
 RECOVER_ALPHA0 = 0.3
@@ -365,7 +371,7 @@ def evaluate_scenario(
     mask = _steady_mask(time, figures, robust)
     steady = errors[mask] if np.any(mask) else np.full((1, 3), np.inf)
     peak_torque = float(np.max(np.abs(trajectory.tau)))
-    saturated = float(np.mean(np.any(np.abs(trajectory.tau) >= torque_limit * (1.0 - 1e-9), axis=1)))
+    saturated = float(np.mean(np.any(np.abs(trajectory.tau) >= torque_limit * (1.0 - SATURATION_MARGIN), axis=1)))
     closure = None
     if figures is not None and figures.closure_times is not None:
         xy = trajectory.q_paper[:, 0:2]
@@ -375,7 +381,7 @@ def evaluate_scenario(
     if figures is not None:
         if reached_ground:
             failures.append("the body reached the ground")
-        if trajectory.time[-1] < scenario.duration - 1e-9 * scenario.duration:
+        if trajectory.time[-1] < scenario.duration * (1.0 - END_TIME_TOLERANCE):
             failures.append(f"the run ended at {trajectory.time[-1]:.3g} s before {scenario.duration:.3g} s")
         deadline = figures.deadline(robust)
         if settling_time is None or settling_time > deadline:

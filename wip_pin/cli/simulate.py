@@ -50,11 +50,19 @@ def add_parser(subparsers) -> None:
     add_robot_options(parser)
     what = parser.add_argument_group("what to run (a scenario, or a free run)")
     what.add_argument("--scenario", metavar="NAME", help=f"a built-in scenario: {', '.join(SCENARIOS)}")
-    what.add_argument("--alpha0", type=float, help=f"free run: initial tilt [rad] (default {DEFAULT_ALPHA0})")
-    what.add_argument("--duration", type=float, help=f"free run: simulated time [s] (default {DEFAULT_DURATION})")
+    what.add_argument(
+        "--alpha0", type=float, metavar="RAD", help=f"free run: initial tilt [rad] (default {DEFAULT_ALPHA0})"
+    )
+    what.add_argument(
+        "--duration", type=float, metavar="SECONDS", help=f"free run: simulated time [s] (default {DEFAULT_DURATION})"
+    )
     what.add_argument("--controller", metavar="lqr|none", help="free run: controller (default lqr)")
-    what.add_argument("--v-ref", type=float, help="free run: commanded forward speed [m/s] (default 0)")
-    what.add_argument("--yaw-rate-ref", type=float, help="free run: commanded yaw rate [rad/s] (default 0)")
+    what.add_argument(
+        "--v-ref", type=float, metavar="M_PER_S", help="free run: commanded forward speed [m/s] (default 0)"
+    )
+    what.add_argument(
+        "--yaw-rate-ref", type=float, metavar="RAD_PER_S", help="free run: commanded yaw rate [rad/s] (default 0)"
+    )
     how = parser.add_argument_group("integration")
     how.add_argument(
         "--integrator",
@@ -63,7 +71,11 @@ def add_parser(subparsers) -> None:
         help="fixed-step RK4, or scipy's adaptive DOP853 (default rk4)",
     )
     how.add_argument(
-        "--dt", type=float, default=DEFAULT_DT, help=f"RK4 step / adaptive sample interval [s] (default {DEFAULT_DT})"
+        "--dt",
+        type=float,
+        metavar="SECONDS",
+        default=DEFAULT_DT,
+        help=f"RK4 step / adaptive sample interval [s] (default {DEFAULT_DT})",
     )
     how.add_argument(
         "--rtol", type=float, default=DEFAULT_RTOL, help=f"adaptive relative tolerance (default {DEFAULT_RTOL})"
@@ -74,6 +86,7 @@ def add_parser(subparsers) -> None:
     how.add_argument(
         "--torque-limit",
         type=float,
+        metavar="N_M",
         help="per-motor torque limit [N m] (default: half the torque that holds the body still at 0.5 rad)",
     )
     out = parser.add_argument_group("output")
