@@ -32,6 +32,8 @@ from .urdf_reader import GEOMETRY_TOLERANCE, WipStructure, inspect_urdf, paramet
 #: Names of the root joints in the Pinocchio model.
 PLANAR_JOINT = "root_planar"
 PITCH_JOINT = "root_pitch"
+#: Frame on the pitch axis at the axle midpoint (moves with the body's pitch).
+AXLE_FRAME = "wip_pin_axle_midpoint"
 #: Name of the link added when the URDF's body frame is not at the axle.
 AXLE_LINK = "wip_pin_axle"
 
@@ -63,7 +65,7 @@ def build_root_model(wheel_radius: float) -> tuple[pin.Model, int]:
     pitch = root.addJoint(
         planar, pin.JointModelRY(), pin.SE3(np.eye(3), np.array([0.0, 0.0, wheel_radius])), PITCH_JOINT
     )
-    frame = root.addFrame(pin.Frame("wip_pin_pitch_frame", pitch, 0, pin.SE3.Identity(), pin.FrameType.OP_FRAME))
+    frame = root.addFrame(pin.Frame(AXLE_FRAME, pitch, 0, pin.SE3.Identity(), pin.FrameType.OP_FRAME))
     return root, frame
 
 
@@ -326,4 +328,4 @@ def load_wip(
     raise TypeError(f"load_wip: source must be WipParameters, a path or URDF text, not {type(source).__name__}")
 
 
-__all__ = ["PITCH_JOINT", "PLANAR_JOINT", "WipModel", "build_pinocchio_model", "build_root_model", "load_wip"]
+__all__ = ["AXLE_FRAME", "PITCH_JOINT", "PLANAR_JOINT", "WipModel", "build_pinocchio_model", "build_root_model", "load_wip"]

@@ -1,0 +1,25 @@
+"""The paper's equations, encoded as printed and as corrected, checked against Pinocchio.
+
+Gajbhiye, Banavar & Delgado, "Symmetries in the wheeled inverted pendulum
+mechanism". See :func:`run_check` and the README's errata section.
+"""
+
+from .check import CheckError, CheckReport, EntryResult, run_check
+from .entry import HOLDS_TOLERANCE, REGISTRY, Entry
+from .readings import ALL_READINGS, Reading, primary_reading
+
+PAPER_TITLE = 'S. Gajbhiye, R. N. Banavar, S. Delgado, "Symmetries in the wheeled inverted pendulum mechanism"'
+
+__all__ = [
+    "ALL_READINGS",
+    "HOLDS_TOLERANCE",
+    "PAPER_TITLE",
+    "REGISTRY",
+    "CheckError",
+    "CheckReport",
+    "Entry",
+    "EntryResult",
+    "Reading",
+    "primary_reading",
+    "run_check",
+]

@@ -1,0 +1,85 @@
+r"""Exact derivatives of printed expressions (never of the truth).
+
+Printed equations such as d/dt (dL_c/d alpha_dot) need derivatives of the
+paper's own expressions. Two exact tools:
+
+* the complex step for derivatives in a configuration variable:
+  df/dx = Im f(x + i h) / h, exact to rounding for the analytic expressions
+  of the paper (``np.sin``, ``np.cos``, arithmetic), with h = 1e-30;
+* central differences in a velocity variable, exact for the polynomials of
+  degree at most 2 that Lagrangians are in the velocities (the truncation
+  error involves the third derivative, which vanishes).
+
+Expressions are functions of a context; :class:`Override` replaces a few of
+its attributes.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Sequence
+
+import numpy as np
+
+#: Complex step [same unit as the variable]: far below rounding of any term.
+COMPLEX_STEP = 1e-30
+
+
+class Override:
+    """A view of ``base`` with some attributes replaced."""
+
+    #: Never cache expressions on a view: its symbols differ from its base's.
+    memo = None
+
+    def __init__(self, base, **values):
+        object.__setattr__(self, "_base", base)
+        for key, value in values.items():
+            object.__setattr__(self, key, value)
+
+    def __getattr__(self, name):
+        return getattr(self._base, name)
+
+
+def d_dcoordinate(fn: Callable, ctx, name: str) -> np.ndarray:
+    """D fn / d ctx.<name> by the complex step."""
+    value = getattr(ctx, name)
+    shifted = fn(Override(ctx, **{name: value + 1j * COMPLEX_STEP}))
+    return np.imag(shifted) / COMPLEX_STEP
+
+
+def d_dvelocity(fn: Callable, ctx, name: str, step) -> np.ndarray:
+    """D fn / d ctx.<name> by central differences (exact for fn quadratic in it).
+
+    Args:
+        fn: Expression of the context.
+        ctx: The context.
+        name: Velocity attribute.
+        step: Difference step in that velocity's unit (any size works for a
+            quadratic; the unit avoids rounding).
+    """
+    value = getattr(ctx, name)
+    plus = fn(Override(ctx, **{name: value + step}))
+    minus = fn(Override(ctx, **{name: value - step}))
+    return (plus - minus) / (2.0 * step)
+
+
+def time_derivative(
+    fn: Callable,
+    ctx,
+    coordinates: Sequence[tuple[str, str]],
+    velocities: Sequence[tuple[str, str, float]],
+) -> np.ndarray:
+    """d/dt fn along the true motion through the sampled state.
+
+    Args:
+        fn: Expression of the context, analytic in the coordinates and of
+            degree at most 2 in the velocities.
+        ctx: The context.
+        coordinates: (coordinate, its rate) attribute pairs fn depends on.
+        velocities: (velocity, its rate, difference step) triples.
+    """
+    total = 0.0
+    for name, rate in coordinates:
+        total = total + d_dcoordinate(fn, ctx, name) * getattr(ctx, rate)
+    for name, rate, step in velocities:
+        total = total + d_dvelocity(fn, ctx, name, step) * getattr(ctx, rate)
+    return total

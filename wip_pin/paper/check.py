@@ -1,0 +1,414 @@
+r"""Run every paper entry under every reading against the Pinocchio truth.
+
+:func:`run_check` samples states, computes the truth once per chunk of
+states (:class:`~wip_pin.paper.truth.Truth`), evaluates every entry's printed
+form under the twelve readings and its corrected form under the primary
+reading, and measures the units of every printed term on a rescaled robot.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from collections.abc import Callable
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from ..exceptions import StateError
+from ..model import WipModel, load_wip
+from ..parameters import WipParameters
+from . import (  # noqa: F401  (the entries register themselves)
+    entries_appendix,
+    entries_momentum,
+    entries_reduced,
+    entries_section2,
+    entries_symmetry,
+)
+from .context import Context
+from .entry import HOLDS_TOLERANCE, REGISTRY, Entry, NonFiniteTermError, TrueTerm, component_residual
+from .readings import ALL_READINGS, Reading, primary_reading
+from .truth import StateSample, Truth, rescale_parameters, rescale_sample, sample_states
+from .units import RESCALE_FACTORS, characteristic_scale, format_units, measure_exponents, parse_units
+
+#: States per chunk: bounds memory ((N, 6, 6) arrays) without slowing the
+#: vectorised evaluation.
+CHUNK_STATES = 4096
+
+#: A printed term smaller than this fraction of its component's scale is
+#: treated as zero by the dimensional analysis (rounding noise has no units).
+ZERO_TERM_FRACTION = 1e-12
+
+#: States used for the dimensional analysis (any generic states do).
+UNIT_STATES = 6
+
+#: The physical reading with inputs: the dimensional analysis uses it (inputs
+#: nonzero), and corrected or extended forms with inputs must hold under it.
+UNIT_READING = Reading("full", "absolute", "random")
+
+
+class CheckError(RuntimeError):
+    """An entry could not be evaluated (a bug of ours, never a verdict)."""
+
+
+@dataclass
+class ReadingResult:
+    """Verdict of one entry under one reading."""
+
+    reading: Reading
+    max_rel_residual: float
+
+    @property
+    def verdict(self) -> str:
+        """``holds`` or ``fails``."""
+        return "holds" if self.max_rel_residual < HOLDS_TOLERANCE else "fails"
+
+
+@dataclass
+class TermUnits:
+    """Measured units of the printed terms of one component."""
+
+    component: str
+    declared: str
+    terms: list[str]
+
+    @property
+    def consistent(self) -> bool:
+        """Every printed term has the declared units (vanishing terms excepted)."""
+        return all(t in (self.declared, "0") for t in self.terms)
+
+
+@dataclass
+class EntryResult:
+    """Everything the report says about one entry."""
+
+    entry: Entry
+    readings: list[ReadingResult] = field(default_factory=list)
+    alternative_max_rel_residual: float | None = None
+    units: list[TermUnits] = field(default_factory=list)
+    not_evaluable: str | None = None
+
+    @property
+    def primary(self) -> Reading:
+        """The entry's primary reading."""
+        return primary_reading(self.entry.has_inputs)
+
+    @property
+    def primary_result(self) -> ReadingResult | None:
+        """The result under the primary reading."""
+        return next((r for r in self.readings if r.reading == self.primary), None)
+
+    @property
+    def verdict(self) -> str:
+        """``holds``, ``fails`` or ``not evaluable`` (primary reading)."""
+        if self.not_evaluable:
+            return "not evaluable"
+        result = self.primary_result
+        assert result is not None
+        return result.verdict
+
+    @property
+    def max_rel_residual(self) -> float | None:
+        """Largest relative residual under the primary reading."""
+        result = self.primary_result
+        return None if result is None else result.max_rel_residual
+
+    @property
+    def holds_under(self) -> list[Reading]:
+        """Readings under which the printed form holds."""
+        return [r.reading for r in self.readings if r.verdict == "holds"]
+
+    @property
+    def corrected_max_rel_residual(self) -> float | None:
+        """Largest residual of the corrected form (primary reading, and random torques when it has inputs)."""
+        return self.alternative_max_rel_residual if self.entry.has_correction else None
+
+    @property
+    def extended_max_rel_residual(self) -> float | None:
+        """Largest residual of the extended form (with random torques)."""
+        return self.alternative_max_rel_residual if self.entry.extended_latex is not None else None
+
+    @property
+    def corrected_holds(self) -> bool | None:
+        """Whether the corrected (or extended) form holds (None without one)."""
+        if self.alternative_max_rel_residual is None:
+            return None
+        return self.alternative_max_rel_residual < HOLDS_TOLERANCE
+
+    @property
+    def dimensionally_consistent(self) -> bool | None:
+        """All printed terms in the declared units (None when not measured)."""
+        if not self.units:
+            return None
+        return all(u.consistent for u in self.units)
+
+
+@dataclass
+class CheckReport:
+    """The result of :func:`run_check`."""
+
+    robot: WipParameters | None
+    robot_source: str
+    states: int
+    seed: int
+    results: list[EntryResult]
+    seconds: float
+    not_evaluable_reason: str | None = None
+
+    @property
+    def failures_of_corrections(self) -> list[EntryResult]:
+        """Entries whose corrected form does not hold: bugs of ours."""
+        return [r for r in self.results if r.corrected_holds is False]
+
+    def result(self, entry_id: str) -> EntryResult:
+        """The result of one entry, by id."""
+        for r in self.results:
+            if r.entry.id == entry_id:
+                return r
+        raise KeyError(entry_id)
+
+
+def _scales(wip: WipModel) -> tuple[float, float, float]:
+    """(mass, length, gravity) scales of the robot for the residual floor."""
+    mass = float(sum(inertia.mass for inertia in wip.model.inertias))
+    structure = wip.structure
+    length = float(np.linalg.norm(structure.body.com - structure.axle_midpoint))
+    return mass, max(length, wip.wheel_radius), wip.gravity
+
+
+#: Context attributes whose values depend on the torque reading.
+_TORQUE_ATTRIBUTES = frozenset(
+    {
+        "tau1",
+        "tau2",
+        "xddot",
+        "yddot",
+        "thetaddot",
+        "alphaddot",
+        "phi1ddot",
+        "phi2ddot",
+        "phiddot",
+        "qddot",
+        "true_pdot",
+        "true_generalized_force",
+        "reduced",
+    }
+)
+
+
+class _Recorder:
+    """A view of a context that records which attributes an entry reads."""
+
+    memo = None  # expressions are not cached through the recorder
+
+    def __init__(self, ctx):
+        object.__setattr__(self, "_ctx", ctx)
+        object.__setattr__(self, "names", set())
+
+    def __getattr__(self, name):
+        self.names.add(name)
+        return getattr(self._ctx, name)
+
+
+def _relevant_fields(names: set[str]) -> set[str]:
+    """Reading fields an entry depends on, from the attributes it read."""
+    if "reading" in names:
+        return {"track", "wheel_angles", "torque"}
+    fields = {"wheel_angles"}
+    if "d" in names:
+        fields.add("track")
+    if names & _TORQUE_ATTRIBUTES:
+        fields.add("torque")
+    return fields
+
+
+def _representative(reading: Reading, fields: set[str]) -> Reading:
+    """The reading whose result stands for ``reading`` when only ``fields`` matter."""
+    reference = Reading("full", "absolute", "zero")
+    return Reading(
+        reading.track if "track" in fields else reference.track,
+        reading.wheel_angles if "wheel_angles" in fields else reference.wheel_angles,
+        reading.torque if "torque" in fields else reference.torque,
+    )
+
+
+class _Scales:
+    """Characteristic scale of each component of an entry, from its declared units."""
+
+    def __init__(self, entry: Entry, scales):
+        self.entry = entry
+        self.robot = scales
+        self.cache: dict[str, float] = {}
+
+    def __getitem__(self, component: str) -> float:
+        if component not in self.cache:
+            mass, length, gravity = self.robot
+            units = parse_units(self.entry.units_of(component))
+            self.cache[component] = characteristic_scale(units, mass, length, gravity)
+        return self.cache[component]
+
+
+def _component_scales(entry: Entry, scales) -> _Scales:
+    return _Scales(entry, scales)
+
+
+def _evaluate(entry: Entry, ctx, corrected: bool, scales: _Scales) -> float:
+    try:
+        components = entry.terms(ctx, corrected)
+    except NonFiniteTermError:
+        raise CheckError(f"{entry.id}: a term is not finite") from None
+    worst = 0.0
+    for name, terms in components.items():
+        try:
+            residual = component_residual(terms, scales[name])
+        except NonFiniteTermError:
+            raise CheckError(f"{entry.id}: a term of component {name!r} is not finite") from None
+        value = float(np.max(residual))
+        if not math.isfinite(value):
+            raise CheckError(f"{entry.id}: residual of {name!r} is not finite")
+        worst = max(worst, value)
+    return worst
+
+
+def _unit_analysis(
+    params: WipParameters, sample: StateSample, entries: list[Entry], scales
+) -> dict[str, list[TermUnits]]:
+    """Measured units of each printed term, from the base and three rescaled robots."""
+    contexts = [Context(Truth(load_wip(params), sample), UNIT_READING)]
+    for axis, factor in enumerate(RESCALE_FACTORS):
+        units = [1.0, 1.0, 1.0]
+        units[axis] = factor
+        scaled = Truth(load_wip(rescale_parameters(params, *units)), rescale_sample(sample, *units))
+        contexts.append(Context(scaled, UNIT_READING))
+    out: dict[str, list[TermUnits]] = {}
+    for entry in entries:
+        evaluations = [entry.terms(ctx, False) for ctx in contexts]
+        results = []
+        for name, terms in evaluations[0].items():
+            measured = []
+            for k, term in enumerate(terms):
+                if isinstance(term, TrueTerm):
+                    continue
+                values = [np.asarray(ev[name][k], dtype=float) for ev in evaluations]
+                zero = ZERO_TERM_FRACTION * _Scales(entry, scales)[name]
+                exponents = measure_exponents(values[0], values[1:], zero)
+                if exponents is None:
+                    measured.append("0")
+                elif exponents == "inconsistent":
+                    measured.append("inconsistent")
+                else:
+                    measured.append(format_units(exponents))
+            results.append(TermUnits(name, format_units(parse_units(entry.units_of(name))), measured))
+        out[entry.id] = results
+    return out
+
+
+def check_sizes(states: int, seed: int) -> None:
+    """Raise :class:`StateError` unless the sample size and seed are valid."""
+    if isinstance(states, bool) or not isinstance(states, (int, np.integer)) or states < 1:
+        raise StateError("states", states, "a whole number of states >= 1")
+    if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0:
+        raise StateError("seed", seed, "a whole number >= 0")
+
+
+def run_check(
+    source: WipModel | WipParameters,
+    states: int = 200,
+    seed: int = 0,
+    entries: list[Entry] | None = None,
+    progress: Callable[[int, int], None] | None = None,
+    units: bool = True,
+) -> CheckReport:
+    """Evaluate the paper's equations on ``states`` random states of a robot.
+
+    Args:
+        source: The robot (a loaded model or its parameters).
+        states: Number of random states (alpha in (-1.2, 1.2) rad, velocities
+            and torques of order one).
+        seed: Seed of the states.
+        entries: The entries to evaluate (default: all).
+        progress: Called with (states done, states) after each chunk.
+        units: Run the dimensional analysis.
+
+    Returns:
+        The :class:`CheckReport`.
+
+    Raises:
+        StateError: For an invalid number of states or seed.
+        CheckError: When an entry cannot be evaluated (a bug of ours).
+    """
+    check_sizes(states, seed)
+    start = time.perf_counter()
+    wip = source if isinstance(source, WipModel) else load_wip(source)
+    selected = list(entries if entries is not None else REGISTRY.entries)
+    results = {e.id: EntryResult(e) for e in selected}
+    reason = None
+    if wip.params is None:
+        reason = wip.params_unavailable_reason or "the robot cannot be expressed as WipParameters"
+        for e in selected:
+            if e.explicit:
+                results[
+                    e.id
+                ].not_evaluable = (
+                    f"written in the paper's symbols (m_b, b, I_Bxx, ...), which this robot does not have: {reason}"
+                )
+    evaluable = [e for e in selected if not results[e.id].not_evaluable]
+    if wip.params is None and evaluable:
+        # general forms need the symmetric-robot truth (M depending on alpha only)
+        for e in evaluable:
+            results[e.id].not_evaluable = (
+                "the truth side assumes the paper's symmetric robot (M depends on the pitch only): " + reason
+            )
+        evaluable = []
+    scales = _scales(wip)
+    component_scales = {e.id: _component_scales(e, scales) for e in evaluable}
+    worst = {(e.id, reading): 0.0 for e in evaluable for reading in ALL_READINGS}
+    worst_alternative = {e.id: 0.0 for e in evaluable if e.has_alternative}
+    sample = sample_states(states, seed)
+    fields: dict[str, set[str]] = {}
+    done = 0
+    for chunk_start in range(0, states, CHUNK_STATES):
+        chunk = sample.subset(slice(chunk_start, min(states, chunk_start + CHUNK_STATES)))
+        truth = Truth(wip, chunk) if evaluable else None
+        values: dict[tuple[str, Reading], float] = {}
+        for reading in ALL_READINGS:
+            if truth is None:
+                break
+            ctx = Context(truth, reading)
+            for e in evaluable:
+                if e.id not in fields:
+                    recorder = _Recorder(ctx)
+                    value = _evaluate(e, recorder, False, component_scales[e.id])
+                    fields[e.id] = _relevant_fields(recorder.names)
+                    values[(e.id, _representative(reading, fields[e.id]))] = value
+                key = (e.id, _representative(reading, fields[e.id]))
+                if key not in values:
+                    values[key] = _evaluate(e, ctx, False, component_scales[e.id])
+                worst[(e.id, reading)] = max(worst[(e.id, reading)], values[key])
+                if e.has_alternative and (
+                    reading == primary_reading(e.has_inputs) or (e.alternative_with_inputs and reading == UNIT_READING)
+                ):
+                    value = _evaluate(e, ctx, True, component_scales[e.id])
+                    worst_alternative[e.id] = max(worst_alternative[e.id], value)
+        done += len(chunk)
+        if progress is not None:
+            progress(done, states)
+    for e in evaluable:
+        result = results[e.id]
+        result.readings = [ReadingResult(reading, worst[(e.id, reading)]) for reading in ALL_READINGS]
+        if e.has_alternative:
+            result.alternative_max_rel_residual = worst_alternative[e.id]
+    if units and evaluable and wip.params is not None:
+        unit_sample = sample_states(UNIT_STATES, seed + 1)
+        measured = _unit_analysis(wip.params, unit_sample, evaluable, scales)
+        for e in evaluable:
+            results[e.id].units = measured[e.id]
+    return CheckReport(
+        robot=wip.params,
+        robot_source=wip.source,
+        states=states,
+        seed=seed,
+        results=[results[e.id] for e in selected],
+        seconds=time.perf_counter() - start,
+        not_evaluable_reason=reason,
+    )

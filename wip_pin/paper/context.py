@@ -1,0 +1,346 @@
+r"""The quantities a printed equation sees, under one reading.
+
+A :class:`Context` holds, as arrays over the sampled states, the paper's
+symbols evaluated under a reading (parameters with d read as the full or
+half track, coordinates and their rates with absolute or relative wheel
+angles, the torques of the torque reading) next to the truth from
+:class:`~wip_pin.paper.truth.Truth` expressed in the same coordinates
+(attributes prefixed ``true_``). Entries read only these attributes.
+
+Symbols (N-arrays unless noted):
+
+* parameters (floats): ``m_b, m_W, b, r, d, I_Bxx, I_Byy, I_Bzz, I_Wyy,
+  I_Wzz, g``;
+* Case I coordinates: ``x, y, theta, alpha, phi1, phi2`` and ``*dot``,
+  ``*ddot`` (the true motion through the sampled state);
+* Case II: ``phi = (phi1 + phi2)/2`` (``phidot``, ``phiddot``), body
+  velocity ``xi1..xi4`` = (forward, lateral, yaw rate, phidot);
+* inputs: ``tau1, tau2`` (left, right motor torque);
+* a velocity off the constraint (``*_f``: 6-D Case I) and one of the 5-D
+  Case II space (``*_w``), for identities that hold on all of TQ.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ..coordinates import V_FORWARD, V_LATERAL, V_PITCH, V_YAW
+from .readings import Reading
+from .truth import Truth, rates_matrices
+
+
+def shared(*depends_on: str):
+    """A read-only property computed once per truth and per value of the named reading fields.
+
+    Twelve readings share one :class:`Truth`; what depends only on the wheel
+    angles (say) is computed twice, not twelve times.
+    """
+
+    def decorate(fn):
+        name = fn.__name__
+
+        def get(self):
+            key = (name, *(getattr(self.reading, field) for field in depends_on))
+            cache = self.truth.shared
+            if key not in cache:
+                cache[key] = fn(self)
+            return cache[key]
+
+        get.__doc__ = fn.__doc__
+        return property(get)
+
+    return decorate
+
+
+class Context:
+    """Paper symbols and Pinocchio truth at the sampled states, for one reading."""
+
+    def __init__(self, truth: Truth, reading: Reading):
+        self.truth = truth
+        self.reading = reading
+        #: Cache of the paper's expressions at this context (see symbols.memo).
+        self.memo: dict = {}
+        params = truth.wip.params
+        if params is None:
+            raise ValueError("the paper check needs a robot that WipParameters can express")
+        self.m_b = params.body_mass
+        self.m_W = params.wheel_mass
+        self.b = params.com_distance
+        self.r = params.wheel_radius
+        self.d = params.track_width if reading.track == "full" else params.track_width / 2.0
+        self.I_Bxx, self.I_Byy, self.I_Bzz = params.body_inertia
+        self.I_Wyy = params.wheel_inertia_axial
+        self.I_Wzz = params.wheel_inertia_diametral
+        self.g = params.gravity
+        self.m_total = params.total_mass
+        conv = reading.wheel_angles
+        sample = truth.sample
+        _, length_unit, time_unit = sample.units
+        #: Unit rate [1/s] and unit speed [m/s] in this sample's units (difference steps).
+        self.rate_unit = 1.0 / time_unit
+        self.speed_unit = length_unit / time_unit
+        qdot, qddot = self._rates, self._accelerations
+        alpha = sample.alpha
+        phi_l, phi_r = (sample.phi_left, sample.phi_right)
+        if conv == "absolute":
+            phi_l, phi_r = alpha + phi_l, alpha + phi_r
+        self.x, self.y, self.theta, self.alpha = sample.x, sample.y, sample.theta, alpha
+        self.phi1, self.phi2 = phi_l, phi_r
+        (self.xdot, self.ydot, self.thetadot, self.alphadot, self.phi1dot, self.phi2dot) = qdot.T
+        (self.xddot, self.yddot, self.thetaddot, self.alphaddot, self.phi1ddot, self.phi2ddot) = qddot.T
+        self.qdot, self.qddot = qdot, qddot
+        self.phi = 0.5 * (self.phi1 + self.phi2)
+        self.phidot = 0.5 * (self.phi1dot + self.phi2dot)
+        self.phiddot = 0.5 * (self.phi1ddot + self.phi2ddot)
+        v = truth.v
+        self.xi1, self.xi2, self.xi3, self.xi4 = v[:, V_FORWARD], v[:, V_LATERAL], v[:, V_YAW], self.phidot
+        tau = truth.torques(reading.torque)
+        self.tau1, self.tau2 = tau[:, 0], tau[:, 1]
+        free = self._free_rates
+        (self.xdot_f, self.ydot_f, self.thetadot_f, self.alphadot_f, self.phi1dot_f, self.phi2dot_f) = free.T
+        self.qdot_f = free
+
+    @shared("wheel_angles")
+    def _rates_matrices(self):
+        return rates_matrices(self.truth.sample.theta, self.reading.wheel_angles, self.truth.wip.layout)
+
+    @property
+    def P(self) -> np.ndarray:
+        """P (N, 6, 6): paper rates q_dot = P v."""
+        return self._rates_matrices[0]
+
+    @property
+    def dP(self) -> np.ndarray:
+        """dP/dtheta (N, 6, 6)."""
+        return self._rates_matrices[1]
+
+    @shared("wheel_angles")
+    def P_inv(self):
+        """P^{-1} (N, 6, 6)."""
+        return np.linalg.inv(self.P)
+
+    @shared("wheel_angles")
+    def _rates(self):
+        return np.matmul(self.P, self.truth.v[..., None])[..., 0]
+
+    @shared("wheel_angles")
+    def _free_rates(self):
+        return np.matmul(self.P, self.truth.sample.v_free[..., None])[..., 0]
+
+    @shared("wheel_angles", "torque")
+    def _accelerations(self):
+        a = self.truth.accelerations(self.reading.torque)
+        v = self.truth.v
+        theta_dot = v[:, V_YAW]
+        return np.matmul(self.P, a[..., None])[..., 0] + theta_dot[:, None] * np.matmul(self.dP, v[..., None])[..., 0]
+
+    # -- truth in the paper's coordinates --------------------------------------
+
+    def covector(self, pin_covector: np.ndarray) -> np.ndarray:
+        """Map a covector (N, 6) from Pinocchio's to the paper's coordinates: P^{-T} c."""
+        return np.matmul(np.swapaxes(self.P_inv, 1, 2), pin_covector[..., None])[..., 0]
+
+    @shared()
+    def true_lagrangian_free(self) -> np.ndarray:
+        """L(q, q_dot_f) - L(q_upright, 0) from Pinocchio's T and V [J]."""
+        return self.truth.kinetic_free - self.truth.V
+
+    @shared()
+    def true_lagrangian(self) -> np.ndarray:
+        """L at the sampled state in D, minus its upright rest value [J]."""
+        return self.truth.kinetic - self.truth.V
+
+    @shared()
+    def true_wheel_velocities(self) -> np.ndarray:
+        """World velocity (N, 2, 3) of the left and right wheel centres (Pinocchio) [m/s]."""
+        return self.truth.wheel_center_velocities
+
+    @shared()
+    def true_contact_points(self) -> np.ndarray:
+        """World position (N, 2, 3) of the left and right contact points [m]."""
+        return self.truth.wheel_centers - np.array([0.0, 0.0, self.truth.wip.wheel_radius])
+
+    @shared("wheel_angles")
+    def true_dV_dq(self) -> np.ndarray:
+        """dV/dq (N, 6) in paper coordinates, from Pinocchio's generalized gravity."""
+        return self.covector(self.truth.gravity_torque)
+
+    @shared("wheel_angles")
+    def true_dL_dqdot(self) -> np.ndarray:
+        """dL/dq_dot at the state in D (N, 6), paper coordinates: P^{-T} M v."""
+        return self.covector(np.einsum("nij,nj->ni", self.truth.M, self.truth.v))
+
+    @shared("wheel_angles")
+    def true_dL_dqdot_free(self) -> np.ndarray:
+        """dL/dq_dot at the free velocity (N, 6), paper coordinates."""
+        return self.covector(np.einsum("nij,nj->ni", self.truth.M, self.truth.sample.v_free))
+
+    @shared("wheel_angles", "torque")
+    def true_generalized_force(self) -> np.ndarray:
+        """The motor torques' generalized force (N, 6), paper coordinates."""
+        return self.covector(self.truth.generalized_force(self.reading.torque))
+
+    @shared("wheel_angles")
+    def true_constraint_forms(self) -> np.ndarray:
+        """Rolling constraint one-forms (N, 3, 6) in paper coordinates: A_pin P^{-1}."""
+        return np.einsum("ij,njk->nik", self.truth.A_pin, self.P_inv)
+
+    def case_basis(self, name: str) -> tuple[np.ndarray, np.ndarray]:
+        """(S, E) of a basis of D for this reading's wheel angles."""
+        return self.truth.basis(name, self.reading.wheel_angles)
+
+    @shared("wheel_angles")
+    def true_horizontal_lifts(self) -> np.ndarray:
+        """X_beta = P S_case1 e_beta (N, 6, 3): the lifts of d/dalpha, d/dphi1, d/dphi2."""
+        S1, _ = self.case_basis("case1")
+        return np.einsum("nij,jb->nib", self.P, S1)
+
+    @shared("wheel_angles")
+    def true_ehresmann(self) -> np.ndarray:
+        """A^a_beta (N, 3, 3): rows (x, y, theta), columns (alpha, phi1, phi2); s_dot = -A r_dot."""
+        return -self.true_horizontal_lifts[:, 0:3, :]
+
+    @shared("wheel_angles")
+    def true_curvature(self) -> np.ndarray:
+        r"""B^b_{beta gamma} (N, 3, 3, 3) = omega^b([X_beta, X_gamma]).
+
+        The curvature of the constraint one-forms omega^b = ds^b + A^b_beta
+        dr^beta, from the Lie bracket of the horizontal lifts, in the sign
+        convention of Bloch et al. (B = -d omega on horizontal vectors), the
+        one the paper's eq:2:1-3 are written in. The lifts depend on q only
+        through theta (P(theta), S constant), so
+        [X_beta, X_gamma]^b = dX_gamma^b/dtheta X_beta^theta - dX_beta^b/dtheta X_gamma^theta.
+        """
+        S1, _ = self.case_basis("case1")
+        X = self.true_horizontal_lifts
+        dX = np.einsum("nij,jb->nib", self.dP, S1)
+        theta_part = X[:, 2, :]  # (N, 3): theta component of each lift
+        lie = np.einsum("nag,nb->nabg", dX[:, 0:3, :], theta_part) - np.einsum(
+            "nab,ng->nabg", dX[:, 0:3, :], theta_part
+        )
+        return lie
+
+    def metric(self, name: str) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """(K, dK/dalpha, nu) of the metric restricted to D in a basis (see :meth:`reduced`)."""
+        return self.reduced(name)[:3]
+
+    def reduced(self, name: str) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        """(K, dK/dalpha, nu, nu_dot) of the metric restricted to D in a basis.
+
+        K = S^T M S (N, 3, 3); nu = E v; nu_dot = E a (E constant).
+        """
+        truth = self.truth
+        conv, torque = self.reading.wheel_angles, self.reading.torque
+        key = ("reduced", name, conv)
+        if key not in truth.shared:
+            S, E = self.case_basis(name)
+            truth.shared[key] = (
+                np.matmul(np.matmul(S.T, truth.M), S),
+                np.matmul(np.matmul(S.T, truth.dM), S),
+                truth.v @ E.T,
+            )
+        K, dK, nu = truth.shared[key]
+        key = ("reduced_rate", name, conv, torque)
+        if key not in truth.shared:
+            _, E = self.case_basis(name)
+            truth.shared[key] = truth.accelerations(torque) @ E.T
+        return K, dK, nu, truth.shared[key]
+
+    @shared()
+    def true_p(self) -> np.ndarray:
+        """(p1, p2) (N, 2) = <dL/dq_dot, (xi_i)_Q>, Pinocchio."""
+        return self.truth.p
+
+    @shared("torque")
+    def true_pdot(self) -> np.ndarray:
+        """(p1_dot, p2_dot) (N, 2) along the true motion under this torque reading."""
+        return self.truth.momentum_rates(self.reading.torque)
+
+    @shared("wheel_angles")
+    def case2_embedding(self) -> np.ndarray:
+        r"""W (6, 5): Pinocchio v from (alpha_dot, xi1, xi2, xi3, xi4) on the 5-D Case II space.
+
+        xi1, xi2 move the axle midpoint (wheel angles of this reading held), xi3
+        turns about it with phi fixed (wheels counter-rotating as the holonomic
+        yaw relation of D demands: the case2 basis column of theta_dot), xi4
+        turns both wheels, alpha_dot pitches with this reading's wheel angles held.
+        """
+        S2, _ = self.truth.basis("case2", "absolute")
+        left, right = self.truth.wip.layout.wheel_v
+        W = np.zeros((6, 5))
+        W[V_PITCH, 0] = 1.0
+        if self.reading.wheel_angles == "absolute":
+            W[left, 0] = W[right, 0] = -1.0
+        W[V_FORWARD, 1] = 1.0
+        W[V_LATERAL, 2] = 1.0
+        W[:, 3] = S2[:, 2]
+        W[left, 4] = W[right, 4] = 1.0
+        return W
+
+    @shared("wheel_angles")
+    def case2_metric(self) -> np.ndarray:
+        """W^T M W (N, 5, 5): kinetic energy on the Case II space."""
+        W = self.case2_embedding
+        return np.matmul(np.matmul(W.T, self.truth.M), W)
+
+    @shared("wheel_angles")
+    def true_dl_dxi(self) -> np.ndarray:
+        """dl/dxi (N, 4) at the state in D: derivative of the reduced Lagrangian."""
+        w = np.column_stack([self.alphadot, self.xi1, self.xi2, self.xi3, self.xi4])
+        return np.einsum("nab,nb->na", self.case2_metric, w)[:, 1:5]
+
+    @shared("wheel_angles")
+    def true_connection(self) -> tuple[np.ndarray, np.ndarray]:
+        r"""(Acal (N, 4), Gamma (N, 4, 2)) with xi + Acal alpha_dot = Gamma p on D.
+
+        From the metric restricted to D in the case2 basis nu = (alpha_dot,
+        phi_dot, theta_dot): p = K[1:3] nu, so (phi_dot, theta_dot) =
+        K_gg^{-1} (p - K_ga alpha_dot), and xi = Xi nu.
+        """
+        K, _, _ = self.metric("case2")
+        S2, _ = self.case_basis("case2")
+        Xi = np.zeros((4, 3))
+        Xi[0:3, :] = S2[[V_FORWARD, V_LATERAL, V_YAW], :]
+        Xi[3, 1] = 1.0
+        K_gg = K[:, 1:3, 1:3]
+        K_ga = K[:, 1:3, 0]
+        K_gg_inv = np.linalg.inv(K_gg)
+        Gamma = np.einsum("ig,ngh->nih", Xi[:, 1:3], K_gg_inv)
+        Acal = np.einsum("nig,ng->ni", Gamma, K_ga) - Xi[None, :, 0]
+        return Acal, Gamma
+
+    @shared("wheel_angles")
+    def moved_by_g1(self):
+        """Energies and constrained velocity after the printed SE(2) action (Case I)."""
+        from .entries_symmetry import moved_energies
+
+        return moved_energies(self, False)
+
+    @shared("wheel_angles")
+    def moved_by_g2(self):
+        """Energies and constrained velocity after the printed SE(2) x S^1 action (Case II)."""
+        from .entries_symmetry import moved_energies
+
+        return moved_energies(self, True)
+
+    @shared("wheel_angles")
+    def true_orbit_intersection_case1(self):
+        """dim(D n span{d/dx, d/dy, d/dtheta}) (N,) from Pinocchio's D."""
+        from .entries_symmetry import _intersection_dimension
+
+        orbit = np.zeros((6, 3))
+        orbit[0, 0] = orbit[1, 1] = orbit[2, 2] = 1.0
+        return _intersection_dimension(self.true_horizontal_lifts, orbit).astype(float)
+
+    @shared("wheel_angles")
+    def true_yaw_inertia(self):
+        """d^2 T / d theta_dot^2 (N,) in the paper's coordinates: column theta of P^{-1}, through M."""
+        column = self.P_inv[:, :, 2]
+        return np.einsum("ni,nij,nj->n", column, self.truth.M, column)
+
+    @shared("wheel_angles")
+    def true_shape_terms(self):
+        """Pinocchio's l_c(alpha, alpha_dot, p) pieces for the shape equations (see entries_reduced)."""
+        from .entries_reduced import true_shape_pieces
+
+        return true_shape_pieces(self)

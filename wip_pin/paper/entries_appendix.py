@@ -1,0 +1,128 @@
+r"""Entries of the Appendix: the general momentum and shape equations and the action."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .entries_reduced import _C, _eqn3, _xi_state
+from .entry import entry, true
+from .se2 import compose, spatial_to_body
+
+cos, sin = np.cos, np.sin
+AP = "Appendix"
+
+
+def _body_basis(c) -> np.ndarray:
+    r"""e_i(r) = Ad_{g^-1} xi_i^q (N, 2, 4): body representation of the sections.
+
+    xi_1^q = (r cos(theta), r sin(theta), 0, 1) and xi_2^q = (y, -x, 1, 0), as printed (xi.case2,
+    which holds) in the spatial parametrisation of the action (rotation about the world origin).
+    """
+    g = np.column_stack([c.x, c.y, c.theta])
+    one, zero = np.ones_like(c.x), np.zeros_like(c.x)
+    first = spatial_to_body(g, np.column_stack([c.r * cos(c.theta), c.r * sin(c.theta), zero]))
+    second = spatial_to_body(g, np.column_stack([c.y, -c.x, one]))
+    return np.stack([np.column_stack([first, one]), np.column_stack([second, zero])], axis=1)
+
+
+@entry(
+    "momentum_formula1",
+    section=AP,
+    label="momentum_formula1",
+    title="momentum in the body representation",
+    printed=r"\langle J^{nhc}(g,r,\dot{g},\dot{r}), e_{i}(g,r) \rangle = \langle \frac{\partial l}{\partial \xi}, "
+    r"e_{i}(r) \rangle := p_{i}",
+    dims={"p1": "kg m^2 s^-1", "p2": "kg m^2 s^-1"},
+    diagnosis="holds with e_i(r) = Ad_{g^-1} xi_i^q",
+    explicit=False,
+    notes="dl/dxi from Pinocchio; e_i(r) = Ad_{g^-1} xi_i^q (SE(2) adjoint, checked against Pinocchio's SE3); p_i = <dL/dq_dot, (xi_i)_Q> from Pinocchio.",
+)
+def _momentum_formula1(c, corrected):
+    basis = _body_basis(c)
+    mu = c.true_dl_dxi
+    return {f"p{k + 1}": [true(np.einsum("ni,ni->n", mu, basis[:, k, :])), true(-c.true_p[:, k])] for k in range(2)}
+
+
+@entry(
+    "general_moment",
+    section=AP,
+    label="general_moment",
+    title="generalized momentum equation, body representation",
+    printed=r"\frac{d}{dt} p_{i} = \langle \frac{\partial l}{\partial \xi}, [\xi, e_{i}(r)] + \frac{\partial e_{i}}"
+    r"{\partial r} \dot{r} \rangle",
+    extended=r"\frac{d}{dt} p_{i} = \langle \frac{\partial l}{\partial \xi}, [\xi, e_{i}(r)] + \frac{\partial e_{i}}"
+    r"{\partial r} \dot{r} \rangle + \langle Q, (\xi_i)_Q \rangle",
+    dims={"p1": "kg m^2 s^-2", "p2": "kg m^2 s^-2"},
+    diagnosis="holds with zero torque (the general form has no input term)",
+    explicit=False,
+    notes="[xi, eta] from Pinocchio's motion cross product; e_i(r) constant, so de_i/dr = 0.",
+)
+def _general_moment(c, corrected):
+    basis = _body_basis(c)
+    mu = c.true_dl_dxi
+    xi = _xi_state(c)
+    out = {}
+    for k in range(2):
+        e = basis[:, k, :]
+        bracket = np.zeros_like(e)
+        bracket[:, 0:3] = np.einsum("ni,nj,ijl->nl", xi[:, 0:3], e[:, 0:3], _C)
+        terms = [true(c.true_pdot[:, k]), true(-np.einsum("ni,ni->n", mu, bracket))]
+        if corrected:
+            force = c.truth.generalized_force(c.reading.torque) @ c.truth.generators[:, k]
+            terms.append(true(-force))
+        out[f"p{k + 1}"] = terms
+    return out
+
+
+@entry(
+    "shape_dynamics",
+    section=AP,
+    label="shape_dynamics",
+    title="reduced nonholonomic shape equation, general form",
+    printed=r"\frac{d}{dt} \frac{\partial l_{c}}{\partial \dot{r}} - \frac{\partial l_{c}}{\partial r} = N,\ N = \langle"
+    r"\mbox{ad}^{\ast}_{\xi} \frac{\partial l}{\partial \xi}, \mathcal{A}(\cdot) \rangle + \langle \frac{\partial l}"
+    r"{\partial \xi}, \left( \mbox{d}A(\dot{r}, \cdot) \frac{\partial \Gamma(r)p}{\partial r} \right) \rangle",
+    corrected=r"\frac{d}{dt} \frac{\partial l_{c}}{\partial \dot{r}} - \frac{\partial l_{c}}{\partial r} = \langle"
+    r"\mbox{ad}^{\ast}_{\xi} \frac{\partial l}{\partial \xi}, \mathcal{A}(\cdot) \rangle - \langle \frac{\partial l}"
+    r"{\partial \xi}, \frac{\partial \Gamma(r)p}{\partial r} \rangle + \tilde{Q}_r",
+    dims="kg m^2 s^-2",
+    corrected_inputs=True,
+    diagnosis="the + between dA and d(Gamma p)/dr is missing (read literally the product vanishes, as dA = 0), and "
+    "with it the d(Gamma p)/dr term has the wrong sign (see eqn:3)",
+    explicit=False,
+    notes="Read literally: <dl/dxi, dA(r_dot, .) d(Gamma p)/dr> with dA = 0 is zero. Also dA is printed with "
+    "alpha_dot for r_dot. Ingredients as in eqn:3.",
+)
+def _shape_general(c, corrected):
+    return _eqn3(c, corrected, literal_product=True)
+
+
+@entry(
+    "appendix.action",
+    section=AP,
+    title="the SE(2) action is a left action",
+    printed=r"\Phi(e,q)= q,\ \Phi(g,\Phi(h,q))=(gh,q)",
+    dims={"x": "m", "y": "m", "theta": "1"},
+    diagnosis="holds as Phi(g, Phi(h, q)) = Phi(gh, q): the printed (gh, q) is a typo",
+    explicit=False,
+    notes="Read as Phi(g, Phi(h, q)) = Phi(gh, q) (the literal (gh, q) is not a configuration); the product gh from "
+    "SE(2) (checked against Pinocchio's SE3), the action as printed in section 3. The identity part holds trivially.",
+)
+def _action(c, corrected):
+    from .entries_symmetry import printed_action
+
+    group = c.truth.sample.group
+    g = group[:, 0:3]
+    h = np.column_stack([group[:, 1], -group[:, 0], 0.5 * group[:, 2]])
+    gh = compose(g, h)
+
+    def act(element, x, y, theta):
+        full = np.column_stack([element, np.zeros(len(element))])
+        ax, ay, at, _, _ = printed_action(c, x, y, theta, 0.0 * x, 0.0 * x, full, False)
+        return ax, ay, at
+
+    inner = act(h, c.x, c.y, c.theta)
+    left = act(g, *inner)
+    right = act(gh, c.x, c.y, c.theta)
+    wrap = np.angle(np.exp(1j * (left[2] - right[2])))
+    return {"x": [left[0], -right[0]], "y": [left[1], -right[1]], "theta": [true(wrap)]}

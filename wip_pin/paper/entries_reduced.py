@@ -1,0 +1,722 @@
+r"""Entries of section 3, Case II reduced dynamics: Theorem 2 (constrained reduced
+Lagrangian), Claim 1 (nonholonomic connection), Theorem 1 (momentum and shape
+dynamics), the summary eqn:5-8 and the inputs u1, u2.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pinocchio as pin
+
+from . import symbols as sym
+from .calculus import d_dvelocity
+from .entries_momentum import _F_CORRECTED, _free_five, _true_lagrangian_five
+from .entry import entry, true
+
+cos, sin = np.cos, np.sin
+R2 = "3 Case II: reduced dynamics"
+_POTENTIAL_NOTE = "Lagrangians are compared up to their additive constant (both sides minus their rest value)."
+_XI_DIMS = {"xi1": "m s^-1", "xi2": "m s^-1", "xi3": "s^-1", "xi4": "s^-1"}
+
+
+# -- Theorem 2 --------------------------------------------------------------------------------
+
+_LC2 = (
+    r"l_{c}(\alpha, \dot{\alpha},\xi) = \frac{1}{2} \left((m_{b} + 2m_{w})r^{2} + 2 I_{Wyy} \right) \xi^{2}_{4} + rm_{b}b "
+    r"\cos \alpha \dot{\alpha} \xi_{4} + \frac{1}{2}(I_{\theta} + \frac{d^{2}}{2r^{2}} I_{Wyy}) \xi^{2}_{3} + "
+    r"\frac{1}{2}(m_{b}b^{2} + I_{B}) \dot{\alpha}^{2} - m_{b}gb \cos \alpha"
+)
+
+
+@entry(
+    "theorem2.l_c",
+    section=R2,
+    label="thm2",
+    title="constrained reduced Lagrangian l_c(alpha, alpha_dot, xi)",
+    printed=_LC2,
+    corrected=_LC2 + r",\ " + _F_CORRECTED,
+    dims="kg m^2 s^-2",
+    diagnosis="right form; fails through f(alpha)",
+    notes=_POTENTIAL_NOTE,
+)
+def _theorem2_lc(c, corrected):
+    printed = sym.constrained_reduced_lagrangian(c, c.alphadot, c.xi3, c.xi4, corrected)
+    return [printed, true(-c.true_lagrangian)]
+
+
+_L_REDUCED = (
+    r"l(\alpha,\dot{\alpha},\xi) = \frac{1}{2} (m_{b} + 2m_{w}) \xi^{2}_{1} - m_{b}b \sin \alpha \dot{\theta} \xi_{2} + "
+    r"m_{b}b \cos \alpha \dot{\alpha} \xi_{1} + \frac{1}{2} (m_{b} + 2m_{W}) \xi^{2}_{2} + \frac{1}{2}(I_{\theta} + "
+    r"\frac{d^{2}}{2r^{2}} I_{Wyy}) \xi^{2}_{3} + \frac{1}{2}(m_{b}b^{2} + I_{B}) \dot{\alpha}^{2} + \frac{1}{2} (2 I_{Wyy})"
+    r" \xi^{2}_{4} - m_{b}gb \cos \alpha"
+)
+
+
+@entry(
+    "theorem2.l",
+    section=R2,
+    title="reduced Lagrangian l(alpha, alpha_dot, xi) (proof of Theorem 2)",
+    printed=_L_REDUCED,
+    corrected=_L_REDUCED.replace(
+        r"- m_{b}b \sin \alpha \dot{\theta} \xi_{2}", r"+ m_{b}b \sin \alpha \dot{\theta} \xi_{2}"
+    )
+    + r",\ "
+    + _F_CORRECTED,
+    dims="kg m^2 s^-2",
+    diagnosis="sign of m_b b sin(alpha) theta_dot xi_2 (lagrangian2 has +), and f(alpha)",
+    notes=_POTENTIAL_NOTE + " Evaluated off the constraint (xi_2 != 0, xi_1 != r xi_4), theta_dot = xi_3.",
+)
+def _theorem2_l(c, corrected):
+    w, _ = _free_five(c)
+    ald, x1, x2, x3, x4 = w.T
+    return [sym.reduced_lagrangian(c, ald, x1, x2, x3, x4, corrected), true(-_true_lagrangian_five(c, w))]
+
+
+def _lc2_fn(corrected):
+    return lambda x: sym.constrained_reduced_lagrangian(x, x.alphadot, x.xi3, x.xi4, corrected)
+
+
+@entry(
+    "theorem2.momenta",
+    section=R2,
+    title="p1 = dl_c/dphi_dot, p2 = dl_c/dtheta_dot",
+    printed=r"p_{1} = \frac{\partial l_{c}}{\partial \dot{\phi}} \quad \quad \mbox{and} \quad p_{2} = \frac{\partial l_{c}}"
+    r"{\partial \dot{\theta}}",
+    corrected=r"\text{the same with the corrected } l_c",
+    dims={"p1": "kg m^2 s^-1", "p2": "kg m^2 s^-1"},
+    diagnosis="p1 holds; p2 fails through f(alpha) in l_c",
+    notes="Derivatives of the paper's l_c (Theorem 2) in xi_4 = phi_dot and xi_3 = theta_dot, exact.",
+)
+def _theorem2_momenta(c, corrected):
+    lagrangian = _lc2_fn(corrected)
+    return {
+        "p1": [d_dvelocity(lagrangian, c, "xi4", c.rate_unit), true(-c.true_p[:, 0])],
+        "p2": [d_dvelocity(lagrangian, c, "xi3", c.rate_unit), true(-c.true_p[:, 1])],
+    }
+
+
+# -- Claim 1: the nonholonomic connection -------------------------------------------------------
+
+
+@entry(
+    "claim1.momentum",
+    section=R2,
+    label="claim1",
+    title="momenta in the proof of Claim 1",
+    printed=r"p_{1} = h \dot{\phi} + m_{b}b r \cos \alpha \dot{\alpha}, \quad p_{2} = f(\alpha) \dot{\theta}",
+    corrected=r"p_{1} = h \dot{\phi} + m_{b}b r \cos \alpha \dot{\alpha}, \quad p_{2} = f(\alpha) \dot{\theta},\ "
+    + _F_CORRECTED,
+    dims={"p1": "kg m^2 s^-1", "p2": "kg m^2 s^-1"},
+    diagnosis="p1 holds; p2 fails through f(alpha)",
+)
+def _claim1_momentum(c, corrected):
+    return {
+        "p1": [sym.h_forward(c) * c.phidot + c.m_b * c.b * c.r * cos(c.alpha) * c.alphadot, true(-c.true_p[:, 0])],
+        "p2": [sym.f_yaw(c, corrected) * c.thetadot, true(-c.true_p[:, 1])],
+    }
+
+
+@entry(
+    "claim1.A",
+    section=R2,
+    label="claim1",
+    title="local form of the nonholonomic connection",
+    printed=r"\mathcal{A}(\alpha) = r \left( \frac{m_{b}b}{h} \cos \alpha \right) \mbox{d} \alpha e_{1} + \left( "
+    r"\frac{m_{b}b}{h} \cos \alpha \right) \mbox{d}\alpha e_{4}",
+    corrected=r"\mathcal{A}(\alpha) = r^{2} \frac{m_{b}b}{h} \cos \alpha \, \mbox{d} \alpha e_{1} + r \frac{m_{b}b}{h} "
+    r"\cos \alpha \, \mbox{d}\alpha e_{4}",
+    dims={"e1": "m", "e2": "m", "e3": "1", "e4": "1"},
+    diagnosis="a factor r missing in both components: phi_dot = (p1 - r m_b b cos(alpha) alpha_dot)/h and "
+    "xi_1 = r phi_dot (units differ)",
+    notes="Truth: xi + Acal alpha_dot = Gamma p solved from Pinocchio's metric restricted to D.",
+)
+def _claim1_A(c, corrected):
+    printed = sym.connection_local_form(c, corrected)
+    Acal, _ = c.true_connection
+    return {f"e{k + 1}": [printed[k] + 0.0 * c.alpha, true(-Acal[:, k])] for k in range(4)}
+
+
+@entry(
+    "claim1.Gamma",
+    section=R2,
+    label="claim1",
+    title="Gamma(alpha), the inverse locked inertia on S",
+    printed=r"\Gamma(\alpha) = \frac{r}{h} e_{1} + \frac{1}{f(\alpha)} e_{3} + \frac{1}{h}e_{4}",
+    corrected=r"\Gamma(\alpha) = \frac{r}{h} e_{1} + \frac{1}{f(\alpha)} e_{3} + \frac{1}{h}e_{4},\ " + _F_CORRECTED,
+    dims={"e1": "kg^-1 m^-1", "e2": "kg^-1 m^-1", "e3": "kg^-1 m^-2", "e4": "kg^-1 m^-2"},
+    diagnosis="right form (with e1, e4 acting on p1 and e3 on p2); fails through f(alpha)",
+    notes="As a map p -> xi: the 4 x 2 matrix printed with A^{nhc}(q) q_dot = Gamma p.",
+)
+def _claim1_gamma(c, corrected):
+    printed = sym.connection_gamma(c, corrected)
+    _, Gamma = c.true_connection
+    return {
+        f"e{k + 1}": [np.stack([printed[k][j] + 0.0 * c.alpha for j in range(2)], axis=1), true(-Gamma[:, k, :])]
+        for k in range(4)
+    }
+
+
+def _connection_equation(c, corrected):
+    Acal = sym.connection_local_form(c, corrected)
+    Gamma = sym.connection_gamma(c, corrected)
+    p1, p2 = c.true_p[:, 0], c.true_p[:, 1]
+    xi = (c.xi1, c.xi2, c.xi3, c.xi4)
+    out = {}
+    for k in range(4):
+        out[f"xi{k + 1}"] = [true(xi[k]), Acal[k] * c.alphadot, -Gamma[k][0] * p1, -Gamma[k][1] * p2]
+    return out
+
+
+_CONNECTION_EQ = r"g^{-1}\dot{g} + \mathcal{A}(\alpha)\dot{\alpha} = \Gamma(\alpha)p"
+_CONNECTION_NOTE = "With Acal and Gamma as printed in Claim 1; xi and p from Pinocchio."
+
+
+@entry(
+    "nonholo_connection",
+    section=R2,
+    label="nonholo_connection",
+    title="the constraints through the nonholonomic connection",
+    printed=_CONNECTION_EQ,
+    corrected=_CONNECTION_EQ + r"\ \text{with the corrected } \mathcal{A}, \Gamma",
+    dims=_XI_DIMS,
+    diagnosis="Acal misses a factor r in both components (claim1.A); Gamma fails through f(alpha)",
+    notes=_CONNECTION_NOTE,
+)
+def _nonholo(c, corrected):
+    return _connection_equation(c, corrected)
+
+
+@entry(
+    "eqn:5",
+    section=R2,
+    label="eqn:5",
+    title="reconstruction through the nonholonomic connection (summary)",
+    printed=_CONNECTION_EQ,
+    corrected=_CONNECTION_EQ + r"\ \text{with the corrected } \mathcal{A}, \Gamma",
+    dims=_XI_DIMS,
+    diagnosis="as nonholo_connection",
+    notes=_CONNECTION_NOTE,
+)
+def _eqn5(c, corrected):
+    return _connection_equation(c, corrected)
+
+
+# -- Theorem 1 -----------------------------------------------------------------------------------
+
+
+@entry(
+    "theorem1.p1",
+    section=R2,
+    label="thm1",
+    title="p1 momentum equation with rho_pp",
+    printed=r"\dot{p}_{1} = p_{2} \rho_{pp}(\alpha) p_{2},\ \rho_{pp}= (m_{b}rb \sin \alpha)/f^{2}(\alpha)",
+    corrected=r"\dot{p}_{1} = p_{2} \rho_{pp}(\alpha) p_{2} + u_1,\ \rho_{pp}= (m_{b}rb \sin \alpha)/f^{2}(\alpha),\ "
+    r"u_1 = \tau_1 + \tau_2,\ " + _F_CORRECTED,
+    corrected_inputs=True,
+    dims="kg m^2 s^-2",
+    diagnosis="right form; fails through f(alpha)",
+)
+def _theorem1_p1(c, corrected):
+    p2 = c.true_p[:, 1]
+    rho = c.m_b * c.r * c.b * sin(c.alpha) / sym.f_yaw(c, corrected) ** 2
+    terms = [true(c.true_pdot[:, 0]), -p2 * rho * p2]
+    return terms + [-sym.u1(c, True)] if corrected else terms
+
+
+@entry(
+    "theorem1.sigma",
+    section=R2,
+    label="thm1",
+    title="p2 momentum equation with sigma_alphadot_p, sigma_pp",
+    printed=r"\dot{p}_{1} = \sigma_{\dot{\alpha}p}(\alpha) \dot{\alpha}p_{2} + \sigma_{pp}p_{1}p_{2},\ "
+    r"\sigma_{\dot{\alpha}p} = (m_{b}^{2}b^{2}r \sin 2 \alpha )/2f(\alpha)h,\ (m_{b}br \sin \alpha )/2f(\alpha)h",
+    corrected_inputs=True,
+    corrected=r"\dot{p}_{2} = \sigma_{\dot{\alpha}p}(\alpha) \dot{\alpha}p_{2} + \sigma_{pp}p_{1}p_{2} + u_2,\ "
+    r"\sigma_{\dot{\alpha}p} = \frac{m_{b}^{2}b^{2}r^{2} \sin 2 \alpha}{2f(\alpha)h},\ \sigma_{pp} = -\frac{m_{b}br "
+    r"\sin \alpha}{f(\alpha)h},\ u_2 = \frac{d(\tau_2 - \tau_1)}{2r}",
+    dims="kg m^2 s^-2",
+    diagnosis="left side printed as p1_dot (meant p2_dot); sigma_alphadot_p lacks an r (units differ); sigma_pp "
+    "(unnamed in print) has the wrong sign and a spurious 1/2; f(alpha) as in f_alpha",
+    notes="Literal reading: the left side is p1_dot as printed; the unnamed last coefficient is sigma_pp.",
+)
+def _theorem1_sigma(c, corrected):
+    p1, p2 = c.true_p[:, 0], c.true_p[:, 1]
+    f, h = sym.f_yaw(c, corrected), sym.h_forward(c)
+    if corrected:
+        sigma_ap = c.m_b**2 * c.b**2 * c.r**2 * sin(2 * c.alpha) / (2 * f * h)
+        sigma_pp = -c.m_b * c.b * c.r * sin(c.alpha) / (f * h)
+        lhs = c.true_pdot[:, 1]
+    else:
+        sigma_ap = c.m_b**2 * c.b**2 * c.r * sin(2 * c.alpha) / (2 * f * h)
+        sigma_pp = c.m_b * c.b * c.r * sin(c.alpha) / (2 * f * h)
+        lhs = c.true_pdot[:, 0]
+    terms = [true(lhs), -sigma_ap * c.alphadot * p2, -sigma_pp * p1 * p2]
+    return terms + [-sym.u2(c, True)] if corrected else terms
+
+
+def _shape_terms(c, corrected):
+    f, h = sym.f_yaw(c, corrected), sym.h_forward(c)
+    f_prime = sym.f_yaw_prime(c, corrected)
+    p2 = c.true_p[:, 1]
+    mb, b, r = c.m_b, c.b, c.r
+    inertia = sym.reduced_pitch_inertia(c, corrected)
+    if corrected:
+        velocity = r**2 * mb**2 * b**2 * sin(2 * c.alpha) / (2 * h) * c.alphadot**2
+        yaw = 0.5 * (h * f_prime - r**2 * mb**2 * b**2 * sin(2 * c.alpha)) / (h * f**2) * p2**2
+        gravity = mb * c.g * b * sin(c.alpha)
+        torque = -(1.0 + r * mb * b * cos(c.alpha) / h) * (c.tau1 + c.tau2)
+        return [inertia * c.alphaddot, velocity, -yaw, -gravity, -torque]
+    velocity = mb * b * sin(2 * c.alpha) / (2 * h) * c.alphadot**2
+    yaw = 0.5 * (mb**2 * b**2 * r * sin(2 * c.alpha) - h * f_prime) / (h * f**2) * p2**2
+    gravity = -mb * c.g * b * sin(c.alpha)
+    return [inertia * c.alphaddot, velocity, -yaw, -gravity]
+
+
+_SHAPE = (
+    r"\left( m_{b}b^{2} + I_{B} - \frac{m_{b}^{2}b^{2}\cos^{2} \alpha}{h} \right) \ddot{\alpha} = - \frac{m_{b} b \sin 2 "
+    r"\alpha}{2h} \dot{\alpha}^{2} + \frac{1}{2} \frac{\left(m_{b}^{2}b^{2} r\sin 2 \alpha - h f^{\prime}(\alpha) \right)}"
+    r"{h f(\alpha)^{2}}p_{2}^{2} - m_{b}gb \sin \alpha"
+)
+_SHAPE_CORRECTED = (
+    r"\left( m_{b}b^{2} + I_{B} - \frac{r^{2} m_{b}^{2}b^{2}\cos^{2} \alpha}{h} \right) \ddot{\alpha} = - \frac{r^{2} "
+    r"m_{b}^{2} b^{2} \sin 2 \alpha}{2h} \dot{\alpha}^{2} + \frac{1}{2} \frac{\left(h f^{\prime}(\alpha) - r^{2} "
+    r"m_{b}^{2}b^{2} \sin 2 \alpha \right)}{h f(\alpha)^{2}}p_{2}^{2} + m_{b}gb \sin \alpha - \left(1 + \frac{r m_b b "
+    r"\cos\alpha}{h}\right)(\tau_1 + \tau_2),\ " + _F_CORRECTED
+)
+_SHAPE_DIAGNOSIS = (
+    "r^2 missing in the reduced pitch inertia and in the alpha_dot^2 term (which also lacks an m_b b: units "
+    "differ), the p2^2 term has the wrong sign and r for r^2, and the gravity term has the wrong sign (upright "
+    "would be stable); f(alpha) as in f_alpha"
+)
+_SHAPE_NOTE = (
+    "alpha, alpha_dot, alpha_ddot and p2 from Pinocchio; f'(alpha) differentiated exactly from the printed f. The "
+    "corrected form adds the motors' torque, which the printed one lacks (zero at the primary reading)."
+)
+
+
+@entry(
+    "shape_dynamics_eqn",
+    section=R2,
+    label="shape_dynamics_eqn",
+    title="shape (pitch) dynamics in Theorem 1",
+    printed=_SHAPE,
+    corrected=_SHAPE_CORRECTED,
+    corrected_inputs=True,
+    dims="kg m^2 s^-2",
+    diagnosis=_SHAPE_DIAGNOSIS,
+    notes=_SHAPE_NOTE,
+)
+def _shape_dynamics(c, corrected):
+    return _shape_terms(c, corrected)
+
+
+@entry(
+    "eqn:8",
+    section=R2,
+    label="eqn:8",
+    title="shape (pitch) dynamics, summary",
+    printed=_SHAPE,
+    corrected=_SHAPE_CORRECTED,
+    corrected_inputs=True,
+    dims="kg m^2 s^-2",
+    diagnosis=_SHAPE_DIAGNOSIS,
+    notes=_SHAPE_NOTE,
+)
+def _eqn8(c, corrected):
+    return _shape_terms(c, corrected)
+
+
+@entry(
+    "theorem1.l_Omega",
+    section=R2,
+    title="reduced Lagrangian in (alpha, alpha_dot, Omega) (proof of Theorem 1)",
+    printed=r"l(\alpha, \dot{\alpha},\Omega) = \frac{1}{2}(m_{b} + 2m_{W})[\Omega_{1}^{2} + A_{1}^{2} \dot{\alpha}^{2} - "
+    r"2A_{1} \Omega_{1}\dot{\alpha} +\Omega^{2}_{2}] + \frac{1}{2} f(\alpha) \Omega^{2}_{3} + \frac{1}{2}(m_{b}b^{2} + "
+    r"I_{B}) \dot{\alpha}^{2} + \frac{1}{2}I_{Wyy}2[\Omega^{2}_{4} + A_{2}^{2}\dot{\alpha}^{2} - 2A_{2}\Omega_{4}"
+    r"\dot{\alpha}] + m_{b}b\sin \alpha \Omega_{3} \Omega_{2} + m_{b}b \cos \alpha \dot{\alpha} \Omega_{1} - m_{b}b \cos "
+    r"\alpha A_{1} \dot{\alpha}^{2} - m_{b}gb \cos \alpha",
+    corrected=r"\text{the same with } A_{1} = \frac{r^{2} m_{b}b \cos\alpha}{h},\ A_{2} = \frac{r m_{b}b "
+    r"\cos\alpha}{h} \text{ and } f(\alpha) \text{ corrected}",
+    dims="kg m^2 s^-2",
+    diagnosis="A1, A2 lack a factor r (as claim1.A: units differ), and f(alpha); the expansion itself is right "
+    "(with the + sign that theorem2.l lacks)",
+    notes=_POTENTIAL_NOTE + " Evaluated with A1, A2 as printed and Omega free; the truth is Pinocchio's L at that xi.",
+)
+def _l_omega(c, corrected):
+    w, _ = _free_five(c)
+    ald, o1, o2, o3, o4 = w.T
+    h = sym.h_forward(c)
+    rr = c.r if corrected else 1.0
+    A1 = rr * c.r * c.m_b * c.b * cos(c.alpha) / h
+    A2 = rr * c.m_b * c.b * cos(c.alpha) / h
+    m = sym.m_total(c)
+    f = sym.f_yaw(c, corrected)
+    printed = (
+        0.5 * m * (o1**2 + A1**2 * ald**2 - 2 * A1 * o1 * ald + o2**2)
+        + 0.5 * f * o3**2
+        + 0.5 * sym.c_pitch(c) * ald**2
+        + 0.5 * c.I_Wyy * 2 * (o4**2 + A2**2 * ald**2 - 2 * A2 * o4 * ald)
+        + c.m_b * c.b * sin(c.alpha) * o3 * o2
+        + c.m_b * c.b * cos(c.alpha) * ald * o1
+        - c.m_b * c.b * cos(c.alpha) * A1 * ald**2
+        - c.m_b * c.g * c.b * (cos(c.alpha) - 1.0)
+    )
+    xi_w = np.column_stack([ald, -A1 * ald + o1, o2, o3, -A2 * ald + o4])
+    return [printed, true(-_true_lagrangian_five(c, xi_w))]
+
+
+def _true_omega(c):
+    _, Gamma = c.true_connection
+    return np.einsum("nij,nj->ni", Gamma, c.true_p)
+
+
+@entry(
+    "theorem1.constraint_space",
+    section=R2,
+    title="the constraint space b^S",
+    printed=r"\mathfrak{b}^{\mathfrak{S}} = \{ \Omega_{1} = r\Omega_{4} \quad \mbox{and} \quad \Omega_{2}=0 \}",
+    dims={"Omega1": "m s^-1", "Omega2": "m s^-1"},
+    diagnosis="holds for Omega = Gamma p",
+    notes="Omega = Gamma p with Pinocchio's Gamma and p.",
+)
+def _constraint_space(c, corrected):
+    omega = _true_omega(c)
+    return {"Omega1": [true(omega[:, 0]), true(-c.r * omega[:, 3])], "Omega2": [true(omega[:, 1])]}
+
+
+@entry(
+    "theorem1.l_c_Omega",
+    section=R2,
+    title="constrained reduced Lagrangian in Omega",
+    printed=r"l_{c}(\alpha, \dot{\alpha}, \Omega) = \frac{1}{2}h \Omega_{4}^{2} + \frac{1}{2} f(\alpha) \Omega^{2}_{3} + "
+    r"\frac{1}{2}(m_{b}b^{2} + I_{B} - \frac{rm_{b}^{2}b^{2} \cos^{2} \alpha}{h}) \dot{\alpha}^{2} - m_{b}gb \cos \alpha",
+    corrected=r"l_{c}(\alpha, \dot{\alpha}, \Omega) = \frac{1}{2}h \Omega_{4}^{2} + \frac{1}{2} f(\alpha) \Omega^{2}_{3} "
+    r"+ \frac{1}{2}(m_{b}b^{2} + I_{B} - \frac{r^{2}m_{b}^{2}b^{2} \cos^{2} \alpha}{h}) \dot{\alpha}^{2} - m_{b}gb \cos "
+    r"\alpha,\ " + _F_CORRECTED,
+    dims="kg m^2 s^-2",
+    diagnosis="r for r^2 in the reduced pitch inertia (units differ), and f(alpha)",
+    notes=_POTENTIAL_NOTE + " Omega = Gamma p from Pinocchio.",
+)
+def _lc_omega(c, corrected):
+    omega = _true_omega(c)
+    rr = c.r**2 if corrected else c.r
+    inertia = sym.c_pitch(c) - rr * c.m_b**2 * c.b**2 * cos(c.alpha) ** 2 / sym.h_forward(c)
+    printed = (
+        0.5 * sym.h_forward(c) * omega[:, 3] ** 2
+        + 0.5 * sym.f_yaw(c, corrected) * omega[:, 2] ** 2
+        + 0.5 * inertia * c.alphadot**2
+        - c.m_b * c.g * c.b * (cos(c.alpha) - 1.0)
+    )
+    return [printed, true(-c.true_lagrangian)]
+
+
+@entry(
+    "theorem1.l_c_p",
+    section=R2,
+    title="constrained reduced Lagrangian in p",
+    printed=r"l_{c} = \frac{1}{2} \left( \frac{p_{1}^{2}}{h} + \frac{p_{2}^{2}}{f(\alpha)} \right) + \frac{1}{2}(m_{b}b^{2} "
+    r"+ I_{B} - \frac{m_{b}^{2}b^{2} \cos^{2} \alpha}{h}) \dot{\alpha}^{2} -m_{b}gb \cos \alpha",
+    corrected=r"l_{c} = \frac{1}{2} \left( \frac{p_{1}^{2}}{h} + \frac{p_{2}^{2}}{f(\alpha)} \right) + \frac{1}{2}(m_{b}b^{2}"
+    r" + I_{B} - \frac{r^{2} m_{b}^{2}b^{2} \cos^{2} \alpha}{h}) \dot{\alpha}^{2} -m_{b}gb \cos \alpha,\ "
+    + _F_CORRECTED,
+    dims="kg m^2 s^-2",
+    diagnosis="r^2 missing in the reduced pitch inertia (units differ), and f(alpha)",
+    notes=_POTENTIAL_NOTE,
+)
+def _lc_p(c, corrected):
+    p1, p2 = c.true_p[:, 0], c.true_p[:, 1]
+    printed = (
+        0.5 * (p1**2 / sym.h_forward(c) + p2**2 / sym.f_yaw(c, corrected))
+        + 0.5 * sym.reduced_pitch_inertia(c, corrected) * c.alphadot**2
+        - c.m_b * c.g * c.b * (cos(c.alpha) - 1.0)
+    )
+    return [printed, true(-c.true_lagrangian)]
+
+
+# -- eqn:3 and its ingredients ------------------------------------------------------------------
+
+
+def structure_constants() -> np.ndarray:
+    r"""C[i, j, k] with [e_i, e_j] = C[i, j, k] e_k on se(2) (basis: forward, lateral, yaw).
+
+    From Pinocchio's spatial algebra: se(2) sits in se(3) as Motion(linear=(v1, v2, 0),
+    angular=(0, 0, w)) and the bracket is the motion cross product.
+    """
+    basis = [
+        pin.Motion(np.array([1.0, 0.0, 0.0]), np.zeros(3)),
+        pin.Motion(np.array([0.0, 1.0, 0.0]), np.zeros(3)),
+        pin.Motion(np.zeros(3), np.array([0.0, 0.0, 1.0])),
+    ]
+    C = np.zeros((3, 3, 3))
+    for i, a in enumerate(basis):
+        for j, b in enumerate(basis):
+            bracket = a.cross(b)
+            C[i, j] = [bracket.linear[0], bracket.linear[1], bracket.angular[2]]
+    return C
+
+
+_C = structure_constants()
+
+
+def true_coadjoint(xi: np.ndarray, mu: np.ndarray) -> np.ndarray:
+    r"""ad*_xi mu = -(ad_xi)^T mu on se(2) x R (N, 4), ad from Pinocchio's structure constants.
+
+    With the sign convention under which the paper's first two components
+    read (-mu_2 xi_3, mu_1 xi_3); the R factor is abelian (component 0).
+    """
+    ad = np.einsum("ni,ijk->nkj", xi[:, 0:3], _C)  # ad[n, k, j] = (ad_xi)_{kj}
+    out = np.zeros_like(mu)
+    out[:, 0:3] = -np.einsum("nkj,nk->nj", ad, mu[:, 0:3])
+    return out
+
+
+def _xi_state(c):
+    return np.column_stack([c.xi1, c.xi2, c.xi3, c.xi4])
+
+
+@entry(
+    "eqn:3.ad_star",
+    section=R2,
+    label="eqn:3",
+    title="coadjoint action ad*_xi dl/dxi on se(2) x R",
+    printed=r"\mbox{ad}^{\ast}_{\xi}\frac{\partial l}{\partial \xi} = \begin{bmatrix} - \frac{\partial l}{\partial \xi_{2}} "
+    r"\xi_{3} \\ \frac{\partial l}{\partial \xi_{1}} \xi_{3} \\ \xi_{2} \frac{\partial l}{\partial \xi_{3}} - \xi_{1} "
+    r"\frac{\partial l}{\partial \xi_{3}} \\ 0 \end{bmatrix}",
+    corrected=r"\mbox{ad}^{\ast}_{\xi}\frac{\partial l}{\partial \xi} = \begin{bmatrix} - \frac{\partial l}{\partial "
+    r"\xi_{2}} \xi_{3} \\ \frac{\partial l}{\partial \xi_{1}} \xi_{3} \\ \xi_{1} \frac{\partial l}{\partial \xi_{2}} - "
+    r"\xi_{2} \frac{\partial l}{\partial \xi_{1}} \\ 0 \end{bmatrix}",
+    dims={"e1": "kg m s^-2", "e2": "kg m s^-2", "e3": "kg m^2 s^-2", "e4": "kg m^2 s^-2"},
+    diagnosis="third component garbled: it is xi_1 dl/dxi_2 - xi_2 dl/dxi_1, not (xi_2 - xi_1) dl/dxi_3 (units differ)",
+    explicit=False,
+    notes="dl/dxi from Pinocchio (at the state in D), ad from Pinocchio's motion cross product, with ad* = -ad^T.",
+)
+def _ad_star(c, corrected):
+    mu = c.true_dl_dxi
+    xi = _xi_state(c)
+    truth = true_coadjoint(xi, mu)
+    third = (xi[:, 0] * mu[:, 1] - xi[:, 1] * mu[:, 0]) if corrected else (xi[:, 1] * mu[:, 2] - xi[:, 0] * mu[:, 2])
+    printed = (-mu[:, 1] * xi[:, 2], mu[:, 0] * xi[:, 2], third, 0.0 * xi[:, 0])
+    return {f"e{k + 1}": [printed[k], true(-truth[:, k])] for k in range(4)}
+
+
+@entry(
+    "eqn:3.dl_dxi",
+    section=R2,
+    label="eqn:3",
+    title="dl/dxi in the proof of Theorem 1",
+    printed=r"\frac{\partial l}{\partial \xi} = \begin{bmatrix} (m_{b} + 2m_{W})\xi_{1} - m_{b}b \cos \alpha \dot{\alpha} \\ "
+    r"- m_{b}b \sin \alpha \xi_{3} + (m_{b} + 2m_{W}) \xi_{2} \\ -m_{b}b \sin \alpha \xi_{2} + f(\alpha) \xi_{3} \\ "
+    r"I_{Wyy}\frac{2}{r^{2}} \xi_{4} \end{bmatrix}",
+    corrected=r"\frac{\partial l}{\partial \xi} = \begin{bmatrix} (m_{b} + 2m_{W})\xi_{1} + m_{b}b \cos \alpha \dot{\alpha} "
+    r"\\ m_{b}b \sin \alpha \xi_{3} + (m_{b} + 2m_{W}) \xi_{2} \\ m_{b}b \sin \alpha \xi_{2} + f(\alpha) \xi_{3} \\ "
+    r"2 I_{Wyy} \xi_{4} \end{bmatrix},\ " + _F_CORRECTED,
+    dims={"xi1": "kg m s^-1", "xi2": "kg m s^-1", "xi3": "kg m^2 s^-1", "xi4": "kg m^2 s^-1"},
+    diagnosis="the three m_b b couplings have the wrong sign, 2 I_Wyy / r^2 for 2 I_Wyy (units differ), and f(alpha)",
+    notes="Derivative of Pinocchio's reduced Lagrangian at velocities off the constraint.",
+)
+def _dl_dxi(c, corrected):
+    w, _ = _free_five(c)
+    ald, x1, x2, x3, x4 = w.T
+    m = sym.m_total(c)
+    mbb = c.m_b * c.b
+    s = 1.0 if corrected else -1.0
+    f = sym.f_yaw(c, corrected)
+    wheel = 2.0 * c.I_Wyy * x4 if corrected else c.I_Wyy * 2.0 / c.r**2 * x4
+    printed = (
+        m * x1 + s * mbb * cos(c.alpha) * ald,
+        s * mbb * sin(c.alpha) * x3 + m * x2,
+        s * mbb * sin(c.alpha) * x2 + f * x3,
+        wheel,
+    )
+    actual = np.einsum("nab,nb->na", c.case2_metric, w)[:, 1:5]
+    return {f"xi{k + 1}": [printed[k], true(-actual[:, k])] for k in range(4)}
+
+
+@entry(
+    "eqn:3.dA",
+    section=R2,
+    label="eqn:3",
+    title="dA(alpha_dot, .) = 0",
+    printed=r"\mbox{d}A(\dot{\alpha}, \cdot) = \frac{\partial A}{\partial \alpha}\dot{\alpha} - \frac{\partial A "
+    r"\dot{\alpha}}{\partial \alpha} = 0",
+    dims={"e1": "m s^-1", "e2": "m s^-1", "e3": "s^-1", "e4": "s^-1"},
+    diagnosis="holds (a one-form on the one-dimensional shape space is closed); the printed A itself has the wrong "
+    "units (claim1.A)",
+    notes="Evaluated with the printed Acal, differentiated exactly.",
+)
+def _dA(c, corrected):
+    from .calculus import d_dcoordinate
+
+    out = {}
+    for k in range(4):
+
+        def component(x, k=k):
+            return sym.connection_local_form(x)[k] + 0.0 * x.alpha
+
+        first = d_dcoordinate(component, c, "alpha") * c.alphadot
+        second = d_dcoordinate(lambda x, k=k: component(x, k) * c.alphadot, c, "alpha")
+        out[f"e{k + 1}"] = [first, -second]
+    return out
+
+
+def true_shape_pieces(c):
+    """Pieces of the shape equation from Pinocchio's l_c(alpha, alpha_dot, p) (shared per wheel convention).
+
+    Returns:
+        (reduced pitch inertia, its alpha derivative, d/dalpha (1/2 p^T K_gg^-1 p),
+        <ad*_xi dl/dxi, Acal>, <dl/dxi, d(Gamma p)/dalpha>, K_gg^-1).
+    """
+    K, dK, _ = c.metric("case2")
+    K_gg, K_ga, K_aa = K[:, 1:3, 1:3], K[:, 1:3, 0], K[:, 0, 0]
+    dK_gg, dK_ga, dK_aa = dK[:, 1:3, 1:3], dK[:, 1:3, 0], dK[:, 0, 0]
+    inv = np.linalg.inv(K_gg)
+    x = np.einsum("nij,nj->ni", inv, K_ga)
+    inertia = K_aa - np.einsum("ni,ni->n", K_ga, x)
+    d_inertia = dK_aa - 2.0 * np.einsum("ni,ni->n", dK_ga, x) + np.einsum("ni,nij,nj->n", x, dK_gg, x)
+    p = c.true_p
+    y = np.einsum("nij,nj->ni", inv, p)
+    d_kinetic_p = -0.5 * np.einsum("ni,nij,nj->n", y, dK_gg, y)  # d/dalpha (1/2 p^T K_gg^-1 p)
+    Acal, Gamma = c.true_connection
+    mu = c.true_dl_dxi
+    coadjoint = np.einsum("ni,ni->n", true_coadjoint(_xi_state(c), mu), Acal)
+    # d(Gamma p)/dalpha = d(Xi K_gg^-1)/dalpha p = -Gamma dK_gg K_gg^-1 p
+    d_gamma_p = -np.matmul(Gamma, np.matmul(dK_gg, y[..., None]))[..., 0]
+    gamma_term = np.einsum("ni,ni->n", mu, d_gamma_p)
+    return inertia, d_inertia, d_kinetic_p, coadjoint, gamma_term, inv
+
+
+def _eqn3(c, corrected, literal_product: bool):
+    inertia, d_inertia, d_kinetic_p, coadjoint, gamma_term, inv = c.true_shape_terms
+    lhs = [
+        true(inertia * c.alphaddot),
+        true(0.5 * d_inertia * c.alphadot**2),
+        true(-d_kinetic_p),
+        true(c.true_dV_dq[:, 3]),
+    ]
+    if corrected:
+        S2, _ = c.case_basis("case2")
+        force = c.truth.generalized_force(c.reading.torque) @ S2  # (alpha, phi, theta)
+        K, _, _ = c.metric("case2")
+        reduced_force = force[:, 0] - np.einsum("ni,nij,nj->n", K[:, 1:3, 0], inv, force[:, 1:3])
+        return lhs + [true(-coadjoint), true(gamma_term), true(-reduced_force)]
+    if literal_product:
+        return lhs + [true(-coadjoint)]  # <dl/dxi, dA(.) dGamma p / dr> with dA = 0
+    return lhs + [true(-coadjoint), true(-gamma_term)]
+
+
+_EQN3 = (
+    r"\frac{d}{dt} \frac{\partial l_{c}}{\partial \dot{\alpha}} - \frac{\partial l_{c}}{\partial \alpha} = \langle\mbox{ad}"
+    r"^{\ast}_{\xi} \frac{\partial l}{\partial \xi}, A(\cdot) \rangle + \langle \frac{\partial l}{\partial \xi}, \left( "
+    r"\mbox{d}A(\dot{\alpha}, \cdot) + \frac{\partial \Gamma(\alpha)p}{\partial \alpha} \right) \rangle"
+)
+_EQN3_CORRECTED = (
+    r"\frac{d}{dt} \frac{\partial l_{c}}{\partial \dot{\alpha}} - \frac{\partial l_{c}}{\partial \alpha} = \langle\mbox{ad}"
+    r"^{\ast}_{\xi} \frac{\partial l}{\partial \xi}, A(\cdot) \rangle - \langle \frac{\partial l}{\partial \xi}, "
+    r"\frac{\partial \Gamma(\alpha)p}{\partial \alpha} \rangle + \tilde{Q}_\alpha,\ \tilde{Q}_\alpha = Q_\alpha - "
+    r"K_{\alpha g} K_{gg}^{-1} Q_g"
+)
+_EQN3_NOTE = (
+    "A general form: l_c(alpha, alpha_dot, p) = 1/2 p^T K_gg^-1 p + 1/2 (K_aa - K_ag K_gg^-1 K_ga) alpha_dot^2 - V "
+    "from Pinocchio's metric restricted to D (case2 basis) at fixed p, Acal and Gamma from the same metric, "
+    "dl/dxi and xi from Pinocchio, ad* = -ad^T from Pinocchio's motion cross product."
+)
+
+
+@entry(
+    "eqn:3",
+    section=R2,
+    label="eqn:3",
+    title="shape dynamics, general form",
+    printed=_EQN3,
+    corrected=_EQN3_CORRECTED,
+    corrected_inputs=True,
+    dims="kg m^2 s^-2",
+    diagnosis="the <dl/dxi, d(Gamma p)/dalpha> term has the wrong sign (with the ad* convention of eqn:3.ad_star)",
+    explicit=False,
+    notes=_EQN3_NOTE,
+)
+def _eqn3_entry(c, corrected):
+    return _eqn3(c, corrected, literal_product=False)
+
+
+# -- eqn:6, eqn:7 and the inputs -------------------------------------------------------------------
+
+
+@entry(
+    "eqn:6",
+    section=R2,
+    label="eqn:6",
+    title="controlled forward momentum equation",
+    printed=r"\dot{p}_{1} = \frac{m_{b} r b \sin \alpha}{ [f(\alpha)]^{2}} p_{2}^{2} + u_{1},\ u_{1} = \frac{r(\tau_{1} + "
+    r"\tau_{2})}{2}",
+    corrected=r"\dot{p}_{1} = \frac{m_{b} r b \sin \alpha}{ [f(\alpha)]^{2}} p_{2}^{2} + u_{1},\ u_{1} = \tau_{1} + \tau_{2}"
+    r",\ " + _F_CORRECTED,
+    dims="kg m^2 s^-2",
+    has_inputs=True,
+    diagnosis="u_1 = r (tau1 + tau2)/2 has units N m^2: the rolling generator turns each wheel by 1 rad per unit, so "
+    "u_1 = tau1 + tau2; and f(alpha) as in f_alpha",
+)
+def _eqn6(c, corrected):
+    p2 = c.true_p[:, 1]
+    return [
+        true(c.true_pdot[:, 0]),
+        -c.m_b * c.r * c.b * sin(c.alpha) / sym.f_yaw(c, corrected) ** 2 * p2**2,
+        -sym.u1(c, corrected),
+    ]
+
+
+@entry(
+    "eqn:7",
+    section=R2,
+    label="eqn:7",
+    title="controlled yaw momentum equation",
+    printed=r"\dot{p}_{2} = - \frac{m_{b} b r \sin \alpha p_{2}}{ f(\alpha) h } \left[ m_{b} b \cos \alpha \dot{\alpha} + "
+    r"p_{1} \right] + u_{2},\ u_{2}=\frac{r(\tau_{2}-\tau_{1})}{d}",
+    corrected=r"\dot{p}_{2} = - \frac{m_{b} b r \sin \alpha p_{2}}{ f(\alpha) h } \left[ p_{1} - r m_{b} b \cos \alpha "
+    r"\dot{\alpha} \right] + u_{2},\ u_{2}=\frac{d(\tau_{2}-\tau_{1})}{2r},\ " + _F_CORRECTED,
+    dims="kg m^2 s^-2",
+    has_inputs=True,
+    diagnosis="as momentum_dyn2, and the input map is inverted: u_2 = d (tau2 - tau1)/(2 r), not r (tau2 - tau1)/d",
+)
+def _eqn7(c, corrected):
+    p1, p2 = c.true_p[:, 0], c.true_p[:, 1]
+    k = c.m_b * c.b * c.r * sin(c.alpha) * p2 / (sym.f_yaw(c, corrected) * sym.h_forward(c))
+    if corrected:
+        bracket = [p1, -c.r * c.m_b * c.b * cos(c.alpha) * c.alphadot]
+    else:
+        bracket = [c.m_b * c.b * cos(c.alpha) * c.alphadot, p1]
+    return [true(c.true_pdot[:, 1])] + [k * t for t in bracket] + [-sym.u2(c, corrected)]
+
+
+def _generator_force(c, index: int):
+    return c.truth.generalized_force(c.reading.torque) @ c.truth.generators[:, index]
+
+
+@entry(
+    "u1",
+    section=R2,
+    title="forward input u_1",
+    printed=r"u_{1} = \frac{r(\tau_{1} + \tau_{2})}{2}",
+    corrected=r"u_{1} = \tau_{1} + \tau_{2}",
+    dims="kg m^2 s^-2",
+    has_inputs=True,
+    diagnosis="units N m^2: the generalized force along (xi_1)_Q is tau1 + tau2",
+    notes="Truth: the motors' generalized force paired with (xi_1)_Q.",
+)
+def _u1(c, corrected):
+    return [sym.u1(c, corrected), true(-_generator_force(c, 0))]
+
+
+@entry(
+    "u2",
+    section=R2,
+    title="yaw input u_2",
+    printed=r"u_{2}=\frac{r(\tau_{2}-\tau_{1})}{d}",
+    corrected=r"u_{2}=\frac{d(\tau_{2}-\tau_{1})}{2r}",
+    dims="kg m^2 s^-2",
+    has_inputs=True,
+    diagnosis="input map inverted: turning by 1 rad turns the wheels by -+ d/(2r), so u_2 = d (tau2 - tau1)/(2 r)",
+    notes="Truth: the motors' generalized force paired with (xi_2)_Q.",
+)
+def _u2(c, corrected):
+    return [sym.u2(c, corrected), true(-_generator_force(c, 1))]

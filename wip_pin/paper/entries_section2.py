@@ -1,0 +1,737 @@
+r"""Entries of section 2 (System description): constraints, Ehresmann connection,
+Lagrangian, constrained Lagrangian, curvature, reduced Euler-Lagrange equations.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from . import symbols as sym
+from .calculus import d_dcoordinate
+from .entry import entry, true
+
+cos, sin = np.cos, np.sin
+S2 = "2 System description"
+
+_POTENTIAL_NOTE = (
+    "Lagrangians are compared up to their additive constant: both sides minus their value at rest upright "
+    "(the paper's -m_b b g cos(alpha) becomes -m_b b g (cos(alpha) - 1))."
+)
+_SYMBOL_NOTE = "I_Bz is read as I_Bzz and m_B as m_b."
+
+
+# -- wheel_constraint ---------------------------------------------------------------
+
+
+@entry(
+    "wheel_constraint.contact_points",
+    section=S2,
+    label="wheel_constraint",
+    title="positions of the wheel contact points",
+    printed=r"x_{L} = x - (d/2) \sin\theta,\ y_{L} = y + (d/2) \cos\theta,\ "
+    r"x_{R} = x + (d/2) \sin\theta,\ y_{R} = y - (d/2) \cos\theta",
+    dims="m",
+    diagnosis="holds with d the track width",
+)
+def _contact_points(c, corrected):
+    points = c.true_contact_points
+    half = c.d / 2.0
+    return {
+        "x_L": [c.x - half * sin(c.theta), true(-points[:, 0, 0])],
+        "y_L": [c.y + half * cos(c.theta), true(-points[:, 0, 1])],
+        "x_R": [c.x + half * sin(c.theta), true(-points[:, 1, 0])],
+        "y_R": [c.y - half * cos(c.theta), true(-points[:, 1, 1])],
+    }
+
+
+def _wheel_rolling(c, wheel: int):
+    velocity = c.true_wheel_velocities[:, wheel, :]
+    rate = c.phi1dot if wheel == 0 else c.phi2dot
+    return [velocity[:, 0] * cos(c.theta), velocity[:, 1] * sin(c.theta), -c.r * rate]
+
+
+@entry(
+    "wheel_constraint.left",
+    section=S2,
+    label="wheel_constraint",
+    title="left wheel rolls without slipping",
+    printed=r"\dot{x}_{L} \cos \theta + \dot{y}_{L} \sin \theta = r \dot{\phi}_{1}",
+    dims="m s^-1",
+    diagnosis="holds with absolute wheel angles (the rolling rate is alpha_dot + phi1_dot_rel)",
+    notes="x_L_dot, y_L_dot: the left wheel centre's velocity from Pinocchio (the contact point moves with it).",
+)
+def _wheel_left(c, corrected):
+    return _wheel_rolling(c, 0)
+
+
+@entry(
+    "wheel_constraint.right",
+    section=S2,
+    label="wheel_constraint",
+    title="right wheel rolls without slipping",
+    printed=r"\dot{x}_{R} \cos \theta + \dot{y}_{R} \sin \theta = r \dot{\phi}_{2}",
+    dims="m s^-1",
+    diagnosis="holds with absolute wheel angles",
+)
+def _wheel_right(c, corrected):
+    return _wheel_rolling(c, 1)
+
+
+@entry(
+    "wheel_constraint.lateral",
+    section=S2,
+    label="wheel_constraint",
+    title="no sideways slip at either wheel",
+    printed=r"-\dot{x}_{L/R} \sin \theta + \dot{y}_{L/R} \cos \theta =0",
+    dims="m s^-1",
+    diagnosis="holds",
+)
+def _wheel_lateral(c, corrected):
+    v = c.true_wheel_velocities
+    return {
+        "left": [-v[:, 0, 0] * sin(c.theta), v[:, 0, 1] * cos(c.theta)],
+        "right": [-v[:, 1, 0] * sin(c.theta), v[:, 1, 1] * cos(c.theta)],
+    }
+
+
+# -- constraint_eqn1..3 ----------------------------------------------------------------
+
+
+@entry(
+    "constraint_eqn1",
+    section=S2,
+    label="constraint_eqn1",
+    title="x rate from the wheel rates",
+    printed=r"\dot{x} - r \cos \theta (\dot{\phi}_{1} + \dot{\phi}_{2}) =0",
+    corrected=r"\dot{x} - \frac{r}{2} \cos \theta (\dot{\phi}_{1} + \dot{\phi}_{2}) =0",
+    dims="m s^-1",
+    diagnosis="missing factor 1/2: the axle midpoint moves at the mean of the two wheel speeds",
+)
+def _constraint_eqn1(c, corrected):
+    k = 0.5 if corrected else 1.0
+    return [c.xdot, -k * c.r * cos(c.theta) * (c.phi1dot + c.phi2dot)]
+
+
+@entry(
+    "constraint_eqn2",
+    section=S2,
+    label="constraint_eqn2",
+    title="y rate from the wheel rates",
+    printed=r"\dot{y} - r \sin \theta (\dot{\phi}_{1} + \dot{\phi}_{2})=0",
+    corrected=r"\dot{y} - \frac{r}{2} \sin \theta (\dot{\phi}_{1} + \dot{\phi}_{2})=0",
+    dims="m s^-1",
+    diagnosis="missing factor 1/2 (as constraint_eqn1)",
+)
+def _constraint_eqn2(c, corrected):
+    k = 0.5 if corrected else 1.0
+    return [c.ydot, -k * c.r * sin(c.theta) * (c.phi1dot + c.phi2dot)]
+
+
+@entry(
+    "constraint_eqn3",
+    section=S2,
+    label="constraint_eqn3",
+    title="yaw rate from the wheel rates",
+    printed=r"\dot{\theta} - \frac{r}{d} (\dot{\phi}_{2} - \dot{\phi}_{1})=0",
+    dims="s^-1",
+    diagnosis="holds with d the track width (either wheel-angle convention: alpha_dot cancels)",
+)
+def _constraint_eqn3(c, corrected):
+    return [c.thetadot, -c.r / c.d * (c.phi2dot - c.phi1dot)]
+
+
+def _printed_A(c, corrected):
+    """The matrix A printed after constraint_eqn3 (rows x, y, theta; columns alpha, phi1, phi2)."""
+    if corrected:
+        k = 0.5 * c.r
+        return [
+            [0.0, k * cos(c.theta), k * cos(c.theta)],
+            [0.0, k * sin(c.theta), k * sin(c.theta)],
+            [0.0, -c.r / c.d, c.r / c.d],
+        ]
+    return [
+        [0.0, -c.r * cos(c.theta), -c.r * cos(c.theta)],
+        [0.0, -c.r * sin(c.theta), -c.r * sin(c.theta)],
+        [0.0, c.r / c.d, -c.r / c.d],
+    ]
+
+
+def _matrix_row(c, corrected, row: int, rate):
+    A = _printed_A(c, corrected)[row]
+    return [rate, -A[0] * c.alphadot, -A[1] * c.phi1dot, -A[2] * c.phi2dot]
+
+
+_MATRIX_LATEX = (
+    r"\dot{s}^{a} - A_{\beta}^{a}\dot{r}^{\beta}=0,\ A = \begin{bmatrix} 0 & - r \cos \theta & - r \cos \theta \\ "
+    r"0 & - r \sin \theta & - r \sin \theta \\ 0 & \frac{r}{d} & -\frac{r}{d} \end{bmatrix}"
+)
+_MATRIX_CORRECTED = (
+    r"\dot{s}^{a} - A_{\beta}^{a}\dot{r}^{\beta}=0,\ A = \begin{bmatrix} 0 & \frac{r}{2} \cos \theta & "
+    r"\frac{r}{2} \cos \theta \\ 0 & \frac{r}{2} \sin \theta & \frac{r}{2} \sin \theta \\ 0 & -\frac{r}{d} & "
+    r"\frac{r}{d} \end{bmatrix}"
+)
+_MATRIX_DIAGNOSIS = (
+    "sign convention: the printed A satisfies s_dot + A r_dot = 0 (the convention of ehresmann_connection), "
+    "not s_dot - A r_dot = 0"
+)
+
+
+@entry(
+    "constraint_matrix.x",
+    section=S2,
+    title="constraint matrix A, x row",
+    printed=_MATRIX_LATEX,
+    corrected=_MATRIX_CORRECTED,
+    dims="m s^-1",
+    diagnosis=_MATRIX_DIAGNOSIS + "; the x, y rows also miss the factor 1/2",
+    notes="Unlabelled matrix after constraint_eqn3, read with the stated s_dot - A r_dot = 0.",
+)
+def _matrix_x(c, corrected):
+    return _matrix_row(c, corrected, 0, c.xdot)
+
+
+@entry(
+    "constraint_matrix.y",
+    section=S2,
+    title="constraint matrix A, y row",
+    printed=_MATRIX_LATEX,
+    corrected=_MATRIX_CORRECTED,
+    dims="m s^-1",
+    diagnosis=_MATRIX_DIAGNOSIS + "; the x, y rows also miss the factor 1/2",
+)
+def _matrix_y(c, corrected):
+    return _matrix_row(c, corrected, 1, c.ydot)
+
+
+@entry(
+    "constraint_matrix.theta",
+    section=S2,
+    title="constraint matrix A, theta row",
+    printed=_MATRIX_LATEX,
+    corrected=_MATRIX_CORRECTED,
+    dims="s^-1",
+    diagnosis=_MATRIX_DIAGNOSIS,
+)
+def _matrix_theta(c, corrected):
+    return _matrix_row(c, corrected, 2, c.thetadot)
+
+
+# -- ehresmann_connection ---------------------------------------------------------------
+
+
+def _printed_connection(c, corrected):
+    """A^a_beta of ehresmann_connection (rows x, y, theta; columns alpha, phi1, phi2)."""
+    k = 0.5 * c.r if corrected else c.r
+    zero = 0.0 * c.theta
+    return [
+        [zero, -k * cos(c.theta), -k * cos(c.theta)],
+        [zero, -k * sin(c.theta), -k * sin(c.theta)],
+        [zero, zero + c.r / c.d, zero - c.r / c.d],
+    ]
+
+
+def _connection_row(c, corrected, row: int):
+    printed = _printed_connection(c, corrected)[row]
+    truth = c.true_ehresmann[:, row, :]
+    names = ("alpha", "phi1", "phi2")
+    return {name: [printed[k], true(-truth[:, k])] for k, name in enumerate(names)}
+
+
+_CONNECTION_LATEX = (
+    r"A_{\alpha}^{x} =0,\ A_{\phi_{1}}^{x}= - r \cos \theta,\ A_{\phi_{2}}^{x}= -r \cos \theta,\ "
+    r"A_{\alpha}^{y} =0,\ A_{\phi_{1}}^{y}= - r \sin \theta,\ A_{\phi_{2}}^{y}= -r \sin \theta,\ "
+    r"A_{\alpha}^{\theta} =0,\ A_{\phi_{1}}^{\theta}= \frac{r}{d},\ A_{\phi_{2}}^{\theta}= - \frac{r}{d}"
+)
+_CONNECTION_CORRECTED = (
+    r"A_{\alpha}^{x} =0,\ A_{\phi_{1}}^{x}= A_{\phi_{2}}^{x}= -\frac{r}{2} \cos \theta,\ "
+    r"A_{\alpha}^{y} =0,\ A_{\phi_{1}}^{y}= A_{\phi_{2}}^{y}= -\frac{r}{2} \sin \theta,\ "
+    r"A_{\alpha}^{\theta} =0,\ A_{\phi_{1}}^{\theta}= \frac{r}{d},\ A_{\phi_{2}}^{\theta}= - \frac{r}{d}"
+)
+_CONNECTION_NOTE = "Truth: s_dot = -A r_dot on D, from the horizontal lifts of Pinocchio's distribution (case1 basis)."
+
+
+@entry(
+    "ehresmann_connection.x",
+    section=S2,
+    label="ehresmann_connection",
+    title="Ehresmann connection, x components",
+    printed=_CONNECTION_LATEX,
+    corrected=_CONNECTION_CORRECTED,
+    dims="m",
+    diagnosis="missing factor 1/2 (inherited from constraint_eqn1)",
+    notes=_CONNECTION_NOTE,
+)
+def _connection_x(c, corrected):
+    return _connection_row(c, corrected, 0)
+
+
+@entry(
+    "ehresmann_connection.y",
+    section=S2,
+    label="ehresmann_connection",
+    title="Ehresmann connection, y components",
+    printed=_CONNECTION_LATEX,
+    corrected=_CONNECTION_CORRECTED,
+    dims="m",
+    diagnosis="missing factor 1/2 (inherited from constraint_eqn2)",
+    notes=_CONNECTION_NOTE,
+)
+def _connection_y(c, corrected):
+    return _connection_row(c, corrected, 1)
+
+
+@entry(
+    "ehresmann_connection.theta",
+    section=S2,
+    label="ehresmann_connection",
+    title="Ehresmann connection, theta components",
+    printed=_CONNECTION_LATEX,
+    dims="1",
+    diagnosis="holds with d the track width and absolute wheel angles",
+    notes=_CONNECTION_NOTE,
+)
+def _connection_theta(c, corrected):
+    return _connection_row(c, corrected, 2)
+
+
+# -- Lagrangian ------------------------------------------------------------------------------
+
+_LAGRANGIAN_LATEX = (
+    r"L(q,\dot{q}) = \frac{1}{2}(m_{b} + 2m_{W})\dot{x}^{2} + \frac{1}{2}(m_{b} + 2m_{W}) \dot{y}^{2} + "
+    r"\frac{1}{2}I_{\theta}(\alpha) \dot{\theta}^{2} + \frac{1}{2}(m_{b}b^{2} + I_{Byy}) \dot{\alpha}^{2} + "
+    r"\frac{1}{2} I_{Wyy} (\dot{\phi}_{1}^{2} + \dot{\phi}_{2}^{2}) - m_{b}b \sin \alpha \sin \theta \dot{x}\dot{\theta} "
+    r"+ m_{b}b \cos \alpha \cos \theta \dot{\alpha} \dot{x} + m_{b}b \sin \alpha \cos \theta \dot{\theta} \dot{y} + "
+    r"m_{b}b \cos \alpha \sin \theta \dot{\alpha} \dot{y} - m_{b}b g \cos \alpha"
+)
+_I_THETA_LATEX = (
+    r"I_{\theta}(\alpha) = 2 I_{Wzz} + I_{Bz} \cos^{2} \alpha + 2 m_{W}d^{2} + (I_{Bxx} + m_{B}b^{2}) \sin^{2} \alpha"
+)
+_I_THETA_CORRECTED = (
+    r"I_{\theta}(\alpha) = 2 I_{Wzz} + I_{Bzz} \cos^{2} \alpha + \frac{1}{2} m_{W}d^{2} + (I_{Bxx} + m_{b}b^{2}) "
+    r"\sin^{2} \alpha"
+)
+_D_HALF = "2 m_W d^2 in I_theta reads d as half the track: each wheel's mass is at d/2 from the yaw axis"
+
+
+@entry(
+    "lagrangian",
+    section=S2,
+    label="lagrangian",
+    title="the Lagrangian L = T - V on TQ",
+    printed=_LAGRANGIAN_LATEX,
+    corrected=_LAGRANGIAN_LATEX + r",\ \text{with } I_\theta \text{ corrected (see I\_theta)}",
+    dims="kg m^2 s^-2",
+    diagnosis=_D_HALF + " (the rest of L holds, with absolute wheel angles)",
+    notes=_POTENTIAL_NOTE + " " + _SYMBOL_NOTE + " Evaluated at velocities off the constraint (L is on all of TQ).",
+)
+def _lagrangian(c, corrected):
+    printed = sym.lagrangian(c, c.xdot_f, c.ydot_f, c.thetadot_f, c.alphadot_f, c.phi1dot_f, c.phi2dot_f, corrected)
+    return [printed, true(-c.true_lagrangian_free)]
+
+
+@entry(
+    "I_theta",
+    section=S2,
+    title="yaw inertia I_theta(alpha)",
+    printed=_I_THETA_LATEX,
+    corrected=_I_THETA_CORRECTED,
+    dims="kg m^2",
+    diagnosis=_D_HALF,
+    notes=_SYMBOL_NOTE + " Printed twice (section 2 and section 3), identically. Truth: d^2 T / d theta_dot^2 "
+    "from Pinocchio's M in the paper's coordinates.",
+)
+def _i_theta(c, corrected):
+    return [sym.I_theta(c, corrected), true(-c.true_yaw_inertia)]
+
+
+# -- constrained Lagrangian, Case I -------------------------------------------------------------
+
+_LC_LATEX = (
+    r"L_{c} = \frac{1}{2} a_{1} \dot{\phi}_{1}^{2} + \frac{1}{2}a_{1} \dot{\phi}_{2}^{2} + \frac{1}{2} c~ "
+    r"\dot{\alpha}^{2} + \frac{1}{2}a_{2} \dot{\alpha} (\dot{\phi}_{1} + \dot{\phi}_{2}) + a_{3} \dot{\phi}_{1}"
+    r"\dot{\phi}_{2} - m_{b}bg\cos \alpha"
+)
+_A1 = r"a_{1} = \left( \frac{1}{4}(m_{b} + 2m_{W})r^{2} + \frac{r^{2}}{4d^{2}} I_\theta(\alpha) + I_{Wyy} \right)"
+_A2 = r"a_{2} = \left( (m_{b} + 2m_{W})r^{2} + m_{b}b \cos \alpha \right)"
+_A3 = r"a_{3} = \left( \frac{1}{4}(m_{b} + 2m_{W})r^{2} - \frac{r^{2}}{4d^{2}} I_\theta(\alpha) \right)"
+_A1_CORR = r"a_{1} = \frac{1}{4}(m_{b} + 2m_{W})r^{2} + \frac{r^{2}}{d^{2}} I_\theta(\alpha) + I_{Wyy}"
+_A2_CORR = r"a_{2} = m_{b} b r \cos \alpha"
+_A3_CORR = r"a_{3} = \frac{1}{4}(m_{b} + 2m_{W})r^{2} - \frac{r^{2}}{d^{2}} I_\theta(\alpha)"
+
+
+def _case1_metric(c):
+    K, _, _ = c.metric("case1")
+    return K
+
+
+@entry(
+    "L_c.definition",
+    section=S2,
+    title="constrained Lagrangian by substitution",
+    printed=r"L_{c}(\alpha, \dot{\alpha}, \dot{\phi}_{1}, \dot{\phi}_{2}) = L (\theta,\alpha, r \cos \theta (\dot{\phi}_{1}"
+    r" + \dot{\phi}_{2}), r\sin \theta (\dot{\phi}_{1} + \dot{\phi}_{2}), \frac{r}{d}(\dot{\phi}_{2} - \dot{\phi}_{2}))",
+    corrected=r"L_{c}(\alpha, \dot{\alpha}, \dot{\phi}_{1}, \dot{\phi}_{2}) = L (\theta,\alpha, \frac{r}{2} \cos \theta "
+    r"(\dot{\phi}_{1} + \dot{\phi}_{2}), \frac{r}{2}\sin \theta (\dot{\phi}_{1} + \dot{\phi}_{2}), "
+    r"\frac{r}{d}(\dot{\phi}_{2} - \dot{\phi}_{1}))",
+    dims="kg m^2 s^-2",
+    diagnosis="typo phi2_dot - phi2_dot (= 0) for phi2_dot - phi1_dot, the 1/2 of constraint_eqn1-2 missing, and "
+    "L's I_theta reads d as half-track",
+    notes=_POTENTIAL_NOTE + " alpha_dot, phi1_dot, phi2_dot pass through to L unchanged.",
+)
+def _lc_definition(c, corrected):
+    k = 0.5 if corrected else 1.0
+    total = c.phi1dot + c.phi2dot
+    yaw = c.r / c.d * (c.phi2dot - (c.phi1dot if corrected else c.phi2dot))
+    printed = sym.lagrangian(
+        c,
+        k * c.r * cos(c.theta) * total,
+        k * c.r * sin(c.theta) * total,
+        yaw,
+        c.alphadot,
+        c.phi1dot,
+        c.phi2dot,
+        corrected,
+    )
+    return [printed, true(-c.true_lagrangian)]
+
+
+@entry(
+    "L_c",
+    section=S2,
+    title="constrained Lagrangian (Case I) in a_1, a_2, a_3, c",
+    printed=_LC_LATEX + r",\ " + _A1 + r",\ " + _A2 + r",\ " + _A3 + r",\ c = (m_{b}b^{2} + I_{Byy})",
+    corrected=_LC_LATEX + r",\ " + _A1_CORR + r",\ " + _A2_CORR + r",\ " + _A3_CORR,
+    dims="kg m^2 s^-2",
+    diagnosis="a_2 is wrong (see L_c.a2); a_1, a_3 read d as half-track",
+    notes=_POTENTIAL_NOTE,
+)
+def _lc(c, corrected):
+    printed = sym.constrained_lagrangian_case1(c, c.alphadot, c.phi1dot, c.phi2dot, corrected)
+    return [printed, true(-c.true_lagrangian)]
+
+
+@entry(
+    "L_c.a1",
+    section=S2,
+    title="coefficient a_1 of phi_i_dot^2 / 2",
+    printed=_A1,
+    corrected=_A1_CORR,
+    dims="kg m^2",
+    diagnosis="r^2/(4 d^2) reads d as half the track (theta_dot = r (phi2_dot - phi1_dot) / d with the full track)",
+    notes="Truth: the (phi1, phi1) entry of Pinocchio's metric restricted to D in the case1 basis.",
+)
+def _a1(c, corrected):
+    return [sym.a1(c, corrected), true(-_case1_metric(c)[:, 1, 1])]
+
+
+@entry(
+    "L_c.a2",
+    section=S2,
+    title="coefficient a_2 of alpha_dot (phi1_dot + phi2_dot) / 2",
+    printed=_A2,
+    corrected=_A2_CORR,
+    dims="kg m^2",
+    diagnosis="wrong: the pitch-forward coupling is m_b b cos(alpha) x (r/2)(phi1_dot + phi2_dot); the printed "
+    "(m_b + 2 m_W) r^2 term does not belong, and m_b b cos(alpha) lacks r (units differ)",
+)
+def _a2(c, corrected):
+    return [sym.a2(c, corrected), true(-2.0 * _case1_metric(c)[:, 0, 1])]
+
+
+@entry(
+    "L_c.a3",
+    section=S2,
+    title="coefficient a_3 of phi1_dot phi2_dot",
+    printed=_A3,
+    corrected=_A3_CORR,
+    dims="kg m^2",
+    diagnosis="r^2/(4 d^2) reads d as half the track",
+)
+def _a3(c, corrected):
+    return [sym.a3(c, corrected), true(-_case1_metric(c)[:, 1, 2])]
+
+
+@entry(
+    "L_c.c",
+    section=S2,
+    title="coefficient c of alpha_dot^2 / 2",
+    printed=r"c = (m_{b}b^{2} + I_{Byy})",
+    dims="kg m^2",
+    diagnosis="holds with absolute wheel angles",
+)
+def _c(c, corrected):
+    return [sym.c_pitch(c), true(-_case1_metric(c)[:, 0, 0])]
+
+
+# -- reduced Euler-Lagrange equations: general form (eq:2:1-3) -----------------------------------
+
+_EQ21 = (
+    r"\frac{d}{dt}\left( \frac{\partial L_{c}}{\partial \dot{\alpha}} \right) - \frac{\partial L_{c}}{\partial \alpha} "
+    r"+ A_{\alpha}^{a}\frac{\partial L_{c}}{\partial s^{a}} = - \frac{\partial L}{\partial \dot{s}^{b}} \left( "
+    r"B_{\alpha \alpha}^{b}\dot{\alpha} + B_{\alpha \phi_{1}}^{b}\dot{\phi_{1}} + B_{\alpha \phi_{2}}^{b}\dot{\phi_{2}}"
+    r" \right)"
+)
+_EQ22 = (
+    r"\frac{d}{dt}\left( \frac{\partial L_{c}}{\partial \dot{\phi_{1}}} \right) + A_{\phi_{1}}^{a}\frac{\partial L_{c}}"
+    r"{\partial s^{a}} = - \frac{\partial L}{\partial \dot{s}^{b}} \left( B_{\phi_{1} \alpha}^{b}\dot{\alpha} + "
+    r"B_{\phi_{1} \phi_{1}}^{b}\dot{\phi_{1}} + B_{\phi_{1} \phi_{2}}^{b}\dot{\phi_{2}}\right)"
+)
+_EQ23 = (
+    r"\frac{d}{dt}\left( \frac{\partial L_{c}}{\partial \dot{\phi}_{2}} \right) + A_{\phi_{2}}^{a}\frac{\partial L_{c}}"
+    r"{\partial s^{a}} = - \frac{\partial L}{\partial \dot{s}^{b}} \left( B_{\phi_{2} \alpha}^{b}\dot{\alpha} + "
+    r"B_{\phi_{2} \phi_{1}}^{b}\dot{\phi_{1}} + B_{\phi_{2} \phi_{2}}^{b}\dot{\phi_{2}} \right)"
+)
+_GENERAL_NOTE = (
+    "A general form: evaluated with every ingredient from Pinocchio (L_c from the metric restricted to D and its "
+    "pitch derivative, A and B from the constraint one-forms, dL/ds_dot = P^-T M v, the true accelerations); it "
+    "tests the form of the equation, not the paper's expressions."
+)
+_NO_INPUT = "the printed form has no generalized force: it holds with zero torque only"
+
+
+def _reduced_el(c, corrected, beta: int):
+    K, dK, nu, nu_dot = c.reduced("case1")
+    momentum_rate = np.einsum("nj,nj->n", dK[:, beta, :], nu) * c.alphadot + np.einsum(
+        "nj,nj->n", K[:, beta, :], nu_dot
+    )
+    if beta == 0:
+        dL_dr = 0.5 * np.einsum("ni,nij,nj->n", nu, dK, nu) - c.true_dV_dq[:, 3]
+    else:
+        dL_dr = 0.0 * c.alpha  # M and V do not depend on the wheel angles
+    curvature = np.einsum("nb,nbg,ng->n", c.true_dL_dqdot[:, 0:3], c.true_curvature[:, :, beta, :], nu)
+    terms = [true(momentum_rate), true(-dL_dr), true(curvature)]
+    if corrected:
+        S1, _ = c.case_basis("case1")
+        force = c.truth.generalized_force(c.reading.torque) @ S1
+        terms.append(true(-force[:, beta]))
+    return terms
+
+
+_EL_CORRECTED_SUFFIX = r" + Q_{r}\ \text{(the motor torques' generalized force in } r = (\alpha, \phi_1, \phi_2))"
+
+for _beta, (_id, _latex) in enumerate((("eq:2:1", _EQ21), ("eq:2:2", _EQ22), ("eq:2:3", _EQ23))):
+
+    def _make(beta):
+        def fn(c, corrected):
+            return _reduced_el(c, corrected, beta)
+
+        return fn
+
+    entry(
+        _id,
+        section=S2,
+        label=_id,
+        title=f"reduced Euler-Lagrange equation with curvature, {('alpha', 'phi1', 'phi2')[_beta]}",
+        printed=_latex,
+        extended=_latex + _EL_CORRECTED_SUFFIX,
+        dims="kg m^2 s^-2",
+        diagnosis=_NO_INPUT + " (the general form holds in every wheel-angle convention)",
+        explicit=False,
+        notes=_GENERAL_NOTE,
+    )(_make(_beta))
+
+
+# -- curvature ------------------------------------------------------------------------------------
+
+
+@entry(
+    "curvature.formula",
+    section=S2,
+    title="curvature of the Ehresmann connection in coordinates",
+    printed=r"B_{\beta \gamma}^{b} = \frac{\partial A_{\beta}^{b}}{\partial r^{\gamma}} - \frac{\partial A_{\gamma}^{b}}"
+    r"{\partial r^{\beta}} + A_{\beta}^{a} \frac{\partial A_{\gamma}^{b}}{\partial s^{a}} - A_{\gamma}^{a}"
+    r"\frac{\partial A_{\beta}^{b}}{\partial s^{a}}",
+    dims={"x": "m", "y": "m", "theta": "1"},
+    diagnosis="holds: it is omega([hor X, hor Y]), the convention of eq:2:1-3",
+    explicit=False,
+    notes="Evaluated with Pinocchio's A (which depends on q only through theta) against the Lie bracket of the "
+    "horizontal lifts.",
+)
+def _curvature_formula(c, corrected):
+    A = c.true_ehresmann  # (N, 3, 3): rows x, y, theta
+    S1, _ = c.case_basis("case1")
+    dA_dtheta = -np.einsum("nij,jb->nib", c.dP, S1)[:, 0:3, :]
+    formula = np.einsum("nb,nag->nabg", A[:, 2, :], dA_dtheta) - np.einsum("ng,nab->nabg", A[:, 2, :], dA_dtheta)
+    B = c.true_curvature
+    return {name: [true(formula[:, k]), true(-B[:, k])] for k, name in enumerate(("x", "y", "theta"))}
+
+
+def _printed_connection_theta_derivative(c, corrected):
+    return d_dcoordinate(lambda x: np.array(_printed_connection(x, corrected), dtype=complex), c, "theta")
+
+
+@entry(
+    "curvature.zero",
+    section=S2,
+    title="vanishing curvature components",
+    printed=r"B_{\alpha \alpha}^{b} = B_{\alpha \phi_{1} }^{b} = B_{\alpha \phi_{2}}^{b} = B_{\phi_{1} \alpha}^{b} = "
+    r"B_{\phi_{2} \alpha}^{b} = B_{\phi_{1} \phi_{1}}^{b} = B_{\phi_{2} \phi_{2}}^{b} = 0",
+    dims={"x": "m", "y": "m", "theta": "1"},
+    diagnosis="holds with absolute wheel angles",
+    explicit=False,
+)
+def _curvature_zero(c, corrected):
+    B = c.true_curvature
+    pairs = ((0, 0), (0, 1), (0, 2), (1, 0), (2, 0), (1, 1), (2, 2))
+    out = {}
+    for k, name in enumerate(("x", "y", "theta")):
+        out[name] = [true(np.stack([B[:, k, i, j] for i, j in pairs], axis=1))]
+    return out
+
+
+def _printed_curvature(c, corrected, beta: int, gamma: int):
+    A = np.array(_printed_connection(c, corrected), dtype=object)
+    dA = _printed_connection_theta_derivative(c, corrected)
+    return [A[2][beta] * dA[b][gamma] - A[2][gamma] * dA[b][beta] for b in range(3)]
+
+
+def _curvature_entry(c, corrected, beta, gamma):
+    printed = _printed_curvature(c, corrected, beta, gamma)
+    B = c.true_curvature
+    return {
+        name: [printed[k] + 0.0 * c.theta, true(-B[:, k, beta, gamma])] for k, name in enumerate(("x", "y", "theta"))
+    }
+
+
+@entry(
+    "curvature.phi1phi2",
+    section=S2,
+    title="curvature component B_phi1phi2",
+    printed=r"B_{\phi_{1} \phi_{2}}^{b} = A_{\phi_{1}}^{\theta} \frac{\partial A_{\phi_{2}}^{b}}{\partial \theta} - "
+    r"A_{\phi_{2}}^{\theta} \frac{\partial A_{\phi_{1}}^{b}}{\partial \theta}",
+    corrected=r"B_{\phi_{1} \phi_{2}}^{b} = A_{\phi_{1}}^{\theta} \frac{\partial A_{\phi_{2}}^{b}}{\partial \theta} - "
+    r"A_{\phi_{2}}^{\theta} \frac{\partial A_{\phi_{1}}^{b}}{\partial \theta}\ \text{with the corrected } A",
+    dims={"x": "m", "y": "m", "theta": "1"},
+    diagnosis="the formula is right; evaluated with the printed A it is twice too large (inherits the missing 1/2)",
+    notes="Printed A (ehresmann_connection) differentiated exactly (complex step).",
+)
+def _curvature_12(c, corrected):
+    return _curvature_entry(c, corrected, 1, 2)
+
+
+@entry(
+    "curvature.phi2phi1",
+    section=S2,
+    title="curvature component B_phi2phi1",
+    printed=r"B_{\phi_{2} \phi_{1}}^{b} = A_{\phi_{2}}^{\theta} \frac{\partial A_{\phi_{1}}^{b}}{\partial \theta} - "
+    r"A_{\phi_{1}}^{\theta} \frac{\partial A_{\phi_{2}}^{b}}{\partial \theta}",
+    corrected=r"B_{\phi_{2} \phi_{1}}^{b} = A_{\phi_{2}}^{\theta} \frac{\partial A_{\phi_{1}}^{b}}{\partial \theta} - "
+    r"A_{\phi_{1}}^{\theta} \frac{\partial A_{\phi_{2}}^{b}}{\partial \theta}\ \text{with the corrected } A",
+    dims={"x": "m", "y": "m", "theta": "1"},
+    diagnosis="the formula is right; evaluated with the printed A it is twice too large (inherits the missing 1/2)",
+)
+def _curvature_21(c, corrected):
+    return _curvature_entry(c, corrected, 2, 1)
+
+
+# -- euler_lagrange: the explicit equations of motion -------------------------------------------------
+
+
+def lc_metric(c, corrected):
+    """The printed L_c as 1/2 nu^T K nu - V, nu = (alpha_dot, phi1_dot, phi2_dot): K from a_1, a_2, a_3, c."""
+    a1, a2, a3, cc = sym.a1(c, corrected), sym.a2(c, corrected), sym.a3(c, corrected), sym.c_pitch(c)
+    half = 0.5 * a2
+    cc = cc + 0.0 * a1
+    return np.stack([np.stack([cc, half, half], -1), np.stack([half, a1, a3], -1), np.stack([half, a3, a1], -1)], -2)
+
+
+def _lc_derivatives(c, corrected):
+    """(K, dK/dalpha, dV/dalpha) of the printed L_c, the derivatives exact (complex step)."""
+    K = lc_metric(c, corrected)
+    dK = d_dcoordinate(lambda x: lc_metric(x, corrected), c, "alpha")
+    dV = c.m_b * c.b * c.g * (-sin(c.alpha))  # V = m_b b g cos(alpha)
+    return K, dK, dV
+
+
+def _lc_momentum_rate(c, corrected, index: int):
+    """d/dt (dL_c/dnu_index) along the true motion, for the printed (or corrected) L_c."""
+    K, dK, _ = _lc_derivatives(c, corrected)
+    nu = np.column_stack([c.alphadot, c.phi1dot, c.phi2dot])
+    nu_dot = np.column_stack([c.alphaddot, c.phi1ddot, c.phi2ddot])
+    return np.einsum("nj,nj->n", dK[:, index, :], nu) * c.alphadot + np.einsum("nj,nj->n", K[:, index, :], nu_dot)
+
+
+def _lc_pitch_derivative(c, corrected):
+    """dL_c/dalpha of the printed (or corrected) L_c."""
+    _, dK, dV = _lc_derivatives(c, corrected)
+    nu = np.column_stack([c.alphadot, c.phi1dot, c.phi2dot])
+    return 0.5 * np.einsum("ni,nij,nj->n", nu, dK, nu) - dV
+
+
+_EL_NOTE = (
+    "Explicit equations: L_c is the paper's own (L_c with a_1, a_2, a_3, c as printed, or corrected), "
+    "written as 1/2 nu^T K nu - m_b b g cos(alpha) and differentiated exactly; the state and its accelerations are "
+    "Pinocchio's."
+)
+
+
+@entry(
+    "euler_lagrange.alpha",
+    section=S2,
+    label="euler_lagrange",
+    title="equation of motion in alpha (Case I)",
+    printed=r"\frac{d}{dt}\left( \frac{\partial L_{c}}{\partial \dot{\alpha}} \right) - \frac{\partial L_{c}}"
+    r"{\partial \alpha} = 0",
+    corrected=r"\frac{d}{dt}\left( \frac{\partial L_{c}}{\partial \dot{\alpha}} \right) - \frac{\partial L_{c}}"
+    r"{\partial \alpha} = -(\tau_{1} + \tau_{2})\ \text{with the corrected } L_c",
+    dims="kg m^2 s^-2",
+    corrected_inputs=True,
+    diagnosis="fails through L_c (a_2 wrong, d half-track in a_1, a_3); the motors' reaction -(tau1 + tau2) on the "
+    "body is missing too",
+    notes=_EL_NOTE,
+)
+def _el_alpha(c, corrected):
+    terms = [_lc_momentum_rate(c, corrected, 0), -_lc_pitch_derivative(c, corrected)]
+    if corrected:
+        terms.append(c.tau1 + c.tau2)
+    return terms
+
+
+def _el_wheel(c, corrected, wheel: int):
+    other = c.phi2dot if wheel == 0 else c.phi1dot
+    tau = c.tau1 if wheel == 0 else c.tau2
+    sign = -1.0 if wheel == 0 else 1.0  # printed: -2 ... phi2_dot for phi1, +2 ... phi1_dot for phi2
+    yaw = c.r / c.d * (c.phi2dot - c.phi1dot)
+    if corrected:
+        coupling = -sign * c.r**2 / c.d * c.m_b * c.b * sin(c.alpha) * yaw * other
+    else:
+        coupling = sign * 2.0 * c.m_b * c.b * c.r**2 / c.d * sin(c.alpha) * yaw * other
+    return [_lc_momentum_rate(c, corrected, 1 + wheel), -coupling, -tau]
+
+
+@entry(
+    "euler_lagrange.phi1",
+    section=S2,
+    label="euler_lagrange",
+    title="equation of motion in phi1 (Case I)",
+    printed=r"\frac{d}{dt} \left( \frac{\partial L_{c}}{\partial \dot{\phi}_{1}} \right) = - 2 m_{b}b \frac{r^{2}}{d} "
+    r"\sin \alpha \left( \frac{r}{d} (\dot{\phi}_{2} - \dot{\phi}_{1}) \right) \dot{\phi}_{2} + \tau_{1}",
+    corrected=r"\frac{d}{dt} \left( \frac{\partial L_{c}}{\partial \dot{\phi}_{1}} \right) = m_{b}b \frac{r^{2}}{d} "
+    r"\sin \alpha \left( \frac{r}{d} (\dot{\phi}_{2} - \dot{\phi}_{1}) \right) \dot{\phi}_{2} + \tau_{1}\ "
+    r"\text{with the corrected } L_c",
+    dims="kg m^2 s^-2",
+    has_inputs=True,
+    diagnosis="curvature term has the wrong sign and a spurious factor 2 (from the printed A), and L_c is wrong",
+    notes=_EL_NOTE,
+)
+def _el_phi1(c, corrected):
+    return _el_wheel(c, corrected, 0)
+
+
+@entry(
+    "euler_lagrange.phi2",
+    section=S2,
+    label="euler_lagrange",
+    title="equation of motion in phi2 (Case I)",
+    printed=r"\frac{d}{dt} \left( \frac{\partial L_{c}}{\partial \dot{\phi}_{2}} \right) = 2 m_{b}b \frac{r^{2}}{d} "
+    r"\sin \alpha \left( \frac{r}{d} (\dot{\phi}_{2} - \dot{\phi}_{1}) \right) \dot{\phi}_{1} + \tau_{2}",
+    corrected=r"\frac{d}{dt} \left( \frac{\partial L_{c}}{\partial \dot{\phi}_{2}} \right) = - m_{b}b \frac{r^{2}}{d} "
+    r"\sin \alpha \left( \frac{r}{d} (\dot{\phi}_{2} - \dot{\phi}_{1}) \right) \dot{\phi}_{1} + \tau_{2}\ "
+    r"\text{with the corrected } L_c",
+    dims="kg m^2 s^-2",
+    has_inputs=True,
+    diagnosis="curvature term has the wrong sign and a spurious factor 2 (from the printed A), and L_c is wrong",
+    notes=_EL_NOTE,
+)
+def _el_phi2(c, corrected):
+    return _el_wheel(c, corrected, 1)

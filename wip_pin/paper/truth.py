@@ -1,0 +1,338 @@
+r"""The truth side of the paper check: every quantity from Pinocchio, over many states.
+
+Nothing here uses a formula from the paper. Per state, Pinocchio gives the
+mass matrix M(q) (``crba``), the bias h(q, v) (``nonLinearEffects``), the
+potential energy and, by a five-point stencil of ``crba`` in the pitch, dM/dalpha
+(M depends on q only through alpha for a symmetric WIP; the stencil's error
+is ~1e-13 relative). The constraints come from the core
+(:mod:`wip_pin.constraints`): in Pinocchio's velocity coordinates A is
+constant, so each basis S of D is constant and S_dot = 0 (checked by
+:class:`wip_pin.dynamics.ReducedDynamics`). Everything else is linear algebra
+on these, vectorised over the states:
+
+* accelerations from the projection S^T M S nu_dot = S^T (Q - h), for the
+  generalized force Q of each torque reading;
+* the Lagrangian L = T - V from Pinocchio's energies, dL/dq_dot = M v mapped
+  to the paper's coordinates with P(q)^{-T} (q_dot = P v);
+* the Ehresmann connection (Case I: s = (x, y, theta), r = (alpha, phi1,
+  phi2)) from the horizontal lifts X_beta = P S_case1 e_beta, and its
+  curvature B^b_{beta gamma} = -omega^b([X_beta, X_gamma]) from their Lie
+  brackets (the constraint one-forms omega^b = ds^b + A^b_beta dr^beta);
+* Case II: the nonholonomic momenta p = G^T M v with G the generators
+  (xi_1)_Q, (xi_2)_Q, their rates along the true motion
+  p_dot = G^T (dM/dalpha alpha_dot v + M a), the reduced metric restricted to
+  D, and from it the nonholonomic connection and Gamma
+  (xi + Acal alpha_dot = Gamma p).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, replace
+
+import numpy as np
+import pinocchio as pin
+
+from ..constraints import compute_constraint_matrix, compute_distribution_basis, selection_matrix
+from ..coordinates import Q_ALPHA, V_FORWARD, V_LATERAL, V_PITCH, V_YAW
+from ..model import AXLE_FRAME, WipModel, load_wip
+from ..parameters import WipParameters
+
+#: Step of the five-point stencil for dM/dalpha [rad]: truncation ~ h^4/30 |M^(5)|
+#: ~ 3e-14, rounding ~ 1.5 eps / h ~ 3e-13, relative to |M|.
+PITCH_STENCIL_STEP = 1e-3
+
+#: Range of the sampled pitch [rad] (the issue's (-1.2, 1.2)).
+PITCH_RANGE = 1.2
+
+
+@dataclass(frozen=True)
+class StateSample:
+    """N random states in SI units; every field scales with its own dimension.
+
+    Attributes:
+        x, y: Axle midpoint position [m] (N,).
+        theta, alpha, phi_left, phi_right: Heading, pitch, wheel angles
+            relative to the body [rad] (N,).
+        nu: (alpha_dot [1/s], v [m/s], theta_dot [1/s]) in D (N, 3).
+        v_free: A velocity not restricted to D, Pinocchio coordinates
+            ([m/s, m/s, 1/s, 1/s, 1/s, 1/s]) (N, 6).
+        w_free: A velocity of the paper's 5-D Case II space
+            (alpha_dot [1/s], xi1 [m/s], xi2 [m/s], xi3 [1/s], xi4 [1/s]) (N, 5).
+        tau: Motor torques (left, right) [N m] (N, 2).
+        group: A group element per state for the invariance claims:
+            (x_bar [m], y_bar [m], theta_bar [rad], phi_bar [rad]) (N, 4).
+        units: The (mass, length, time) units these numbers are in, relative
+            to SI (1, 1, 1 unless rescaled for the dimensional analysis).
+    """
+
+    x: np.ndarray
+    y: np.ndarray
+    theta: np.ndarray
+    alpha: np.ndarray
+    phi_left: np.ndarray
+    phi_right: np.ndarray
+    nu: np.ndarray
+    v_free: np.ndarray
+    w_free: np.ndarray
+    tau: np.ndarray
+    group: np.ndarray
+    units: tuple[float, float, float] = (1.0, 1.0, 1.0)
+
+    def __len__(self) -> int:
+        return int(self.alpha.shape[0])
+
+    def subset(self, index) -> StateSample:
+        """The states at ``index`` (a slice or index array)."""
+        arrays = {k: getattr(self, k)[index] for k in self.__dataclass_fields__ if k != "units"}
+        return StateSample(**arrays, units=self.units)
+
+
+def sample_states(n: int, seed: int) -> StateSample:
+    """N random states: alpha in (-1.2, 1.2) rad, velocities and torques of order one."""
+    rng = np.random.default_rng(seed)
+    return StateSample(
+        x=rng.uniform(-2.0, 2.0, n),
+        y=rng.uniform(-2.0, 2.0, n),
+        theta=rng.uniform(-math.pi, math.pi, n),
+        alpha=rng.uniform(-PITCH_RANGE, PITCH_RANGE, n),
+        phi_left=rng.uniform(-math.pi, math.pi, n),
+        phi_right=rng.uniform(-math.pi, math.pi, n),
+        nu=rng.uniform(-1.0, 1.0, (n, 3)),
+        v_free=rng.uniform(-1.0, 1.0, (n, 6)),
+        w_free=rng.uniform(-1.0, 1.0, (n, 5)),
+        tau=rng.uniform(-1.0, 1.0, (n, 2)),
+        group=np.column_stack([rng.uniform(-2.0, 2.0, (n, 2)), rng.uniform(-math.pi, math.pi, (n, 2))]),
+    )
+
+
+#: Dimension (mass, length, time exponents) of each column of Pinocchio's v.
+_V_DIMENSIONS = np.array([[0, 1, -1], [0, 1, -1], [0, 0, -1], [0, 0, -1], [0, 0, -1], [0, 0, -1]])
+_W_DIMENSIONS = np.array([[0, 0, -1], [0, 1, -1], [0, 1, -1], [0, 0, -1], [0, 0, -1]])
+_NU_DIMENSIONS = np.array([[0, 0, -1], [0, 1, -1], [0, 0, -1]])
+
+
+def _factor(dims: np.ndarray, scales: tuple[float, float, float]) -> np.ndarray:
+    return np.prod(np.array(scales) ** dims, axis=-1)
+
+
+def rescale_sample(sample: StateSample, mass: float, length: float, time: float) -> StateSample:
+    """The same states expressed for a robot rescaled by (mass, length, time) units."""
+    scales = (mass, length, time)
+    torque = mass * length**2 / time**2
+    return replace(
+        sample,
+        x=sample.x * length,
+        y=sample.y * length,
+        nu=sample.nu * _factor(_NU_DIMENSIONS, scales),
+        v_free=sample.v_free * _factor(_V_DIMENSIONS, scales),
+        w_free=sample.w_free * _factor(_W_DIMENSIONS, scales),
+        tau=sample.tau * torque,
+        group=sample.group * np.array([length, length, 1.0, 1.0]),
+        units=(sample.units[0] * mass, sample.units[1] * length, sample.units[2] * time),
+    )
+
+
+def rescale_parameters(params: WipParameters, mass: float, length: float, time: float) -> WipParameters:
+    """A physically similar robot in other units (masses x mass, lengths x length, ...)."""
+    inertia = mass * length**2
+    return WipParameters(
+        body_mass=params.body_mass * mass,
+        com_distance=params.com_distance * length,
+        body_inertia=tuple(i * inertia for i in params.body_inertia),
+        wheel_mass=params.wheel_mass * mass,
+        wheel_radius=params.wheel_radius * length,
+        wheel_inertia_axial=params.wheel_inertia_axial * inertia,
+        wheel_inertia_diametral=params.wheel_inertia_diametral * inertia,
+        track_width=params.track_width * length,
+        gravity=params.gravity * length / time**2,
+    )
+
+
+def rates_matrices(theta: np.ndarray, wheel_angles: str, layout) -> tuple[np.ndarray, np.ndarray]:
+    """P(q) (N, 6, 6) with paper rates q_dot = P v, and dP/dtheta (N, 6, 6).
+
+    Same map as :func:`wip_pin.coordinates.rates_matrix`, vectorised.
+    """
+    n = theta.shape[0]
+    c, s = np.cos(theta), np.sin(theta)
+    P = np.zeros((n, 6, 6))
+    dP = np.zeros((n, 6, 6))
+    P[:, 0, V_FORWARD], P[:, 0, V_LATERAL] = c, -s
+    P[:, 1, V_FORWARD], P[:, 1, V_LATERAL] = s, c
+    dP[:, 0, V_FORWARD], dP[:, 0, V_LATERAL] = -s, -c
+    dP[:, 1, V_FORWARD], dP[:, 1, V_LATERAL] = c, -s
+    P[:, 2, V_YAW] = 1.0
+    P[:, 3, V_PITCH] = 1.0
+    for k, index in enumerate(layout.wheel_v):
+        P[:, 4 + k, index] = 1.0
+        if wheel_angles == "absolute":
+            P[:, 4 + k, V_PITCH] = 1.0
+    return P, dP
+
+
+class Truth:
+    """Pinocchio quantities at the sampled states, shared by every reading.
+
+    Args:
+        wip: The robot (its parameters must be expressible).
+        sample: The states.
+    """
+
+    def __init__(self, wip: WipModel, sample: StateSample):
+        self.wip = wip
+        self.sample = sample
+        model, data = wip.model, wip.data
+        n = len(sample)
+        evaluator = wip.reduced_dynamics  # checks that A, hence every S, is constant
+        self.S_body = evaluator.S
+        self.A_pin = compute_constraint_matrix(wip, wip.configuration())
+        configurations = np.array(
+            [
+                wip.configuration(x, y, th, al, pl, pr)
+                for x, y, th, al, pl, pr in zip(
+                    sample.x, sample.y, sample.theta, sample.alpha, sample.phi_left, sample.phi_right, strict=True
+                )
+            ]
+        ).reshape(n, model.nq)
+        self.q = configurations
+        self.v = sample.nu @ self.S_body.T
+        self.M = np.empty((n, 6, 6))
+        self.dM = np.empty((n, 6, 6))
+        self.h = np.empty((n, 6))
+        self.gravity_torque = np.empty((n, 6))
+        self.potential = np.empty(n)
+        self.wheel_centers = np.empty((n, 2, 3))
+        self.wheel_center_velocities = np.empty((n, 2, 3))
+        self.axle_velocity = np.empty((n, 3))
+        wheel_frames = (wip.wheel_frames.left, wip.wheel_frames.right)
+        axle_frame = model.getFrameId(AXLE_FRAME)
+        world = pin.LOCAL_WORLD_ALIGNED
+        step = PITCH_STENCIL_STEP
+        weights = ((-2.0, 1.0), (-1.0, -8.0), (1.0, 8.0), (2.0, -1.0))
+        shifted = []
+        for offset, _ in weights:
+            qs = configurations.copy()
+            qs[:, Q_ALPHA] += offset * step
+            shifted.append(qs)
+        for i in range(n):
+            qi = configurations[i]
+            self.M[i] = pin.crba(model, data, qi)
+            self.h[i] = pin.nonLinearEffects(model, data, qi, self.v[i])
+            self.potential[i] = pin.computePotentialEnergy(model, data, qi)
+            self.gravity_torque[i] = pin.computeGeneralizedGravity(model, data, qi)
+            pin.forwardKinematics(model, data, qi, self.v[i])
+            pin.updateFramePlacements(model, data)
+            for k, frame in enumerate(wheel_frames):
+                self.wheel_centers[i, k] = data.oMf[frame].translation
+                self.wheel_center_velocities[i, k] = pin.getFrameVelocity(model, data, frame, world).linear
+            self.axle_velocity[i] = pin.getFrameVelocity(model, data, axle_frame, world).linear
+            acc = np.zeros((6, 6))
+            for (_, weight), qs in zip(weights, shifted, strict=True):
+                acc += weight * pin.crba(model, data, qs[i])
+            self.dM[i] = acc / (12.0 * step)
+        upright = wip.configuration()
+        self.potential_upright = float(pin.computePotentialEnergy(model, data, upright))
+        self.V = self.potential - self.potential_upright
+        self.B = wip.actuation_matrix()
+        self.alpha = sample.alpha
+        self.alpha_dot = sample.nu[:, 0]
+        #: Quantities shared by the contexts of every reading (see context.shared).
+        self.shared: dict = {}
+        self._accelerations: dict[str, np.ndarray] = {}
+        self._energies: dict[str, tuple[np.ndarray, np.ndarray]] = {}
+        self.kinetic_free = 0.5 * np.einsum("ni,nij,nj->n", sample.v_free, self.M, sample.v_free)
+        self.kinetic = 0.5 * np.einsum("ni,nij,nj->n", self.v, self.M, self.v)
+        self.generators = compute_distribution_basis(wip, upright, "case2", "absolute")[:, 1:3]
+        self.p = np.einsum("ik,nij,nj->nk", self.generators, self.M, self.v)
+
+    def energies_at(
+        self, key: str, configurations: np.ndarray, velocities: np.ndarray
+    ) -> tuple[np.ndarray, np.ndarray]:
+        """Kinetic and potential energy (potential minus upright) at other configurations.
+
+        Used to test the paper's claims of invariance: the entry moves the
+        states with the printed group action and Pinocchio evaluates the
+        energies there. Cached under ``key``.
+
+        Args:
+            key: Cache key.
+            configurations: Pinocchio configurations (N, nq).
+            velocities: Pinocchio velocities (N, 6).
+        """
+        if key not in self._energies:
+            model, data = self.wip.model, self.wip.data
+            kinetic = np.array(
+                [pin.computeKineticEnergy(model, data, q, v) for q, v in zip(configurations, velocities, strict=True)]
+            )
+            potential = np.array([pin.computePotentialEnergy(model, data, q) for q in configurations])
+            self._energies[key] = (kinetic, potential - self.potential_upright)
+        return self._energies[key]
+
+    def generalized_force(self, torque: str) -> np.ndarray:
+        """Q (N, 6) in Pinocchio coordinates for a torque reading."""
+        n = len(self.sample)
+        if torque == "zero":
+            return np.zeros((n, 6))
+        Q = self.sample.tau @ self.B.T
+        if torque == "random-no-reaction":
+            Q[:, V_PITCH] += self.sample.tau.sum(axis=1)
+        return Q
+
+    def torques(self, torque: str) -> np.ndarray:
+        """Motor torques (N, 2) applied under a torque reading."""
+        return np.zeros_like(self.sample.tau) if torque == "zero" else self.sample.tau
+
+    def accelerations(self, torque: str) -> np.ndarray:
+        """A (N, 6) from the projection, for a torque reading."""
+        if torque not in self._accelerations:
+            S = self.S_body
+            K = np.einsum("ia,nij,jb->nab", S, self.M, S)
+            rhs = np.einsum("ia,ni->na", S, self.generalized_force(torque) - self.h)
+            nu_dot = np.linalg.solve(K, rhs[..., None])[..., 0]
+            self._accelerations[torque] = nu_dot @ S.T
+        return self._accelerations[torque]
+
+    def momentum_rates(self, torque: str) -> np.ndarray:
+        """(p1_dot, p2_dot) (N, 2) along the true motion: G^T (dM alpha_dot v + M a)."""
+        key = ("momentum_rates", torque)
+        if key not in self.shared:
+            self.shared[key] = self._momentum_rates(torque)
+        return self.shared[key]
+
+    def _momentum_rates(self, torque: str) -> np.ndarray:
+        a = self.accelerations(torque)
+        M_dot_v = np.einsum("nij,nj->ni", self.dM, self.v) * self.alpha_dot[:, None]
+        return (M_dot_v + np.einsum("nij,nj->ni", self.M, a)) @ self.generators
+
+    def basis(self, name: str, wheel_angles: str) -> tuple[np.ndarray, np.ndarray]:
+        """(S, E) of a basis of D in Pinocchio coordinates (constant)."""
+        key = ("basis", name, wheel_angles)
+        if key not in self.shared:
+            q0 = self.wip.configuration()
+            self.shared[key] = (
+                compute_distribution_basis(self.wip, q0, name, wheel_angles),
+                selection_matrix(self.wip, name, wheel_angles),
+            )
+        return self.shared[key]
+
+
+def configurations_from_paper(layout, x, y, theta, alpha, phi1, phi2, wheel_angles: str) -> np.ndarray:
+    """Pinocchio configurations (N, nq) from paper coordinates (vectorised build_configuration)."""
+    n = np.shape(alpha)[0]
+    q = np.zeros((n, layout.nq))
+    q[:, 0], q[:, 1] = x, y
+    q[:, 2], q[:, 3] = np.cos(theta), np.sin(theta)
+    q[:, Q_ALPHA] = alpha
+    for angle, index, size in zip((phi1, phi2), layout.wheel_q, layout.wheel_nq, strict=True):
+        relative = angle - alpha if wheel_angles == "absolute" else angle
+        if size == 2:
+            q[:, index], q[:, index + 1] = np.cos(relative), np.sin(relative)
+        else:
+            q[:, index] = relative
+    return q
+
+
+def truth_for(params: WipParameters, sample: StateSample) -> Truth:
+    """Load the robot of ``params`` and compute the truth at ``sample``."""
+    return Truth(load_wip(params), sample)
