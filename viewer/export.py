@@ -12,6 +12,7 @@ import math
 from pathlib import Path
 
 import meshcat
+import numpy as np
 
 from ..atomic import atomic_output
 from ..exceptions import StateError
@@ -35,7 +36,11 @@ _PAGE_SCRIPT = """  viewer.animator.mixer.timeScale = {speed};
 
 def check_speed(speed: float) -> float:
     """``speed`` as a float, or :class:`StateError` unless MIN_SPEED <= speed <= MAX_SPEED."""
-    if isinstance(speed, bool) or not isinstance(speed, (int, float)) or not math.isfinite(speed):
+    if (
+        isinstance(speed, bool)
+        or not isinstance(speed, (int, float, np.floating, np.integer))
+        or not math.isfinite(speed)
+    ):
         raise StateError("speed", speed, f"a playback speed factor in [{MIN_SPEED:g}, {MAX_SPEED:g}]")
     if not MIN_SPEED <= float(speed) <= MAX_SPEED:
         raise StateError("speed", speed, f"a playback speed factor in [{MIN_SPEED:g}, {MAX_SPEED:g}]")
