@@ -18,13 +18,7 @@ import numpy as np
 from ..exceptions import StateError
 from ..model import WipModel, load_wip
 from ..parameters import WipParameters
-from . import (  # noqa: F401  (the entries register themselves)
-    entries_appendix,
-    entries_momentum,
-    entries_reduced,
-    entries_section2,
-    entries_symmetry,
-)
+from . import entries as _entries  # noqa: F401  (registers every entry, in the paper's order)
 from .context import Context
 from .entry import HOLDS_TOLERANCE, REGISTRY, Entry, NonFiniteTermError, TrueTerm, component_residual
 from .readings import ALL_READINGS, Reading, primary_reading

@@ -35,7 +35,8 @@ def _body_basis(c) -> np.ndarray:
     dims={"p1": "kg m^2 s^-1", "p2": "kg m^2 s^-1"},
     diagnosis="holds with e_i(r) = Ad_{g^-1} xi_i^q",
     explicit=False,
-    notes="dl/dxi from Pinocchio; e_i(r) = Ad_{g^-1} xi_i^q (SE(2) adjoint, checked against Pinocchio's SE3); p_i = <dL/dq_dot, (xi_i)_Q> from Pinocchio.",
+    notes="dl/dxi from Pinocchio; e_i(r) = Ad_{g^-1} xi_i^q (SE(2) adjoint, checked against Pinocchio's SE3); p_i ="
+    " <dL/dq_dot, (xi_i)_Q> from Pinocchio.",
 )
 def _momentum_formula1(c, corrected):
     basis = _body_basis(c)
@@ -79,7 +80,8 @@ def _general_moment(c, corrected):
     section=AP,
     label="shape_dynamics",
     title="reduced nonholonomic shape equation, general form",
-    printed=r"\frac{d}{dt} \frac{\partial l_{c}}{\partial \dot{r}} - \frac{\partial l_{c}}{\partial r} = N,\ N = \langle"
+    printed=r"\frac{d}{dt} \frac{\partial l_{c}}{\partial \dot{r}} - \frac{\partial l_{c}}{\partial r} = N,\ N ="
+    r" \langle"
     r"\mbox{ad}^{\ast}_{\xi} \frac{\partial l}{\partial \xi}, \mathcal{A}(\cdot) \rangle + \langle \frac{\partial l}"
     r"{\partial \xi}, \left( \mbox{d}A(\dot{r}, \cdot) \frac{\partial \Gamma(r)p}{\partial r} \right) \rangle",
     corrected=r"\frac{d}{dt} \frac{\partial l_{c}}{\partial \dot{r}} - \frac{\partial l_{c}}{\partial r} = \langle"

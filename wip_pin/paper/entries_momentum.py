@@ -53,7 +53,8 @@ def lagrangian2(c, xd, yd, thd, ald, phd, corrected=False):
 _L2_LATEX = (
     r"L(q,\dot{q}) = \frac{1}{2}(m_{b} + 2m_{W})(\dot{x}^{2} + \dot{y}^{2}) + \frac{1}{2}\left( I_{\theta}(\alpha) + "
     r"\frac{d^{2}}{2r^2}I_{Wyy} \right) \dot{\theta}^{2} + \frac{1}{2}(m_{b}b^{2} + I_{Byy}) \dot{\alpha}^{2} + "
-    r"\frac{1}{2} I_{Wyy}2 \dot{\phi}^{2} + m_{b}b \sin \alpha \dot{\theta} (-\sin \theta \dot{x} + \cos \theta \dot{y} )"
+    r"\frac{1}{2} I_{Wyy}2 \dot{\phi}^{2} + m_{b}b \sin \alpha \dot{\theta} (-\sin \theta \dot{x} + \cos \theta"
+    r" \dot{y} )"
     r" + m_{b}b \cos \alpha \dot{\alpha} ( \cos \theta \dot{x} + \sin \theta \dot{y}) - m_{b}b g \cos \alpha"
 )
 
@@ -79,11 +80,15 @@ def _lagrangian2(c, corrected):
     "L_c.case2",
     section=C2,
     title="constrained Lagrangian, Case II",
-    printed=r"L_{c} = (m_{b} + 2m_{W})r^{2} \dot{\phi}^{2} + rm_{b}b \cos \alpha \dot{\phi} \dot{\alpha} + \frac{1}{2} \left("
-    r" I_{\theta} + \frac{d^{2}}{2r^{2}} I_{Wyy} \right) \dot{\theta}^{2} + \frac{1}{2} (m_{b}b^{2} + I_{B} ) \dot{\alpha} "
+    printed=r"L_{c} = (m_{b} + 2m_{W})r^{2} \dot{\phi}^{2} + rm_{b}b \cos \alpha \dot{\phi} \dot{\alpha} +"
+    r" \frac{1}{2} \left("
+    r" I_{\theta} + \frac{d^{2}}{2r^{2}} I_{Wyy} \right) \dot{\theta}^{2} + \frac{1}{2} (m_{b}b^{2} + I_{B} )"
+    r" \dot{\alpha} "
     r"+ \frac{1}{2} 2I_{Wyy} \dot{\phi}^{2}",
-    corrected=r"L_{c} = \frac{1}{2}(m_{b} + 2m_{W})r^{2} \dot{\phi}^{2} + rm_{b}b \cos \alpha \dot{\phi} \dot{\alpha} + "
-    r"\frac{1}{2} f(\alpha) \dot{\theta}^{2} + \frac{1}{2} (m_{b}b^{2} + I_{B} ) \dot{\alpha}^{2} + \frac{1}{2} 2I_{Wyy} "
+    corrected=r"L_{c} = \frac{1}{2}(m_{b} + 2m_{W})r^{2} \dot{\phi}^{2} + rm_{b}b \cos \alpha \dot{\phi}"
+    r" \dot{\alpha} + "
+    r"\frac{1}{2} f(\alpha) \dot{\theta}^{2} + \frac{1}{2} (m_{b}b^{2} + I_{B} ) \dot{\alpha}^{2} + \frac{1}{2}"
+    r" 2I_{Wyy} "
     r"\dot{\phi}^{2} - m_b b g \cos\alpha",
     dims="kg m^2 s^-2",
     diagnosis="missing 1/2 on (m_b + 2 m_W) r^2 phi_dot^2, alpha_dot for alpha_dot^2 (units differ), no potential "
@@ -148,7 +153,8 @@ def _true_dL_dqdot_five(c, w):
     section=C2,
     label="momentum_1",
     title="dL/dq_dot as printed in momentum_1 and momentum_2",
-    printed=r"\frac{\partial L}{\partial \dot{q}} = \left( (m_{b}+2m_{W}) \dot{x} - m_{b}b \sin \alpha \sin \theta \dot{\theta} "
+    printed=r"\frac{\partial L}{\partial \dot{q}} = \left( (m_{b}+2m_{W}) \dot{x} - m_{b}b \sin \alpha \sin \theta"
+    r" \dot{\theta} "
     r"+ m_{b}b \cos \alpha \cos \theta \dot{\alpha}, \ldots, (I_{\theta} + \frac{d^{2}}{2r^{2}} I_{Wyy})\dot{\theta} + "
     r"m_{b}b \sin \alpha (- \sin \theta \dot{x} + \cos \theta \dot{y}), \ldots, 2 I_{Wyy} \dot{\phi} \right)",
     corrected=r"\text{the same with } f(\alpha) \text{ corrected}",
@@ -228,9 +234,12 @@ _ZERO_TORQUE = "holds with zero torque (the printed form has no input)"
     "p1_rate.expression",
     section=C2,
     title="d p1/dt = <dL/dq_dot, [d xi_1/dt]_Q>, expanded",
-    printed=r"\frac{d}{dt} p_{1} = - \left( (m_{b} + 2m_{W})\dot{x} - m_{b}b \sin \alpha \dot{\theta}\sin \theta + m_{b}b "
-    r"\cos \alpha \dot{\alpha} \cos \theta \right)r \sin \theta \dot{\theta} + \left( (m_{b} + 2m_{W}) \dot{y} + m_{b}b "
-    r"\sin \alpha \dot{\theta} \cos \theta + m_{b}b \cos \alpha \dot{\alpha} \sin \theta \right)r \cos \theta \dot{\theta}",
+    printed=r"\frac{d}{dt} p_{1} = - \left( (m_{b} + 2m_{W})\dot{x} - m_{b}b \sin \alpha \dot{\theta}\sin \theta +"
+    r" m_{b}b "
+    r"\cos \alpha \dot{\alpha} \cos \theta \right)r \sin \theta \dot{\theta} + \left( (m_{b} + 2m_{W}) \dot{y} +"
+    r" m_{b}b "
+    r"\sin \alpha \dot{\theta} \cos \theta + m_{b}b \cos \alpha \dot{\alpha} \sin \theta \right)r \cos \theta"
+    r" \dot{\theta}",
     dims="kg m^2 s^-2",
     diagnosis=_ZERO_TORQUE,
     notes="Truth: p1_dot along the motion, from Pinocchio's M, dM/dalpha and the accelerations.",
@@ -326,7 +335,8 @@ def _momentum_dyn1(c, corrected):
     section=C2,
     label="momentum_dyn2",
     title="p2 dynamics in the momenta",
-    printed=r"\dot{p}_{2} = - \frac{m_{b} b r \sin \alpha p_{2}}{ f(\alpha) h } \left[ m_{b} b \cos \alpha \dot{\alpha} + "
+    printed=r"\dot{p}_{2} = - \frac{m_{b} b r \sin \alpha p_{2}}{ f(\alpha) h } \left[ m_{b} b \cos \alpha"
+    r" \dot{\alpha} + "
     r"p_{1} \right]",
     corrected=r"\dot{p}_{2} = - \frac{m_{b} b r \sin \alpha p_{2}}{ f(\alpha) h } \left[ p_{1} - r m_{b} b \cos \alpha "
     r"\dot{\alpha} \right] + \frac{d(\tau_2 - \tau_1)}{2r},\ " + _F_CORRECTED,

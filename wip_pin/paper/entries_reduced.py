@@ -1,6 +1,7 @@
-r"""Entries of section 3, Case II reduced dynamics: Theorem 2 (constrained reduced
-Lagrangian), Claim 1 (nonholonomic connection), Theorem 1 (momentum and shape
-dynamics), the summary eqn:5-8 and the inputs u1, u2.
+r"""Entries of section 3, Case II reduced dynamics.
+
+Theorem 2 (constrained reduced Lagrangian), Claim 1 (nonholonomic connection), Theorem 1 (momentum
+and shape dynamics), the summary eqn:5-8 and the inputs u1, u2.
 """
 
 from __future__ import annotations
@@ -22,7 +23,8 @@ _XI_DIMS = {"xi1": "m s^-1", "xi2": "m s^-1", "xi3": "s^-1", "xi4": "s^-1"}
 # -- Theorem 2 --------------------------------------------------------------------------------
 
 _LC2 = (
-    r"l_{c}(\alpha, \dot{\alpha},\xi) = \frac{1}{2} \left((m_{b} + 2m_{w})r^{2} + 2 I_{Wyy} \right) \xi^{2}_{4} + rm_{b}b "
+    r"l_{c}(\alpha, \dot{\alpha},\xi) = \frac{1}{2} \left((m_{b} + 2m_{w})r^{2} + 2 I_{Wyy} \right) \xi^{2}_{4} +"
+    r" rm_{b}b "
     r"\cos \alpha \dot{\alpha} \xi_{4} + \frac{1}{2}(I_{\theta} + \frac{d^{2}}{2r^{2}} I_{Wyy}) \xi^{2}_{3} + "
     r"\frac{1}{2}(m_{b}b^{2} + I_{B}) \dot{\alpha}^{2} - m_{b}gb \cos \alpha"
 )
@@ -45,9 +47,11 @@ def _theorem2_lc(c, corrected):
 
 
 _L_REDUCED = (
-    r"l(\alpha,\dot{\alpha},\xi) = \frac{1}{2} (m_{b} + 2m_{w}) \xi^{2}_{1} - m_{b}b \sin \alpha \dot{\theta} \xi_{2} + "
+    r"l(\alpha,\dot{\alpha},\xi) = \frac{1}{2} (m_{b} + 2m_{w}) \xi^{2}_{1} - m_{b}b \sin \alpha \dot{\theta}"
+    r" \xi_{2} + "
     r"m_{b}b \cos \alpha \dot{\alpha} \xi_{1} + \frac{1}{2} (m_{b} + 2m_{W}) \xi^{2}_{2} + \frac{1}{2}(I_{\theta} + "
-    r"\frac{d^{2}}{2r^{2}} I_{Wyy}) \xi^{2}_{3} + \frac{1}{2}(m_{b}b^{2} + I_{B}) \dot{\alpha}^{2} + \frac{1}{2} (2 I_{Wyy})"
+    r"\frac{d^{2}}{2r^{2}} I_{Wyy}) \xi^{2}_{3} + \frac{1}{2}(m_{b}b^{2} + I_{B}) \dot{\alpha}^{2} + \frac{1}{2} (2"
+    r" I_{Wyy})"
     r" \xi^{2}_{4} - m_{b}gb \cos \alpha"
 )
 
@@ -80,7 +84,8 @@ def _lc2_fn(corrected):
     "theorem2.momenta",
     section=R2,
     title="p1 = dl_c/dphi_dot, p2 = dl_c/dtheta_dot",
-    printed=r"p_{1} = \frac{\partial l_{c}}{\partial \dot{\phi}} \quad \quad \mbox{and} \quad p_{2} = \frac{\partial l_{c}}"
+    printed=r"p_{1} = \frac{\partial l_{c}}{\partial \dot{\phi}} \quad \quad \mbox{and} \quad p_{2} = \frac{\partial"
+    r" l_{c}}"
     r"{\partial \dot{\theta}}",
     corrected=r"\text{the same with the corrected } l_c",
     dims={"p1": "kg m^2 s^-1", "p2": "kg m^2 s^-1"},
@@ -273,8 +278,10 @@ def _shape_terms(c, corrected):
 
 
 _SHAPE = (
-    r"\left( m_{b}b^{2} + I_{B} - \frac{m_{b}^{2}b^{2}\cos^{2} \alpha}{h} \right) \ddot{\alpha} = - \frac{m_{b} b \sin 2 "
-    r"\alpha}{2h} \dot{\alpha}^{2} + \frac{1}{2} \frac{\left(m_{b}^{2}b^{2} r\sin 2 \alpha - h f^{\prime}(\alpha) \right)}"
+    r"\left( m_{b}b^{2} + I_{B} - \frac{m_{b}^{2}b^{2}\cos^{2} \alpha}{h} \right) \ddot{\alpha} = - \frac{m_{b} b"
+    r" \sin 2 "
+    r"\alpha}{2h} \dot{\alpha}^{2} + \frac{1}{2} \frac{\left(m_{b}^{2}b^{2} r\sin 2 \alpha - h f^{\prime}(\alpha)"
+    r" \right)}"
     r"{h f(\alpha)^{2}}p_{2}^{2} - m_{b}gb \sin \alpha"
 )
 _SHAPE_CORRECTED = (
@@ -330,10 +337,12 @@ def _eqn8(c, corrected):
     "theorem1.l_Omega",
     section=R2,
     title="reduced Lagrangian in (alpha, alpha_dot, Omega) (proof of Theorem 1)",
-    printed=r"l(\alpha, \dot{\alpha},\Omega) = \frac{1}{2}(m_{b} + 2m_{W})[\Omega_{1}^{2} + A_{1}^{2} \dot{\alpha}^{2} - "
+    printed=r"l(\alpha, \dot{\alpha},\Omega) = \frac{1}{2}(m_{b} + 2m_{W})[\Omega_{1}^{2} + A_{1}^{2}"
+    r" \dot{\alpha}^{2} - "
     r"2A_{1} \Omega_{1}\dot{\alpha} +\Omega^{2}_{2}] + \frac{1}{2} f(\alpha) \Omega^{2}_{3} + \frac{1}{2}(m_{b}b^{2} + "
     r"I_{B}) \dot{\alpha}^{2} + \frac{1}{2}I_{Wyy}2[\Omega^{2}_{4} + A_{2}^{2}\dot{\alpha}^{2} - 2A_{2}\Omega_{4}"
-    r"\dot{\alpha}] + m_{b}b\sin \alpha \Omega_{3} \Omega_{2} + m_{b}b \cos \alpha \dot{\alpha} \Omega_{1} - m_{b}b \cos "
+    r"\dot{\alpha}] + m_{b}b\sin \alpha \Omega_{3} \Omega_{2} + m_{b}b \cos \alpha \dot{\alpha} \Omega_{1} - m_{b}b"
+    r" \cos "
     r"\alpha A_{1} \dot{\alpha}^{2} - m_{b}gb \cos \alpha",
     corrected=r"\text{the same with } A_{1} = \frac{r^{2} m_{b}b \cos\alpha}{h},\ A_{2} = \frac{r m_{b}b "
     r"\cos\alpha}{h} \text{ and } f(\alpha) \text{ corrected}",
@@ -388,10 +397,14 @@ def _constraint_space(c, corrected):
     "theorem1.l_c_Omega",
     section=R2,
     title="constrained reduced Lagrangian in Omega",
-    printed=r"l_{c}(\alpha, \dot{\alpha}, \Omega) = \frac{1}{2}h \Omega_{4}^{2} + \frac{1}{2} f(\alpha) \Omega^{2}_{3} + "
-    r"\frac{1}{2}(m_{b}b^{2} + I_{B} - \frac{rm_{b}^{2}b^{2} \cos^{2} \alpha}{h}) \dot{\alpha}^{2} - m_{b}gb \cos \alpha",
-    corrected=r"l_{c}(\alpha, \dot{\alpha}, \Omega) = \frac{1}{2}h \Omega_{4}^{2} + \frac{1}{2} f(\alpha) \Omega^{2}_{3} "
-    r"+ \frac{1}{2}(m_{b}b^{2} + I_{B} - \frac{r^{2}m_{b}^{2}b^{2} \cos^{2} \alpha}{h}) \dot{\alpha}^{2} - m_{b}gb \cos "
+    printed=r"l_{c}(\alpha, \dot{\alpha}, \Omega) = \frac{1}{2}h \Omega_{4}^{2} + \frac{1}{2} f(\alpha)"
+    r" \Omega^{2}_{3} + "
+    r"\frac{1}{2}(m_{b}b^{2} + I_{B} - \frac{rm_{b}^{2}b^{2} \cos^{2} \alpha}{h}) \dot{\alpha}^{2} - m_{b}gb \cos"
+    r" \alpha",
+    corrected=r"l_{c}(\alpha, \dot{\alpha}, \Omega) = \frac{1}{2}h \Omega_{4}^{2} + \frac{1}{2} f(\alpha)"
+    r" \Omega^{2}_{3} "
+    r"+ \frac{1}{2}(m_{b}b^{2} + I_{B} - \frac{r^{2}m_{b}^{2}b^{2} \cos^{2} \alpha}{h}) \dot{\alpha}^{2} - m_{b}gb"
+    r" \cos "
     r"\alpha,\ " + _F_CORRECTED,
     dims="kg m^2 s^-2",
     diagnosis="r for r^2 in the reduced pitch inertia (units differ), and f(alpha)",
@@ -414,9 +427,11 @@ def _lc_omega(c, corrected):
     "theorem1.l_c_p",
     section=R2,
     title="constrained reduced Lagrangian in p",
-    printed=r"l_{c} = \frac{1}{2} \left( \frac{p_{1}^{2}}{h} + \frac{p_{2}^{2}}{f(\alpha)} \right) + \frac{1}{2}(m_{b}b^{2} "
+    printed=r"l_{c} = \frac{1}{2} \left( \frac{p_{1}^{2}}{h} + \frac{p_{2}^{2}}{f(\alpha)} \right) +"
+    r" \frac{1}{2}(m_{b}b^{2} "
     r"+ I_{B} - \frac{m_{b}^{2}b^{2} \cos^{2} \alpha}{h}) \dot{\alpha}^{2} -m_{b}gb \cos \alpha",
-    corrected=r"l_{c} = \frac{1}{2} \left( \frac{p_{1}^{2}}{h} + \frac{p_{2}^{2}}{f(\alpha)} \right) + \frac{1}{2}(m_{b}b^{2}"
+    corrected=r"l_{c} = \frac{1}{2} \left( \frac{p_{1}^{2}}{h} + \frac{p_{2}^{2}}{f(\alpha)} \right) +"
+    r" \frac{1}{2}(m_{b}b^{2}"
     r" + I_{B} - \frac{r^{2} m_{b}^{2}b^{2} \cos^{2} \alpha}{h}) \dot{\alpha}^{2} -m_{b}gb \cos \alpha,\ "
     + _F_CORRECTED,
     dims="kg m^2 s^-2",
@@ -479,7 +494,8 @@ def _xi_state(c):
     section=R2,
     label="eqn:3",
     title="coadjoint action ad*_xi dl/dxi on se(2) x R",
-    printed=r"\mbox{ad}^{\ast}_{\xi}\frac{\partial l}{\partial \xi} = \begin{bmatrix} - \frac{\partial l}{\partial \xi_{2}} "
+    printed=r"\mbox{ad}^{\ast}_{\xi}\frac{\partial l}{\partial \xi} = \begin{bmatrix} - \frac{\partial l}{\partial"
+    r" \xi_{2}} "
     r"\xi_{3} \\ \frac{\partial l}{\partial \xi_{1}} \xi_{3} \\ \xi_{2} \frac{\partial l}{\partial \xi_{3}} - \xi_{1} "
     r"\frac{\partial l}{\partial \xi_{3}} \\ 0 \end{bmatrix}",
     corrected=r"\mbox{ad}^{\ast}_{\xi}\frac{\partial l}{\partial \xi} = \begin{bmatrix} - \frac{\partial l}{\partial "
@@ -504,10 +520,12 @@ def _ad_star(c, corrected):
     section=R2,
     label="eqn:3",
     title="dl/dxi in the proof of Theorem 1",
-    printed=r"\frac{\partial l}{\partial \xi} = \begin{bmatrix} (m_{b} + 2m_{W})\xi_{1} - m_{b}b \cos \alpha \dot{\alpha} \\ "
+    printed=r"\frac{\partial l}{\partial \xi} = \begin{bmatrix} (m_{b} + 2m_{W})\xi_{1} - m_{b}b \cos \alpha"
+    r" \dot{\alpha} \\ "
     r"- m_{b}b \sin \alpha \xi_{3} + (m_{b} + 2m_{W}) \xi_{2} \\ -m_{b}b \sin \alpha \xi_{2} + f(\alpha) \xi_{3} \\ "
     r"I_{Wyy}\frac{2}{r^{2}} \xi_{4} \end{bmatrix}",
-    corrected=r"\frac{\partial l}{\partial \xi} = \begin{bmatrix} (m_{b} + 2m_{W})\xi_{1} + m_{b}b \cos \alpha \dot{\alpha} "
+    corrected=r"\frac{\partial l}{\partial \xi} = \begin{bmatrix} (m_{b} + 2m_{W})\xi_{1} + m_{b}b \cos \alpha"
+    r" \dot{\alpha} "
     r"\\ m_{b}b \sin \alpha \xi_{3} + (m_{b} + 2m_{W}) \xi_{2} \\ m_{b}b \sin \alpha \xi_{2} + f(\alpha) \xi_{3} \\ "
     r"2 I_{Wyy} \xi_{4} \end{bmatrix},\ " + _F_CORRECTED,
     dims={"xi1": "kg m s^-1", "xi2": "kg m s^-1", "xi3": "kg m^2 s^-1", "xi4": "kg m^2 s^-1"},
@@ -605,12 +623,15 @@ def _eqn3(c, corrected, literal_product: bool):
 
 
 _EQN3 = (
-    r"\frac{d}{dt} \frac{\partial l_{c}}{\partial \dot{\alpha}} - \frac{\partial l_{c}}{\partial \alpha} = \langle\mbox{ad}"
-    r"^{\ast}_{\xi} \frac{\partial l}{\partial \xi}, A(\cdot) \rangle + \langle \frac{\partial l}{\partial \xi}, \left( "
+    r"\frac{d}{dt} \frac{\partial l_{c}}{\partial \dot{\alpha}} - \frac{\partial l_{c}}{\partial \alpha} ="
+    r" \langle\mbox{ad}"
+    r"^{\ast}_{\xi} \frac{\partial l}{\partial \xi}, A(\cdot) \rangle + \langle \frac{\partial l}{\partial \xi},"
+    r" \left( "
     r"\mbox{d}A(\dot{\alpha}, \cdot) + \frac{\partial \Gamma(\alpha)p}{\partial \alpha} \right) \rangle"
 )
 _EQN3_CORRECTED = (
-    r"\frac{d}{dt} \frac{\partial l_{c}}{\partial \dot{\alpha}} - \frac{\partial l_{c}}{\partial \alpha} = \langle\mbox{ad}"
+    r"\frac{d}{dt} \frac{\partial l_{c}}{\partial \dot{\alpha}} - \frac{\partial l_{c}}{\partial \alpha} ="
+    r" \langle\mbox{ad}"
     r"^{\ast}_{\xi} \frac{\partial l}{\partial \xi}, A(\cdot) \rangle - \langle \frac{\partial l}{\partial \xi}, "
     r"\frac{\partial \Gamma(\alpha)p}{\partial \alpha} \rangle + \tilde{Q}_\alpha,\ \tilde{Q}_\alpha = Q_\alpha - "
     r"K_{\alpha g} K_{gg}^{-1} Q_g"
@@ -647,9 +668,11 @@ def _eqn3_entry(c, corrected):
     section=R2,
     label="eqn:6",
     title="controlled forward momentum equation",
-    printed=r"\dot{p}_{1} = \frac{m_{b} r b \sin \alpha}{ [f(\alpha)]^{2}} p_{2}^{2} + u_{1},\ u_{1} = \frac{r(\tau_{1} + "
+    printed=r"\dot{p}_{1} = \frac{m_{b} r b \sin \alpha}{ [f(\alpha)]^{2}} p_{2}^{2} + u_{1},\ u_{1} ="
+    r" \frac{r(\tau_{1} + "
     r"\tau_{2})}{2}",
-    corrected=r"\dot{p}_{1} = \frac{m_{b} r b \sin \alpha}{ [f(\alpha)]^{2}} p_{2}^{2} + u_{1},\ u_{1} = \tau_{1} + \tau_{2}"
+    corrected=r"\dot{p}_{1} = \frac{m_{b} r b \sin \alpha}{ [f(\alpha)]^{2}} p_{2}^{2} + u_{1},\ u_{1} = \tau_{1} +"
+    r" \tau_{2}"
     r",\ " + _F_CORRECTED,
     dims="kg m^2 s^-2",
     has_inputs=True,
@@ -670,7 +693,8 @@ def _eqn6(c, corrected):
     section=R2,
     label="eqn:7",
     title="controlled yaw momentum equation",
-    printed=r"\dot{p}_{2} = - \frac{m_{b} b r \sin \alpha p_{2}}{ f(\alpha) h } \left[ m_{b} b \cos \alpha \dot{\alpha} + "
+    printed=r"\dot{p}_{2} = - \frac{m_{b} b r \sin \alpha p_{2}}{ f(\alpha) h } \left[ m_{b} b \cos \alpha"
+    r" \dot{\alpha} + "
     r"p_{1} \right] + u_{2},\ u_{2}=\frac{r(\tau_{2}-\tau_{1})}{d}",
     corrected=r"\dot{p}_{2} = - \frac{m_{b} b r \sin \alpha p_{2}}{ f(\alpha) h } \left[ p_{1} - r m_{b} b \cos \alpha "
     r"\dot{\alpha} \right] + u_{2},\ u_{2}=\frac{d(\tau_{2}-\tau_{1})}{2r},\ " + _F_CORRECTED,

@@ -1,5 +1,7 @@
-r"""Entries of section 2 (System description): constraints, Ehresmann connection,
-Lagrangian, constrained Lagrangian, curvature, reduced Euler-Lagrange equations.
+r"""Entries of section 2 (System description).
+
+constraints, Ehresmann connection, Lagrangian, constrained Lagrangian, curvature, reduced
+Euler-Lagrange equations.
 """
 
 from __future__ import annotations
@@ -299,7 +301,8 @@ def _connection_theta(c, corrected):
 _LAGRANGIAN_LATEX = (
     r"L(q,\dot{q}) = \frac{1}{2}(m_{b} + 2m_{W})\dot{x}^{2} + \frac{1}{2}(m_{b} + 2m_{W}) \dot{y}^{2} + "
     r"\frac{1}{2}I_{\theta}(\alpha) \dot{\theta}^{2} + \frac{1}{2}(m_{b}b^{2} + I_{Byy}) \dot{\alpha}^{2} + "
-    r"\frac{1}{2} I_{Wyy} (\dot{\phi}_{1}^{2} + \dot{\phi}_{2}^{2}) - m_{b}b \sin \alpha \sin \theta \dot{x}\dot{\theta} "
+    r"\frac{1}{2} I_{Wyy} (\dot{\phi}_{1}^{2} + \dot{\phi}_{2}^{2}) - m_{b}b \sin \alpha \sin \theta"
+    r" \dot{x}\dot{\theta} "
     r"+ m_{b}b \cos \alpha \cos \theta \dot{\alpha} \dot{x} + m_{b}b \sin \alpha \cos \theta \dot{\theta} \dot{y} + "
     r"m_{b}b \cos \alpha \sin \theta \dot{\alpha} \dot{y} - m_{b}b g \cos \alpha"
 )
@@ -368,9 +371,12 @@ def _case1_metric(c):
     "L_c.definition",
     section=S2,
     title="constrained Lagrangian by substitution",
-    printed=r"L_{c}(\alpha, \dot{\alpha}, \dot{\phi}_{1}, \dot{\phi}_{2}) = L (\theta,\alpha, r \cos \theta (\dot{\phi}_{1}"
-    r" + \dot{\phi}_{2}), r\sin \theta (\dot{\phi}_{1} + \dot{\phi}_{2}), \frac{r}{d}(\dot{\phi}_{2} - \dot{\phi}_{2}))",
-    corrected=r"L_{c}(\alpha, \dot{\alpha}, \dot{\phi}_{1}, \dot{\phi}_{2}) = L (\theta,\alpha, \frac{r}{2} \cos \theta "
+    printed=r"L_{c}(\alpha, \dot{\alpha}, \dot{\phi}_{1}, \dot{\phi}_{2}) = L (\theta,\alpha, r \cos \theta"
+    r" (\dot{\phi}_{1}"
+    r" + \dot{\phi}_{2}), r\sin \theta (\dot{\phi}_{1} + \dot{\phi}_{2}), \frac{r}{d}(\dot{\phi}_{2} -"
+    r" \dot{\phi}_{2}))",
+    corrected=r"L_{c}(\alpha, \dot{\alpha}, \dot{\phi}_{1}, \dot{\phi}_{2}) = L (\theta,\alpha, \frac{r}{2} \cos"
+    r" \theta "
     r"(\dot{\phi}_{1} + \dot{\phi}_{2}), \frac{r}{2}\sin \theta (\dot{\phi}_{1} + \dot{\phi}_{2}), "
     r"\frac{r}{d}(\dot{\phi}_{2} - \dot{\phi}_{1}))",
     dims="kg m^2 s^-2",
@@ -538,7 +544,8 @@ for _beta, (_id, _latex) in enumerate((("eq:2:1", _EQ21), ("eq:2:2", _EQ22), ("e
     "curvature.formula",
     section=S2,
     title="curvature of the Ehresmann connection in coordinates",
-    printed=r"B_{\beta \gamma}^{b} = \frac{\partial A_{\beta}^{b}}{\partial r^{\gamma}} - \frac{\partial A_{\gamma}^{b}}"
+    printed=r"B_{\beta \gamma}^{b} = \frac{\partial A_{\beta}^{b}}{\partial r^{\gamma}} - \frac{\partial"
+    r" A_{\gamma}^{b}}"
     r"{\partial r^{\beta}} + A_{\beta}^{a} \frac{\partial A_{\gamma}^{b}}{\partial s^{a}} - A_{\gamma}^{a}"
     r"\frac{\partial A_{\beta}^{b}}{\partial s^{a}}",
     dims={"x": "m", "y": "m", "theta": "1"},

@@ -1,5 +1,7 @@
-r"""Entries of section 3 about the symmetry groups: actions, invariance, generators
-of D, the orbit directions in D (Case I: SE(2); Case II: SE(2) x S^1).
+r"""Entries of section 3 about the symmetry groups.
+
+actions, invariance, generators of D, the orbit directions in D (Case I: SE(2); Case II: SE(2) x
+S^1).
 """
 
 from __future__ import annotations
@@ -91,7 +93,8 @@ _INVARIANCE_DIMS = {"lagrangian": "kg m^2 s^-2", **{f"distribution.{r}": "m s^-1
     "case1.invariance",
     section=C1,
     title="L and D invariant under the SE(2) action",
-    printed=r"(x,y,\theta, \alpha, \phi_{1}, \phi_{2}) \longmapsto (x \cos \bar{\theta} - y \sin \bar{\theta} + \bar{x}, "
+    printed=r"(x,y,\theta, \alpha, \phi_{1}, \phi_{2}) \longmapsto (x \cos \bar{\theta} - y \sin \bar{\theta} +"
+    r" \bar{x}, "
     r"x \sin \bar{\theta} + y \cos \bar{\theta} + \bar{y}, \theta + \bar{\theta}, \alpha, \phi_{1}, \phi_{2})",
     dims=_INVARIANCE_DIMS,
     diagnosis="holds: Pinocchio's L and D are unchanged by the printed action",
@@ -194,7 +197,8 @@ _MEMBER_DIMS = dict.fromkeys(_ROWS, "m s^-1")
     title="X1 lies in D",
     printed=r"X_{1} = \cos \theta \frac{\partial}{\partial x} - \sin \theta \frac{\partial}{\partial y} + \frac{1}{r} "
     r"\frac{\partial}{\partial \phi_{1}} + \frac{1}{r} \frac{\partial}{\partial \phi_{2}}",
-    corrected=r"X_{1} = \cos \theta \frac{\partial}{\partial x} + \sin \theta \frac{\partial}{\partial y} + \frac{1}{r} "
+    corrected=r"X_{1} = \cos \theta \frac{\partial}{\partial x} + \sin \theta \frac{\partial}{\partial y} +"
+    r" \frac{1}{r} "
     r"\frac{\partial}{\partial \phi_{1}} + \frac{1}{r} \frac{\partial}{\partial \phi_{2}}",
     dims=_MEMBER_DIMS,
     diagnosis="sign of the d/dy component: moving along the heading is cos(theta) d/dx + sin(theta) d/dy",
@@ -222,7 +226,8 @@ def _x2_entry(c, corrected):
     title="X3 lies in D",
     printed=r"X_{3} = \frac{\partial}{\partial \theta} + \frac{d}{r} \frac{\partial}{\partial \phi_{1}} - \frac{d}{r} "
     r"\frac{\partial}{\partial \phi_{2}}",
-    corrected=r"X_{3} = \frac{\partial}{\partial \theta} - \frac{d}{2r} \frac{\partial}{\partial \phi_{1}} + \frac{d}{2r} "
+    corrected=r"X_{3} = \frac{\partial}{\partial \theta} - \frac{d}{2r} \frac{\partial}{\partial \phi_{1}} +"
+    r" \frac{d}{2r} "
     r"\frac{\partial}{\partial \phi_{2}}",
     dims=_MEMBER_DIMS,
     diagnosis="turning in place counter-clockwise rolls the left wheel back: the signs are swapped, and the "
@@ -320,7 +325,8 @@ def _phi_sum(c, corrected):
     "case2.phi_mean",
     section=C2,
     title="phi_dot = (phi1_dot + phi2_dot)/2 gives the forward velocity r phi_dot",
-    printed=r"\dot{\phi} = \left( \frac{\dot{\phi}_{1} + \dot{\phi}_{2}}{2} \right),\ \text{forward velocity } r \dot{\phi}",
+    printed=r"\dot{\phi} = \left( \frac{\dot{\phi}_{1} + \dot{\phi}_{2}}{2} \right),\ \text{forward velocity } r"
+    r" \dot{\phi}",
     dims="m s^-1",
     diagnosis="holds with absolute wheel angles",
 )
@@ -394,7 +400,8 @@ def _x1_case2(c, corrected):
     title="X1 (Case II) lies in D",
     printed=r"X_{1} = \cos \theta \frac{\partial}{\partial x} - \sin \theta \frac{\partial}{\partial y} + \frac{1}{r} "
     r"\frac{\partial}{\partial \phi}",
-    corrected=r"X_{1} = \cos \theta \frac{\partial}{\partial x} + \sin \theta \frac{\partial}{\partial y} + \frac{1}{r} "
+    corrected=r"X_{1} = \cos \theta \frac{\partial}{\partial x} + \sin \theta \frac{\partial}{\partial y} +"
+    r" \frac{1}{r} "
     r"\frac{\partial}{\partial \phi}",
     dims=_MEMBER_DIMS,
     diagnosis="sign of the d/dy component (as X1.case1)",
@@ -434,7 +441,8 @@ def _x3_c2(c, corrected):
     "S_q.case2",
     section=C2,
     title="D meets the orbit directions in span{r-rolling, yaw}",
-    printed=r"\mathcal{S}_{q} = \mathcal{D}_{q} \cap T_{q}\mbox{Orb}(q) = \lbrace \cos \theta \frac{\partial}{\partial x} "
+    printed=r"\mathcal{S}_{q} = \mathcal{D}_{q} \cap T_{q}\mbox{Orb}(q) = \lbrace \cos \theta"
+    r" \frac{\partial}{\partial x} "
     r"+ \sin \theta \frac{\partial}{\partial y} + \frac{1}{r} \frac{\partial}{\partial \phi}, \quad \frac{\partial}"
     r"{\partial \theta } \rbrace",
     dims={**{f"rolling.{r}": "m s^-1" for r in _ROWS}, **{f"yaw.{r}": "m s^-1" for r in _ROWS}, "dimension": "1"},
@@ -527,7 +535,8 @@ _XIQ_DIMS = {f"xi{i}.{q}": ("m" if (i == 1 and q in ("x", "y")) else "1") for i 
     "xi_Q.case2",
     section=C2,
     title="the sections (xi_1)_Q, (xi_2)_Q of S_q",
-    printed=r"(\xi^{q}_{1})_{Q} = r \cos \theta \frac{\partial}{\partial x} + r \sin \theta \frac{\partial}{\partial y} "
+    printed=r"(\xi^{q}_{1})_{Q} = r \cos \theta \frac{\partial}{\partial x} + r \sin \theta \frac{\partial}{\partial"
+    r" y} "
     r"+ \frac{\partial}{\partial \phi}, \quad (\xi^{q}_{2})_{Q} = \frac{\partial}{\partial \theta}",
     dims=_XIQ_DIMS,
     diagnosis="holds: they are the rolling and yaw directions of D with the pitch held",
@@ -572,7 +581,8 @@ def _xi(c, corrected):
     "body_velocity",
     section=C2,
     title="body velocity xi = g^{-1} g_dot",
-    printed=r"\begin{bmatrix} \xi_{1} \\ \xi_{2} \\ \xi_{3} \\ \xi_{4} \end{bmatrix} = \begin{bmatrix} \cos \theta \dot{x} "
+    printed=r"\begin{bmatrix} \xi_{1} \\ \xi_{2} \\ \xi_{3} \\ \xi_{4} \end{bmatrix} = \begin{bmatrix} \cos \theta"
+    r" \dot{x} "
     r"+ \sin \theta \dot{y} \\ - \sin \theta \dot{x} + \cos \theta \dot{y} \\ \dot{\theta} \\ \dot{\phi} \end{bmatrix}",
     dims={"xi1": "m s^-1", "xi2": "m s^-1"},
     diagnosis="holds: Pinocchio's planar joint velocity is the body-frame SE(2) velocity",

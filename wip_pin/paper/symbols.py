@@ -45,7 +45,7 @@ def m_total(c):
 
 @memo
 def I_theta(c, corrected: bool = False):
-    r"""I_theta(alpha) [kg m^2].
+    r"""Yaw inertia of the whole robot at pitch alpha, I_theta [kg m^2].
 
     Printed: 2 I_Wzz + I_Bz cos^2 + 2 m_W d^2 + (I_Bxx + m_B b^2) sin^2.
     Corrected: the wheels' masses sit at d/2 from the yaw axis: m_W d^2 / 2.

@@ -1,0 +1,166 @@
+"""The truth side of the paper check, checked against second computations."""
+
+import numpy as np
+import pinocchio as pin
+import pytest
+from robots import relative_difference
+
+import wip_pin
+from wip_pin.dynamics import compute_momentum_rates
+from wip_pin.paper import REGISTRY
+from wip_pin.paper.calculus import d_dcoordinate, d_dvelocity
+from wip_pin.paper.check import UNIT_READING, CheckError, _evaluate, _Scales, run_check
+from wip_pin.paper.context import Context
+from wip_pin.paper.entry import Entry, TrueTerm
+from wip_pin.paper.readings import ALL_READINGS
+from wip_pin.paper.se2 import compose, spatial_to_body
+from wip_pin.paper.truth import Truth, rescale_parameters, rescale_sample, sample_states
+from wip_pin.paper.units import RESCALE_FACTORS, format_units, measure_exponents, parse_units
+
+#: Agreement between two exact computations of the same quantity [-] (rounding).
+EXACT = 1e-12
+#: Pitch stencil vs a central difference with a different step: the central
+#: difference's own truncation error (~h^2 |M'''| with h = 1e-4) dominates.
+STENCIL_AGREEMENT = 1e-7
+
+
+@pytest.fixture(scope="module")
+def truth():
+    wip = wip_pin.load_wip(wip_pin.WipParameters.default())
+    return Truth(wip, sample_states(40, seed=4))
+
+
+def test_accelerations_match_the_kkt_solve(truth):
+    wip = truth.wip
+    for torque in ("zero", "random", "random-no-reaction"):
+        a = truth.accelerations(torque)
+        Q = truth.generalized_force(torque)
+        for i in range(len(truth.sample)):
+            expected = pin.forwardDynamics(
+                wip.model,
+                wip.data,
+                truth.q[i],
+                truth.v[i],
+                Q[i],
+                wip_pin.compute_constraint_matrix(wip, truth.q[i]),
+                np.zeros(3),
+                0.0,
+            )
+            assert relative_difference(a[i], expected) < EXACT
+
+
+def test_momentum_rates_match_the_coriolis_path(truth):
+    rates = truth.momentum_rates("random")
+    for i in range(len(truth.sample)):
+        expected = compute_momentum_rates(truth.wip, truth.q[i], truth.v[i], truth.sample.tau[i])
+        assert relative_difference(rates[i], expected) < 1e-10
+
+
+def test_pitch_stencil_matches_central_differences(truth):
+    wip, h = truth.wip, 1e-4
+    for i in range(10):
+        plus, minus = truth.q[i].copy(), truth.q[i].copy()
+        plus[4] += h
+        minus[4] -= h
+        fd = (pin.crba(wip.model, wip.data, plus) - pin.crba(wip.model, wip.data, minus)) / (2 * h)
+        assert np.abs(truth.dM[i] - fd).max() < STENCIL_AGREEMENT * np.abs(truth.M[i]).max()
+
+
+def test_mass_matrix_depends_on_the_pitch_only(truth):
+    """What the stencil assumes: M(q) changes with alpha alone (symmetric robot)."""
+    wip = truth.wip
+    q = truth.q[0].copy()
+    base = pin.crba(wip.model, wip.data, q).copy()
+    moved = wip.configuration(x=3.0, y=-1.0, theta=2.0, alpha=q[4], phi_left=1.0, phi_right=-2.0)
+    assert np.abs(pin.crba(wip.model, wip.data, moved) - base).max() < EXACT * np.abs(base).max()
+
+
+def test_se2_operations_match_pinocchio(rng):
+    def se3(g):
+        return pin.SE3(pin.utils.rpyToMatrix(0.0, 0.0, g[2]), np.array([g[0], g[1], 0.0]))
+
+    g = rng.uniform(-3, 3, (20, 3))
+    h = rng.uniform(-3, 3, (20, 3))
+    twists = rng.normal(size=(20, 3))
+    gh = compose(g, h)
+    body = spatial_to_body(g, twists)
+    for i in range(20):
+        product = se3(g[i]) * se3(h[i])
+        assert np.allclose(product.translation[:2], gh[i, :2], atol=EXACT)
+        assert np.allclose(product.rotation, pin.utils.rpyToMatrix(0.0, 0.0, gh[i, 2]), atol=EXACT)
+        motion = se3(g[i]).actInv(
+            pin.Motion(np.array([twists[i, 0], twists[i, 1], 0.0]), np.array([0.0, 0.0, twists[i, 2]]))
+        )
+        assert np.allclose([motion.linear[0], motion.linear[1], motion.angular[2]], body[i], atol=EXACT)
+
+
+def test_truth_terms_have_the_declared_units():
+    """Pinocchio is dimensionally consistent: every truth term must scale with its declared units."""
+    params = wip_pin.WipParameters.default()
+    sample = sample_states(5, seed=8)
+    contexts = [Context(Truth(wip_pin.load_wip(params), sample), UNIT_READING)]
+    for axis, factor in enumerate(RESCALE_FACTORS):
+        units = [1.0, 1.0, 1.0]
+        units[axis] = factor
+        scaled = Truth(wip_pin.load_wip(rescale_parameters(params, *units)), rescale_sample(sample, *units))
+        contexts.append(Context(scaled, UNIT_READING))
+    checked = 0
+    for entry in REGISTRY.entries:
+        evaluations = [entry.terms(ctx, True if entry.has_alternative else False) for ctx in contexts]
+        for name, terms in evaluations[0].items():
+            scale = _Scales(entry, (params.total_mass, params.com_distance, params.gravity))[name]
+            for k, term in enumerate(terms):
+                if not isinstance(term, TrueTerm):
+                    continue
+                values = [np.asarray(ev[name][k].value, dtype=float) for ev in evaluations]
+                exponents = measure_exponents(values[0], values[1:], 1e-12 * scale)
+                if exponents is None:
+                    continue
+                assert exponents == parse_units(entry.units_of(name)), (entry.id, name, k, exponents)
+                checked += 1
+    assert checked > 100
+
+
+def test_units_round_trip():
+    for text in ("kg m^2 s^-2", "m", "1", "kg^-1 m^-2", "s^-1"):
+        assert format_units(parse_units(text)) == text
+
+
+def test_exact_derivatives():
+    class Values:
+        memo = None
+        alpha = np.array([0.3, -1.1])
+        w = np.array([2.0, -0.5])
+
+    assert np.allclose(d_dcoordinate(lambda c: np.sin(c.alpha), Values(), "alpha"), np.cos(Values.alpha), atol=1e-15)
+    quadratic = lambda c: 3.0 * c.w**2 + 2.0 * c.w * np.cos(c.alpha)  # noqa: E731
+    assert np.allclose(
+        d_dvelocity(quadratic, Values(), "w", 1.0), 6.0 * Values.w + 2.0 * np.cos(Values.alpha), atol=1e-14
+    )
+
+
+def test_printed_lc_matrix_form_equals_its_expression(truth):
+    """The printed L_c written as 1/2 nu^T K nu - V (used for derivatives) is the printed expression."""
+    from wip_pin.paper import symbols
+    from wip_pin.paper.entries_section2 import lc_metric
+
+    for reading in ALL_READINGS[:4]:
+        ctx = Context(truth, reading)
+        nu = np.column_stack([ctx.alphadot, ctx.phi1dot, ctx.phi2dot])
+        for corrected in (False, True):
+            K = lc_metric(ctx, corrected)
+            quadratic = 0.5 * np.einsum("ni,nij,nj->n", nu, K, nu) - ctx.m_b * ctx.b * ctx.g * (np.cos(ctx.alpha) - 1)
+            expression = symbols.constrained_lagrangian_case1(ctx, ctx.alphadot, ctx.phi1dot, ctx.phi2dot, corrected)
+            assert np.allclose(quadratic, expression, rtol=1e-13, atol=1e-15)
+
+
+def test_a_nan_term_is_an_error_not_a_verdict(truth):
+    def broken(ctx, corrected=False):
+        return {"": [ctx.alpha * np.nan, ctx.alpha]}
+
+    entry = Entry(id="broken", section="Appendix", title="t", printed_latex="x", terms=broken, dims={"": "1"})
+    ctx = Context(truth, ALL_READINGS[0])
+    with pytest.raises(CheckError, match="not finite"):
+        _evaluate(entry, ctx, False, _Scales(entry, (1.0, 1.0, 9.81)))
+    with pytest.raises(CheckError):
+        run_check(wip_pin.WipParameters.default(), states=5, entries=[entry], units=False)

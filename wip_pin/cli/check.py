@@ -1,0 +1,72 @@
+"""``wip-pin check``: every equation of the paper against Pinocchio, with an errata report."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+
+from ..exceptions import ChoiceError
+from ..progress import ProgressBar
+from .common import add_robot_options, load_robot, write_text_output
+
+
+def add_parser(subparsers) -> None:
+    parser = subparsers.add_parser(
+        "check",
+        help="check every equation of the paper against Pinocchio (the main job)",
+        description=(
+            "Evaluate every equation of Gajbhiye, Banavar & Delgado, 'Symmetries in the wheeled inverted pendulum "
+            "mechanism' (sections 2-3 and the appendix), as printed and as corrected, against the Pinocchio model "
+            "of the robot at random states, under each reading of the paper's conventions (d as track or "
+            "half-track; absolute or relative wheel angles; zero torque, motor torques with or without their "
+            "reaction on the body). Prints a table (id | verdict | residual | holds under | diagnosis); --json "
+            "and --markdown write the full report and an errata document. Exit status: 0 when every corrected "
+            "form holds, 1 when one does not (a bug of ours), 2 for bad input."
+        ),
+    )
+    add_robot_options(parser)
+    parser.add_argument("--states", type=int, default=2000, metavar="N", help="number of random states (default 2000)")
+    parser.add_argument("--seed", type=int, default=0, help="seed of the random states (default 0)")
+    parser.add_argument("--json", metavar="FILE", help="write the report as JSON (schema in the README)")
+    parser.add_argument("--markdown", metavar="FILE", help="write the errata document as Markdown")
+    parser.add_argument("--only", metavar="ID", nargs="+", help="check only these entries (ids as in the table)")
+    parser.add_argument("--quiet", action="store_true", help="print only the summary line")
+    parser.add_argument(
+        "--progress", action="store_true", default=None, help="show progress even when not on a terminal"
+    )
+    parser.set_defaults(func=run)
+
+
+def run(args: argparse.Namespace) -> int:
+    from ..paper import REGISTRY, run_check
+    from ..paper.check import check_sizes
+    from ..paper.report import report_to_json, report_to_markdown, report_to_table
+
+    check_sizes(args.states, args.seed)
+    entries = None
+    if args.only:
+        known = {e.id: e for e in REGISTRY.entries}
+        for name in args.only:
+            if name not in known:
+                raise ChoiceError("paper entry", name, known)
+        entries = [known[name] for name in args.only]
+    wip = load_robot(args)
+    with ProgressBar("check", total=args.states, unit="states", enabled=args.progress) as bar:
+        report = run_check(
+            wip, states=args.states, seed=args.seed, entries=entries, progress=lambda d, t: bar.update(d)
+        )
+    if args.json:
+        write_text_output(args, args.json, report_to_json(report))
+    if args.markdown:
+        write_text_output(args, args.markdown, report_to_markdown(report))
+    table = report_to_table(report)
+    if args.quiet:
+        sys.stdout.write(table.strip().splitlines()[-1] + "\n")
+    else:
+        sys.stdout.write(table)
+    failures = report.failures_of_corrections
+    if failures:
+        names = ", ".join(r.entry.id for r in failures)
+        print(f"wip-pin check: corrected forms that do not hold (a bug of wip_pin): {names}", file=sys.stderr)
+        return 1
+    return 0
