@@ -21,11 +21,11 @@ import time
 from pathlib import Path
 
 import numpy as np
-from wip_pin.viewer import SceneOptions, export_html
 
 import wip_pin
 from wip_pin.constraints import compute_distribution_basis
 from wip_pin.trajectory import Trajectory
+from wip_pin.viewer import SceneOptions, export_html
 
 #: Issue 5's targets for 10 s at 60 fps.
 TARGET_SECONDS = 2.0

@@ -20,12 +20,12 @@ from pathlib import Path
 
 import pytest
 from test_viewer_trajectories import rolling_trajectory
-from wip_pin.viewer.live import PlaybackReport
-from wip_pin.viewer.server_process import PARENT_POLL_PERIOD
 
 import wip_pin
 from wip_pin.cli import main
 from wip_pin.trajectory import save_trajectory
+from wip_pin.viewer.live import PlaybackReport
+from wip_pin.viewer.server_process import PARENT_POLL_PERIOD
 
 #: Longest wait for a line of the command's output (a start on a loaded 2-core machine) [s].
 OUTPUT_TIMEOUT = 60.0

@@ -7,6 +7,7 @@ import os
 import pytest
 from test_viewer_cli import EXIT_TIMEOUT, check_loopback_only, is_gone, server_processes, wait_until
 from test_viewer_trajectories import rolling_trajectory
+
 from wip_pin.viewer import HostError, LiveViewer, MeshcatServer, ViewerError, check_host
 from wip_pin.viewer.server import RemoteViewerWarning
 

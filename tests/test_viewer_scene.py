@@ -18,6 +18,9 @@ import umsgpack
 from pinocchio.visualize import MeshcatVisualizer
 from robots import segway_parameters
 from test_viewer_trajectories import rolling_pose, rolling_trajectory
+
+import wip_pin
+from wip_pin.constraints import compute_contact_kinematics
 from wip_pin.viewer import SceneOptions, build_html, export_html
 from wip_pin.viewer.framing import (
     CAMERA_FIELD_OF_VIEW,
@@ -38,9 +41,6 @@ from wip_pin.viewer.scene import (
     robot_node_path,
 )
 from wip_pin.viewer.tracks import build_animation
-
-import wip_pin
-from wip_pin.constraints import compute_contact_kinematics
 
 #: Pose agreement between the scene's tracks and closed forms [m] / [-]:
 #: both are double-precision evaluations of the same rigid motions, apart

@@ -15,6 +15,15 @@ from .constraints import (
     compute_contact_velocities,
     compute_distribution_basis,
 )
+from .control import (
+    LqrController,
+    LqrWeights,
+    SpeedProfile,
+    ZeroTorque,
+    compute_torque_limit,
+    design_lqr,
+    linearise_upright,
+)
 from .coordinates import (
     WHEEL_ANGLE_CONVENTIONS,
     absolute_wheel_angle,
@@ -24,6 +33,7 @@ from .coordinates import (
     relative_wheel_angle,
     velocity_from_rates,
 )
+from .crosscheck import CorrectedCase2System, compare_with_case2
 from .dynamics import (
     ConstrainedDynamics,
     compute_constrained_dynamics,
@@ -47,8 +57,12 @@ from .exceptions import (
     UrdfError,
     WipError,
 )
+from .invariants import RunInvariants, compute_run_invariants
 from .model import WipModel, load_wip
 from .parameters import WipParameters, load_parameters, save_parameters
+from .scenarios import SCENARIOS, Scenario, ScenarioResult, evaluate_scenario, get_scenario, run_scenario
+from .simulate import InitialState, SimulationError, SimulationOptions, simulate
+from .trajectory import Trajectory, load_trajectory, save_trajectory
 from .urdf import build_urdf
 from .urdf_reader import WipStructure, inspect_urdf, read_parameters
 
@@ -56,6 +70,30 @@ __version__ = "0.1.0"
 
 __all__ = [
     "BASES",
+    "SCENARIOS",
+    "CorrectedCase2System",
+    "InitialState",
+    "LqrController",
+    "LqrWeights",
+    "RunInvariants",
+    "Scenario",
+    "ScenarioResult",
+    "SimulationError",
+    "SimulationOptions",
+    "SpeedProfile",
+    "Trajectory",
+    "ZeroTorque",
+    "compare_with_case2",
+    "compute_run_invariants",
+    "compute_torque_limit",
+    "design_lqr",
+    "evaluate_scenario",
+    "get_scenario",
+    "linearise_upright",
+    "load_trajectory",
+    "run_scenario",
+    "save_trajectory",
+    "simulate",
     "WHEEL_ANGLE_CONVENTIONS",
     "ChoiceError",
     "ConstrainedDynamics",

@@ -328,4 +328,12 @@ def load_wip(
     raise TypeError(f"load_wip: source must be WipParameters, a path or URDF text, not {type(source).__name__}")
 
 
-__all__ = ["AXLE_FRAME", "PITCH_JOINT", "PLANAR_JOINT", "WipModel", "build_pinocchio_model", "build_root_model", "load_wip"]
+__all__ = [
+    "AXLE_FRAME",
+    "PITCH_JOINT",
+    "PLANAR_JOINT",
+    "WipModel",
+    "build_pinocchio_model",
+    "build_root_model",
+    "load_wip",
+]

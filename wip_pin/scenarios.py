@@ -44,7 +44,7 @@ from .control import LqrController, LqrWeights, SpeedProfile, ZeroTorque, comput
 from .exceptions import ChoiceError, ParameterError
 from .model import WipModel
 from .parameters import WipParameters
-from .simulate import DEFAULT_ATOL, DEFAULT_DT, DEFAULT_RTOL, InitialState, SimulationOptions, simulate
+from .simulate import DEFAULT_ATOL, DEFAULT_DT, DEFAULT_RTOL, InitialState, ReducedSystem, SimulationOptions, simulate
 from .trajectory import Trajectory
 
 #: |alpha| below which the body counts as upright [rad] (0.57 degree).
@@ -436,6 +436,7 @@ def run_scenario(
     model_wip: WipModel | None = None,
     progress: Callable[[float], None] | None = None,
     robust: bool | None = None,
+    system: ReducedSystem | None = None,
 ) -> tuple[Trajectory, ScenarioResult]:
     """Run a scenario on the full Pinocchio dynamics of ``wip`` and evaluate it.
 
@@ -451,6 +452,8 @@ def run_scenario(
         progress: Progress callback (simulated time [s]).
         robust: Judge against the robust settling deadline; default: when
             ``model_wip`` is given (the controller's model is deliberately wrong).
+        system: The right-hand side to integrate (default: Pinocchio's reduced
+            dynamics; see :mod:`wip_pin.crosscheck` for the corrected Case II one).
 
     Returns:
         (trajectory, result); the result is also in ``metadata["scenario_result"]``.
@@ -469,6 +472,7 @@ def run_scenario(
         scenario.initial,
         options,
         controller,
+        system=system,
         progress=progress,
         metadata={"scenario": scenario.name, "scenario_description": scenario.description, "torque_limit": limit},
     )

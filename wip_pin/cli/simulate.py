@@ -92,7 +92,17 @@ def add_parser(subparsers) -> None:
     out = parser.add_argument_group("output")
     out.add_argument("--out", metavar="FILE.npz", help="write the trajectory (wip_pin .npz format)")
     out.add_argument("--plot", metavar="FILE.png", help="write a PNG of alpha, v, yaw rate, torques, energy, p, path")
+    out.add_argument(
+        "--html", metavar="FILE.html", help="write a standalone HTML replay (plays from file://, no server)"
+    )
     out.add_argument("--json", action="store_true", help="print the summary as JSON instead of a table")
+    how.add_argument(
+        "--no-crosscheck",
+        dest="crosscheck",
+        action="store_false",
+        help="skip the second run on the paper's corrected Case II equations (done by default when the robot "
+        "is expressible as WipParameters)",
+    )
     progress = out.add_mutually_exclusive_group()
     progress.add_argument(
         "--progress", dest="progress", action="store_true", default=None, help="always show progress on stderr"
@@ -123,9 +133,10 @@ def select_scenario(args: argparse.Namespace) -> Scenario:
 
 def check_outputs(args: argparse.Namespace) -> None:
     """Refuse unusable output paths before the run, not after it."""
-    paths = [p for p in (args.out, args.plot) if p]
-    if args.out and args.plot and Path(args.out).resolve() == Path(args.plot).resolve():
-        raise OutputError(args.plot, "is also the --out file; choose two different files")
+    paths = [p for p in (args.out, args.plot, args.html) if p]
+    resolved = [Path(p).resolve() for p in paths]
+    if len(set(resolved)) != len(resolved):
+        raise OutputError(paths[-1], "is given for two outputs (--out, --plot, --html); choose different files")
     for path in paths:
         target = check_output_path(args, path)
         directory = target.parent if str(target.parent) else Path(".")
@@ -145,6 +156,11 @@ def write_outputs(args: argparse.Namespace, trajectory: Trajectory) -> None:
 
         write_plot(trajectory, check_output_path(args, args.plot))
         print(f"wrote {args.plot}", file=sys.stderr)
+    if args.html:
+        from ..viewer import export_html
+
+        export_html(trajectory, check_output_path(args, args.html))
+        print(f"wrote {args.html}", file=sys.stderr)
 
 
 def summary(trajectory: Trajectory, result: ScenarioResult, source: str) -> dict[str, Any]:
@@ -219,6 +235,14 @@ def print_table(facts: dict[str, Any], scenario: Scenario) -> None:
         rows.append(("path closure", _format_value(figures["closure_distance"], "m")))
     for label, shown in rows:
         print(f"  {label:<20} {shown:<24} {required.get(label, '')}".rstrip())
+    crosscheck = facts.get("case2_crosscheck")
+    if crosscheck is not None:
+        print("second model (the paper's corrected Case II equations, same controller and integrator):")
+        print(f"  {'max path distance':<20} {crosscheck['position']: .3e} m")
+        print(f"  {'max |alpha diff|':<20} {crosscheck['pitch']: .3e} rad")
+        print(f"  {'max |nu diff|':<20} {crosscheck['velocity']: .3e} (rad/s, m/s)")
+    elif facts.get("case2_crosscheck_skipped"):
+        print(f"second model: skipped ({facts['case2_crosscheck_skipped']})")
     if figures["judged"]:
         print("verdict: " + ("PASS" if figures["passed"] else "FAIL: " + "; ".join(figures["failures"])))
 
@@ -230,21 +254,26 @@ def run(args: argparse.Namespace) -> int:
     wip = load_robot(args)
     scenario.initial.check(wip)
     torque_limit = compute_torque_limit(wip) if args.torque_limit is None else check_torque_limit(args.torque_limit)
+    run_options = dict(
+        dt=args.dt, integrator=args.integrator, rtol=args.rtol, atol=args.atol, torque_limit=torque_limit
+    )
     with ProgressBar("simulate", scenario.duration, "s", enabled=args.progress) as bar:
-        trajectory, result = run_scenario(
-            wip,
-            scenario,
-            dt=args.dt,
-            integrator=args.integrator,
-            rtol=args.rtol,
-            atol=args.atol,
-            torque_limit=torque_limit,
-            progress=bar.update,
-        )
+        trajectory, result = run_scenario(wip, scenario, progress=bar.update, **run_options)
     for event in trajectory.metadata["events"]:
         print(f"wip-pin simulate: {event['message']}", file=sys.stderr)
     write_outputs(args, trajectory)
     facts = summary(trajectory, result, wip.source)
+    if not args.crosscheck:
+        facts["case2_crosscheck_skipped"] = "--no-crosscheck"
+    elif wip.params is None:
+        facts["case2_crosscheck_skipped"] = "the robot is not expressible as WipParameters"
+    else:
+        from ..crosscheck import compare_with_case2
+
+        with ProgressBar("second model", scenario.duration, "s", enabled=args.progress) as bar:
+            facts["case2_crosscheck"] = compare_with_case2(
+                wip, trajectory, scenario, progress=bar.update, **run_options
+            ).to_dict()
     if args.json:
         print(json.dumps(facts, indent=2))
     else:
