@@ -210,14 +210,3 @@ def compute_distribution_basis(
     rhs = np.vstack([np.zeros((3, 3)), np.eye(3)])
     return np.linalg.solve(np.vstack([A, E]), rhs)
 
-
-def compute_basis_derivative_product(
-    wip: WipModel, q: np.ndarray, nu: np.ndarray, basis: str = "body", wheel_angles: str = "absolute"
-) -> np.ndarray:
-    """S_dot nu (nv,) along the motion with velocity v = S(q) nu."""
-    A = compute_constraint_matrix(wip, q)
-    E = selection_matrix(wip, basis, wheel_angles)
-    stacked = np.vstack([A, E])
-    S = np.linalg.solve(stacked, np.vstack([np.zeros((3, 3)), np.eye(3)]))
-    drift = compute_constraint_drift(wip, q, S @ np.asarray(nu, dtype=float))
-    return np.linalg.solve(stacked, np.concatenate([-drift, np.zeros(3)]))
