@@ -15,8 +15,13 @@ RNEA and ABA agree; with two plain joints every algorithm agrees (see
 
 from __future__ import annotations
 
+import contextlib
 import math
+import os
+import sys
+import tempfile
 import xml.etree.ElementTree as ET
+from collections.abc import Iterator
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -36,6 +41,13 @@ PITCH_JOINT = "root_pitch"
 AXLE_FRAME = "wip_pin_axle_midpoint"
 #: Name of the link added when the URDF's body frame is not at the axle.
 AXLE_LINK = "wip_pin_axle"
+
+#: Largest condition number of the mass matrix M (upright, at rest) of a
+#: robot this tool accepts [-]. Accelerations lose about log10(cond) of the
+#: 16 digits of double precision: beyond 1e12 fewer than 4 remain, which is
+#: a degenerate robot (a massless wheel, a typo of many orders of magnitude)
+#: rather than a real one (the test robots are near 1e4).
+MASS_MATRIX_CONDITION_LIMIT = 1e12
 
 
 def _axle_at_origin(urdf_text: str, structure: WipStructure) -> str:
@@ -74,6 +86,81 @@ def build_pinocchio_model(urdf: str, wheel_radius: float) -> pin.Model:
     root, frame = build_root_model(wheel_radius)
     body = pin.buildModelFromXML(urdf)
     return pin.appendModel(root, body, frame, pin.SE3.Identity())
+
+
+@contextlib.contextmanager
+def _native_stderr_captured() -> Iterator[list[str]]:
+    """Collect what native code writes to file descriptor 2 (urdfdom's parser messages).
+
+    Yields a list that holds the captured text once the block has ended.
+    """
+    captured: list[str] = []
+    sys.stderr.flush()
+    try:
+        saved = os.dup(2)
+    except OSError:  # no file descriptor 2: nothing to capture
+        yield captured
+        return
+    with tempfile.TemporaryFile() as sink:
+        os.dup2(sink.fileno(), 2)
+        try:
+            yield captured
+        finally:
+            os.dup2(saved, 2)
+            os.close(saved)
+            sink.seek(0)
+            captured.append(sink.read().decode("utf-8", "replace"))
+
+
+def _urdfdom_errors(text: str) -> list[str]:
+    """The ``Error:`` messages of urdfdom's output, one string each (without their source line)."""
+    return [line.split("Error:", 1)[1].strip() for line in text.splitlines() if line.lstrip().startswith("Error:")]
+
+
+def _load_pinocchio_model(urdf: str, wheel_radius: float, source: str) -> pin.Model:
+    """:func:`build_pinocchio_model`, with urdfdom's messages turned into one :class:`UrdfError`.
+
+    urdfdom (Pinocchio's URDF parser) prints its errors on the process's
+    standard error, several lines each, and for some (an unparsable
+    ``<inertial>``) still returns a model, without that element. Both are
+    refused here: the message names what urdfdom found.
+    """
+    failure: Exception | None = None
+    with _native_stderr_captured() as captured:
+        try:
+            model = build_pinocchio_model(urdf, wheel_radius)
+        except Exception as exc:  # Pinocchio's URDF parser raises RuntimeError/ValueError
+            failure = exc
+    native = captured[0] if captured else ""
+    errors = _urdfdom_errors(native)
+    if failure is not None or errors:
+        detail = "; ".join(errors) or str(failure)
+        raise UrdfError(source, f"Pinocchio cannot load this URDF ({detail})")
+    if native.strip():
+        sys.stderr.write(native)  # warnings of a successful parse are passed on
+    return model
+
+
+def _check_mass_matrix(model: pin.Model, data: pin.Data, source: str) -> None:
+    """Raise :class:`UrdfError` unless M at the neutral configuration is finite and well-conditioned."""
+    with np.errstate(all="ignore"):
+        M = pin.crba(model, data, pin.neutral(model))
+        M = np.triu(M) + np.triu(M, 1).T
+        if not np.all(np.isfinite(M)):
+            raise UrdfError(
+                source,
+                "the mass matrix is not finite: masses or inertias overflow double precision (check their units)",
+            )
+        moments = np.linalg.eigvalsh(M)
+    if not moments[0] > moments[-1] / MASS_MATRIX_CONDITION_LIMIT:
+        names = [model.names[j] for j in range(1, model.njoints)]
+        raise UrdfError(
+            source,
+            f"the mass matrix is singular or ill-conditioned (eigenvalues from {moments[0]:.3g} to "
+            f"{moments[-1]:.3g}, more than {MASS_MATRIX_CONDITION_LIMIT:g} apart): every joint ({', '.join(names)}) "
+            "must move some mass or inertia (a wheel needs an inertia about its axle), and masses and inertias "
+            "must not span so many orders of magnitude (check their units)",
+        )
 
 
 @dataclass(frozen=True)
@@ -128,14 +215,12 @@ class WipModel:
             except NotExpressibleError as exc:
                 self.params_unavailable_reason = exc.reason
         self.params = params
-        try:
-            self.model = build_pinocchio_model(self.urdf, self.wheel_radius)
-        except Exception as exc:  # Pinocchio's URDF parser raises RuntimeError/ValueError
-            raise UrdfError(source, f"Pinocchio cannot load this URDF ({exc})") from None
+        self.model = _load_pinocchio_model(self.urdf, self.wheel_radius, source)
         self.model.gravity.linear = np.array([0.0, 0.0, -self.gravity])
         self.data = self.model.createData()
         if self.model.nv != 6:
             raise UrdfError(source, f"the Pinocchio model has nv = {self.model.nv}, expected 6")
+        _check_mass_matrix(self.model, self.data, source)
         joint_ids = [self.model.getJointId(w.joint) for w in (structure.left, structure.right)]
         self.layout = CoordinateLayout(
             nq=self.model.nq,
@@ -215,6 +300,15 @@ class WipModel:
                 raise StateError(name, value, "a finite number")
         if "alpha" in values:
             alpha = float(values["alpha"])
+            upright = self.ground_clearance(0.0)
+            if upright < 0.0:
+                raise StateError(
+                    "alpha",
+                    alpha,
+                    f"a tilt at which the body clears the ground, but this robot's body is {-upright:.3g} m below "
+                    "the ground even upright (its collision geometry; for WipParameters the uniform box of "
+                    "body_mass and body_inertia centred com_distance above the axle)",
+                )
             if self.ground_clearance(alpha) < 0.0:
                 limit = self.tilt_limit()
                 raise StateError(
@@ -322,6 +416,9 @@ def load_wip(
             raise UrdfError(str(path), "no such URDF file") from None
         except (OSError, UnicodeDecodeError) as exc:
             raise UrdfError(str(path), f"cannot read as UTF-8 text: {exc}") from None
+        if "<" not in text:  # WipModel would take XML-free text for a file name
+            empty = " (it is empty)" if not text.strip() else ""
+            raise UrdfError(str(path), f"not a URDF: the file holds no XML{empty}")
         return WipModel(text, str(path), g, None, package_dirs, path.resolve().parent)
     if isinstance(source, str):
         return WipModel(source, "<URDF text>", g, None, package_dirs)

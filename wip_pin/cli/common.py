@@ -8,7 +8,7 @@ import sys
 from pathlib import Path
 
 from ..atomic import write_text_atomic
-from ..exceptions import OutputError
+from ..exceptions import OutputError, ParameterFileError, UrdfError
 from ..model import WipModel, load_wip
 from ..parameters import WipParameters, load_parameters
 
@@ -31,7 +31,14 @@ def load_robot(args: argparse.Namespace) -> WipModel:
     """The robot named by ``--params`` / ``--urdf``, or the default robot."""
     if getattr(args, "urdf", None):
         return load_wip(Path(args.urdf))
-    return load_wip(load_robot_parameters(args))
+    params = load_robot_parameters(args)
+    try:
+        return load_wip(params)
+    except UrdfError as exc:
+        if not getattr(args, "params", None):
+            raise
+        reason = f"these parameters give a robot that cannot be modelled: {exc.reason}"
+        raise ParameterFileError(args.params, reason) from None
 
 
 def input_paths(args: argparse.Namespace) -> list[Path]:
