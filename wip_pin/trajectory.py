@@ -31,6 +31,7 @@ import json
 import math
 import tomllib
 import zipfile
+import zlib
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -136,6 +137,17 @@ def save_trajectory(trajectory: Trajectory, path: str | Path) -> None:
         )
 
 
+def _scalar(contents: dict[str, np.ndarray], key: str, kind: type, source: str) -> Any:
+    """Entry ``key`` of a loaded npz as a Python str, int or float, or :class:`TrajectoryFileError`."""
+    value = np.asarray(contents[key])
+    expected = {str: "U", int: "iu", float: "fiu"}[kind]
+    if value.shape != () or value.dtype.kind not in expected:
+        raise TrajectoryFileError(
+            source, f"entry '{key}' is a {value.dtype} array of shape {value.shape}: expected one {kind.__name__}"
+        )
+    return kind(value)
+
+
 def load_trajectory(path: str | Path) -> Trajectory:
     """Read a trajectory written by :func:`save_trajectory`.
 
@@ -145,38 +157,46 @@ def load_trajectory(path: str | Path) -> Trajectory:
     """
     path = Path(path)
     source = str(path)
+    if path.is_dir():
+        raise TrajectoryFileError(source, "is a directory, expected a trajectory file (.npz)")
     if not path.is_file():
         raise TrajectoryFileError(source, "no such trajectory file")
     try:
+        if not zipfile.is_zipfile(path):
+            raise TrajectoryFileError(source, "not a .npz file (not a zip archive; truncated, or another kind of file)")
         with np.load(path, allow_pickle=False) as npz:
             contents = {key: npz[key] for key in npz.files}
-    except (zipfile.BadZipFile, EOFError) as exc:
+    except (zipfile.BadZipFile, EOFError, zlib.error, NotImplementedError) as exc:  # corrupt archive or data
         raise TrajectoryFileError(source, f"not a readable .npz file (truncated or corrupt: {exc})") from None
     except (OSError, ValueError) as exc:
         raise TrajectoryFileError(source, f"not a wip_pin trajectory (.npz) file: {exc}") from None
-    if str(contents.get("format", "")) != FORMAT_NAME:
+    except Exception as exc:  # numpy's .npy header parser raises TokenError, SyntaxError... on corrupt bytes
+        raise TrajectoryFileError(source, f"not a readable .npz file (corrupt: {type(exc).__name__}: {exc})") from None
+    if "format" not in contents or _scalar(contents, "format", str, source) != FORMAT_NAME:
         raise TrajectoryFileError(source, f"not a wip_pin trajectory: no format '{FORMAT_NAME}' entry")
-    version = int(contents.get("format_version", -1))
+    version = _scalar(contents, "format_version", int, source) if "format_version" in contents else -1
     if version != FORMAT_VERSION:
         raise TrajectoryFileError(source, f"format version {version}: this wip_pin reads version {FORMAT_VERSION}")
     missing = [k for k in (*_ARRAYS, "urdf", "params_toml", "gravity", "metadata_json") if k not in contents]
     if missing:
         raise TrajectoryFileError(source, f"missing entries: {', '.join(missing)}")
     check_trajectory_arrays({k: contents[k] for k in _ARRAYS}, source)
-    params_toml = str(contents["params_toml"])
+    params_toml = _scalar(contents, "params_toml", str, source)
     try:
-        params = WipParameters.from_dict(tomllib.loads(params_toml), source) if params_toml else None
-        metadata = json.loads(str(contents["metadata_json"]))
+        params = WipParameters.from_dict(tomllib.loads(params_toml)) if params_toml else None
+        metadata = json.loads(_scalar(contents, "metadata_json", str, source))
     except (tomllib.TOMLDecodeError, json.JSONDecodeError) as exc:
         raise TrajectoryFileError(source, f"corrupt robot parameters or metadata: {exc}") from None
     except WipError as exc:
         raise TrajectoryFileError(source, f"invalid robot parameters inside: {exc}") from None
-    gravity = float(contents["gravity"])
+    if not isinstance(metadata, dict):
+        raise TrajectoryFileError(source, f"'metadata_json' holds a JSON {type(metadata).__name__}: expected an object")
+    gravity = _scalar(contents, "gravity", float, source)
     if not (math.isfinite(gravity) and gravity > 0):
         raise TrajectoryFileError(source, f"gravity {gravity!r}: expected a positive number")
     return Trajectory(
         **{k: np.array(contents[k], dtype=float) for k in _ARRAYS},
-        urdf=str(contents["urdf"]),
+        urdf=_scalar(contents, "urdf", str, source),
         params=params,
         gravity=gravity,
         metadata=metadata,
