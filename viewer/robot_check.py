@@ -13,6 +13,7 @@ import dataclasses
 
 import numpy as np
 
+from ..coordinates import Q_COS_THETA
 from ..exceptions import TrajectoryFileError, WipError
 from ..model import WipModel, load_wip
 from ..trajectory import Trajectory
@@ -21,6 +22,12 @@ from ..trajectory import Trajectory
 #: Parameters go through URDF and TOML as shortest round-trip decimals, so
 #: the same robot compares equal to rounding; any real change is far larger.
 SAME_ROBOT_TOLERANCE = 1e-9
+
+#: Largest |cos^2 + sin^2 - 1| of a (cos, sin) pair of q in a trajectory
+#: file [-]. wip_pin writes exact cos and sin (rounding ~1e-16); a file from
+#: a single-precision writer is still within ~1e-7; an angle written into a
+#: cos/sin slot is off by order one.
+UNIT_PAIR_TOLERANCE = 1e-6
 
 
 def _close(a, b) -> bool:
@@ -60,6 +67,23 @@ def describe_robot_difference(given: WipModel, stored: WipModel) -> str | None:
     return None
 
 
+def _check_unit_pairs(trajectory: Trajectory, path: str, wip: WipModel) -> None:
+    """Raise :class:`TrajectoryFileError` unless every (cos, sin) pair of q has unit norm."""
+    pairs = {"heading (cos theta, sin theta)": Q_COS_THETA}
+    for side, index, size in zip(("left", "right"), wip.layout.wheel_q, wip.layout.wheel_nq, strict=True):
+        if size == 2:
+            pairs[f"{side} wheel (cos phi, sin phi)"] = index
+    for name, index in pairs.items():
+        norms = np.hypot(trajectory.q[:, index], trajectory.q[:, index + 1])
+        worst = int(np.argmax(np.abs(norms - 1.0)))
+        if abs(norms[worst] - 1.0) > UNIT_PAIR_TOLERANCE:
+            raise TrajectoryFileError(
+                path,
+                f"its configurations are not valid Pinocchio q: the {name} pair in columns {index}, {index + 1} "
+                f"has norm {norms[worst]:.6g} at sample {worst}, expected 1 (see wip_pin.coordinates)",
+            )
+
+
 def load_trajectory_robot(trajectory: Trajectory, path: str, given: WipModel | None = None) -> WipModel:
     """The robot to replay ``trajectory`` (read from ``path``) with.
 
@@ -83,6 +107,7 @@ def load_trajectory_robot(trajectory: Trajectory, path: str, given: WipModel | N
         raise TrajectoryFileError(
             path, f"its configurations have {trajectory.q.shape[1]} columns but its robot has nq = {stored.model.nq}"
         )
+    _check_unit_pairs(trajectory, path, stored)
     if given is None:
         return stored
     difference = describe_robot_difference(given, stored)
@@ -95,4 +120,4 @@ def load_trajectory_robot(trajectory: Trajectory, path: str, given: WipModel | N
     return given
 
 
-__all__ = ["SAME_ROBOT_TOLERANCE", "describe_robot_difference", "load_trajectory_robot"]
+__all__ = ["SAME_ROBOT_TOLERANCE", "UNIT_PAIR_TOLERANCE", "describe_robot_difference", "load_trajectory_robot"]
