@@ -193,16 +193,29 @@ def compute_nonholonomic_momenta(wip: WipModel, q: np.ndarray, v: np.ndarray) ->
 CONSTANT_CONSTRAINT_TOLERANCE = 1e-12
 
 
+#: Margin kept from the ends of :meth:`WipModel.clear_tilt_range` by the fast
+#: validation of :meth:`ReducedDynamics.body_accelerations` [rad]: closer to
+#: an end, the exact :meth:`WipModel.ground_clearance` decides (the range's
+#: ends and the clearance's zeros agree to rounding, ~1e-15 rad).
+CLEAR_TILT_MARGIN = 1e-9
+
+
 class ReducedDynamics:
     r"""Fast evaluator of nu_dot = f(q, nu, tau) in the body basis (alpha_dot, v, theta_dot).
 
     For loops (simulation, sweeps). In Pinocchio's velocity coordinates the
-    rolling constraints of a WIP do not depend on q, so S is constant and
-    S_dot = 0: the projection reduces to S^T M(q) S nu_dot = S^T (B tau -
-    h(q, S nu)), two Pinocchio calls and a 3 x 3 solve. The constancy is
-    not assumed: the constructor checks A(q) and the drift at sample states
-    and refuses the model otherwise; tests compare this evaluator with
-    :func:`compute_constrained_dynamics` and the KKT solve.
+    rolling constraints of a WIP do not depend on q, so A and S are constant
+    and the drift A_dot v vanishes: the constrained dynamics is one call of
+    Pinocchio's KKT solve, ``pin.forwardDynamics(model, data, q, S nu, B tau,
+    A, 0, 0)`` (Cholesky of M, then of the Delassus matrix A M^-1 A^T), and
+    nu_dot = E a picks (alpha_ddot, v_dot, theta_ddot) out of the joint
+    acceleration a = S nu_dot. That is 1.8 pin.aba of C++ work where the
+    projection S^T M S nu_dot = S^T (B tau - h) written in Python costs 3.5
+    (two Pinocchio calls, the 3 x 3 products and solve; see
+    ``docs/performance.md``). The constancy is not assumed: the constructor
+    checks A(q) and the drift at sample states and refuses the model
+    otherwise; tests compare this evaluator with the projection
+    :func:`compute_constrained_dynamics`.
 
     Args:
         wip: The loaded model.
@@ -233,16 +246,90 @@ class ReducedDynamics:
                 raise ConstraintError(
                     "the rolling constraints of this model depend on q: use compute_constrained_dynamics"
                 )
+        self.A = np.ascontiguousarray(A0)
         self.S = compute_distribution_basis(wip, q0, "body")
         self.S_T = np.ascontiguousarray(self.S.T)
         self.S_T_B = self.S_T @ wip.actuation_matrix()
+        # nu = E v with E a selection matrix: the indices it picks
+        E = selection_matrix(wip, "body")
+        self._nu_index = np.array([int(np.flatnonzero(row)[0]) for row in E])
+        self._nu_slots = tuple(int(i) for i in self._nu_index)
+        self._wheel_slots = tuple(int(i) for i in wip.layout.wheel_v)
         self._q = q0.copy()
+        # reused buffers of the hot path (Pinocchio copies its inputs' values)
+        self._v = np.zeros(wip.model.nv)
+        self._nu = np.zeros(3)
+        self._generalized_torque = np.zeros(wip.model.nv)
+        self._zero_drift = np.zeros(A0.shape[0])
+        lo, hi = wip.clear_tilt_range()
+        self._clear_tilt = (lo + CLEAR_TILT_MARGIN, hi - CLEAR_TILT_MARGIN)
 
     def accelerations(self, q: np.ndarray, nu: np.ndarray, tau: np.ndarray) -> np.ndarray:
         """nu_dot (3,) at configuration q, reduced velocity nu (3,), torques tau (2,)."""
-        M = pin.crba(self.model, self.data, q)
-        h = pin.nonLinearEffects(self.model, self.data, q, self.S @ nu)
-        return np.linalg.solve(self.S_T @ M @ self.S, self.S_T_B @ tau - self.S_T @ h)
+        v = self._v
+        np.dot(self.S, nu, out=v)
+        generalized = self._generalized_torque
+        left, right = self._wheel_slots
+        generalized[left] = tau[0]
+        generalized[right] = tau[1]
+        a = pin.forwardDynamics(self.model, self.data, q, v, generalized, self.A, self._zero_drift, 0.0)
+        return a.take(self._nu_index)
+
+    def body_accelerations(
+        self,
+        alpha: float,
+        alpha_dot: float,
+        forward_velocity: float,
+        yaw_rate: float,
+        tau_left: float,
+        tau_right: float,
+    ) -> tuple[float, float, float]:
+        """(alpha_ddot, v_dot, theta_ddot) at the origin, heading 0, wheels 0, validated.
+
+        The checks of :meth:`WipModel.check_state` (real, finite numbers; a
+        tilt at which the body clears the ground), with a fast path for the
+        common case: six Python floats with a finite sum and a pitch inside
+        :meth:`WipModel.clear_tilt_range`; anything else goes through
+        ``check_state`` itself.
+
+        Raises:
+            StateError: On a non-finite or non-numeric input, or a tilt that
+                puts the body through the ground.
+        """
+        lo, hi = self._clear_tilt
+        if not (
+            type(alpha) is float
+            and type(alpha_dot) is float
+            and type(forward_velocity) is float
+            and type(yaw_rate) is float
+            and type(tau_left) is float
+            and type(tau_right) is float
+            and math.isfinite(alpha + alpha_dot + forward_velocity + yaw_rate + tau_left + tau_right)
+            and lo < alpha < hi
+        ):
+            self.wip.check_state(
+                alpha=alpha,
+                alpha_dot=alpha_dot,
+                forward_velocity=forward_velocity,
+                yaw_rate=yaw_rate,
+                tau_left=tau_left,
+                tau_right=tau_right,
+            )
+        q = self._q
+        q[Q_ALPHA] = alpha
+        nu = self._nu
+        nu[0] = alpha_dot
+        nu[1] = forward_velocity
+        nu[2] = yaw_rate
+        v = self._v
+        np.dot(self.S, nu, out=v)
+        generalized = self._generalized_torque
+        left, right = self._wheel_slots
+        generalized[left] = tau_left
+        generalized[right] = tau_right
+        a = pin.forwardDynamics(self.model, self.data, q, v, generalized, self.A, self._zero_drift, 0.0).tolist()
+        i, j, k = self._nu_slots
+        return (a[i], a[j], a[k])
 
     def configuration_at_pitch(self, alpha: float) -> np.ndarray:
         """A configuration at the origin, heading 0, wheels 0, pitch alpha (reused buffer)."""
@@ -269,20 +356,7 @@ def compute_reduced_accelerations(
     tau_right: float,
 ) -> tuple[float, float, float]:
     """(alpha_ddot, v_dot, theta_ddot); see :meth:`WipModel.reduced_accelerations`."""
-    wip.check_state(
-        alpha=alpha,
-        alpha_dot=alpha_dot,
-        forward_velocity=forward_velocity,
-        yaw_rate=yaw_rate,
-        tau_left=tau_left,
-        tau_right=tau_right,
-    )
-    evaluator = wip.reduced_dynamics
-    q = evaluator.configuration_at_pitch(alpha)
-    nu_dot = evaluator.accelerations(
-        q, np.array([alpha_dot, forward_velocity, yaw_rate]), np.array([tau_left, tau_right])
-    )
-    return (float(nu_dot[0]), float(nu_dot[1]), float(nu_dot[2]))
+    return wip.reduced_dynamics.body_accelerations(alpha, alpha_dot, forward_velocity, yaw_rate, tau_left, tau_right)
 
 
 def compute_momentum_rates(wip: WipModel, q: np.ndarray, v: np.ndarray, tau: np.ndarray) -> np.ndarray:

@@ -286,6 +286,34 @@ class WipModel:
         heights = -points[:, 0] * s + points[:, 2] * c
         return self.wheel_radius + float(np.min(heights))
 
+    def clear_tilt_range(self) -> tuple[float, float]:
+        """The interval of pitch around upright in which the body clears the ground, exactly [rad].
+
+        Each outline point (x, z) (or the centre of mass) is at height r + rho
+        cos(alpha + beta) with rho = hypot(x, z), beta = atan2(x, z); it stays
+        above the ground on the arc |alpha + beta| <= acos(-r / rho) around
+        upright, and the interval is the intersection of these arcs. Empty
+        (lo > hi) when the body does not clear the ground upright. For fast
+        checks only: :meth:`ground_clearance` stays the definition, and a
+        caller near an end must ask it.
+
+        Returns:
+            (lo, hi) with ground_clearance(alpha) >= 0 for every lo <= alpha <= hi.
+        """
+        points = self._outline if len(self._outline) else self._com[None, :]
+        r = self.wheel_radius
+        lo, hi = -math.pi, math.pi
+        for x, z in zip(points[:, 0].tolist(), points[:, 2].tolist(), strict=True):
+            rho = math.hypot(x, z)
+            if rho <= r:
+                continue  # never below the ground
+            beta = math.atan2(x, z)
+            reach = math.acos(-r / rho)
+            if abs(beta) > reach:
+                return (1.0, -1.0)  # through the ground upright
+            lo, hi = max(lo, -reach - beta), min(hi, reach - beta)
+        return (lo, hi)
+
     def check_state(self, **values: float) -> None:
         """Raise :class:`StateError` unless every value is finite and the body clears the ground.
 
@@ -376,9 +404,8 @@ class WipModel:
             StateError: On a non-finite input or a tilt that puts the body
                 through the ground.
         """
-        from .dynamics import compute_reduced_accelerations
-
-        return compute_reduced_accelerations(self, alpha, alpha_dot, forward_velocity, yaw_rate, tau_left, tau_right)
+        evaluator = self.reduced_dynamics
+        return evaluator.body_accelerations(alpha, alpha_dot, forward_velocity, yaw_rate, tau_left, tau_right)
 
 
 def load_wip(
