@@ -7,7 +7,7 @@ import sys
 
 from ..exceptions import ChoiceError
 from ..progress import ProgressBar
-from .common import add_robot_options, load_robot, write_text_output
+from .common import add_robot_options, check_output_targets, load_robot, write_text_output
 
 
 def add_parser(subparsers) -> None:
@@ -43,6 +43,7 @@ def run(args: argparse.Namespace) -> int:
     from ..paper.report import report_to_json, report_to_markdown, report_to_table
 
     check_sizes(args.states, args.seed)
+    check_output_targets(args, {"--json": args.json, "--markdown": args.markdown})  # before the long run
     entries = None
     if args.only:
         known = {e.id: e for e in REGISTRY.entries}

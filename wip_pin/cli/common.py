@@ -56,6 +56,28 @@ def check_output_path(args: argparse.Namespace, path: str) -> Path:
     return out
 
 
+def check_output_targets(args: argparse.Namespace, paths: dict[str, str | None]) -> None:
+    """Refuse unusable output files before any work: an input, a missing directory, a directory, one path twice.
+
+    Args:
+        args: The command's arguments (for its inputs).
+        paths: Output file by option name (``--json``...); None or ``-`` (standard output) are skipped.
+    """
+    given = {option: path for option, path in paths.items() if path and path != "-"}
+    seen: dict[Path, str] = {}
+    for option, path in given.items():
+        target = check_output_path(args, path)
+        directory = target.parent if str(target.parent) else Path(".")
+        if not directory.is_dir():
+            raise OutputError(path, f"directory '{directory}' does not exist")
+        if target.is_dir():
+            raise OutputError(path, "is a directory, expected a file path")
+        resolved = target.resolve()
+        if resolved in seen:
+            raise OutputError(path, f"is given for both {seen[resolved]} and {option}; choose different files")
+        seen[resolved] = option
+
+
 def write_text_output(args: argparse.Namespace, path: str | None, text: str) -> None:
     """Write ``text`` atomically to ``path``, or to standard output when None."""
     if path is None or path == "-":
