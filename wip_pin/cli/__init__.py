@@ -20,11 +20,21 @@ from ..exceptions import WipError
 SUBCOMMANDS = ("check", "params", "urdf", "dynamics", "simulate", "replay", "bench")
 
 
+class OneLineErrorParser(argparse.ArgumentParser):
+    """An argument parser whose usage errors are one line (exit code 2), like every other error."""
+
+    def error(self, message: str):
+        """Print ``PROG: error: MESSAGE`` with a pointer to ``--help`` and exit with code 2."""
+        if "expected one argument" in message:
+            message += " (write a value that starts with '-', such as -inf, as --option=VALUE)"
+        self.exit(2, f"{self.prog}: error: {message}; see '{self.prog} --help'\n")
+
+
 def get_argument_parser() -> argparse.ArgumentParser:
     """The parser of ``wip-pin`` with every available subcommand."""
     from .. import __version__
 
-    parser = argparse.ArgumentParser(
+    parser = OneLineErrorParser(
         prog="wip-pin",
         description=(
             "Check the hand-derived equations of the wheeled inverted pendulum (Gajbhiye, Banavar & "
