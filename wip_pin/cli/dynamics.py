@@ -13,6 +13,7 @@ from ..dynamics import (
     compute_energy,
     compute_nonholonomic_momenta,
 )
+from ..exceptions import StateError
 from .common import add_robot_options, load_robot
 
 
@@ -49,11 +50,18 @@ def run(args: argparse.Namespace) -> int:
         "tau_left": args.tau_left,
         "tau_right": args.tau_right,
     }
-    accelerations = wip.reduced_accelerations(**state)
-    q, v = body_state(wip, args.alpha, args.alpha_dot, args.forward_velocity, args.yaw_rate)
-    tau = np.array([args.tau_left, args.tau_right])
-    forces = compute_constrained_dynamics(wip, q, v, tau).multipliers
-    p1, p2 = compute_nonholonomic_momenta(wip, q, v)
+    with np.errstate(all="ignore"):  # overflow is reported below as one error, not as warnings
+        accelerations = wip.reduced_accelerations(**state)
+        q, v = body_state(wip, args.alpha, args.alpha_dot, args.forward_velocity, args.yaw_rate)
+        tau = np.array([args.tau_left, args.tau_right])
+        forces = compute_constrained_dynamics(wip, q, v, tau).multipliers
+        p1, p2 = compute_nonholonomic_momenta(wip, q, v)
+        energy = compute_energy(wip, q, v)
+    if not np.all(np.isfinite([*accelerations, *forces, p1, p2, energy])):
+        name = max(state, key=lambda key: abs(state[key]))
+        raise StateError(
+            name, state[name], "a magnitude for which the dynamics stay finite (they overflow double precision here)"
+        )
     result = {
         "robot": wip.source,
         "state": state,
@@ -62,7 +70,7 @@ def run(args: argparse.Namespace) -> int:
         "yaw_acceleration": accelerations[2],
         "p1": float(p1),
         "p2": float(p2),
-        "energy": compute_energy(wip, q, v),
+        "energy": energy,
         "contact_forces": {
             "left_longitudinal": float(forces[0]),
             "right_longitudinal": float(forces[1]),
