@@ -333,9 +333,9 @@ class WipModel:
                 raise StateError(
                     "alpha",
                     alpha,
-                    f"a tilt at which the body clears the ground, but this robot's body is {-upright:.3g} m below "
-                    "the ground even upright (its collision geometry; for WipParameters the uniform box of "
-                    "body_mass and body_inertia centred com_distance above the axle)",
+                    f"a tilt at which the body clears the ground, but the body of the robot from {self.source} is "
+                    f"{-upright:.3g} m below the ground even upright (its collision geometry; for WipParameters the "
+                    "uniform box of body_mass and body_inertia centred com_distance above the axle)",
                 )
             if self.ground_clearance(alpha) < 0.0:
                 limit = self.tilt_limit()
@@ -412,6 +412,8 @@ def load_wip(
     source: WipParameters | str | Path,
     gravity: float | None = None,
     package_dirs: list[str | Path] | None = None,
+    *,
+    label: str | None = None,
 ) -> WipModel:
     """Load a WIP into Pinocchio as the 6-DoF model q = (x, y, theta, alpha, phi1, phi2).
 
@@ -421,6 +423,9 @@ def load_wip(
         gravity: Gravitational acceleration [m/s^2]; defaults to the
             parameters' value, or 9.81 for a URDF.
         package_dirs: Directories for ``package://`` mesh paths.
+        label: Where the robot comes from, for messages (its ``source``;
+            default: the path, ``<URDF text>`` or ``<WipParameters>``), e.g.
+            the parameter file the parameters were read from.
 
     Returns:
         The loaded :class:`WipModel`.
@@ -431,7 +436,7 @@ def load_wip(
     """
     if isinstance(source, WipParameters):
         params = source if gravity is None else source.with_values(gravity=gravity)
-        return WipModel(build_urdf(params), "<WipParameters>", params.gravity, params, package_dirs)
+        return WipModel(build_urdf(params), label or "<WipParameters>", params.gravity, params, package_dirs)
     g = 9.81 if gravity is None else gravity
     if isinstance(g, bool) or not isinstance(g, (int, float)) or not math.isfinite(g) or g <= 0.0:
         raise ParameterError("gravity", g, "a finite number > 0 [m/s^2]")
@@ -446,9 +451,9 @@ def load_wip(
         if "<" not in text:  # WipModel would take XML-free text for a file name
             empty = " (it is empty)" if not text.strip() else ""
             raise UrdfError(str(path), f"not a URDF: the file holds no XML{empty}")
-        return WipModel(text, str(path), g, None, package_dirs, path.resolve().parent)
+        return WipModel(text, label or str(path), g, None, package_dirs, path.resolve().parent)
     if isinstance(source, str):
-        return WipModel(source, "<URDF text>", g, None, package_dirs)
+        return WipModel(source, label or "<URDF text>", g, None, package_dirs)
     raise TypeError(f"load_wip: source must be WipParameters, a path or URDF text, not {type(source).__name__}")
 
 

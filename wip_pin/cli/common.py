@@ -33,7 +33,7 @@ def load_robot(args: argparse.Namespace) -> WipModel:
         return load_wip(Path(args.urdf))
     params = load_robot_parameters(args)
     try:
-        return load_wip(params)
+        return load_wip(params, label=getattr(args, "params", None))
     except UrdfError as exc:
         if not getattr(args, "params", None):
             raise
