@@ -29,6 +29,7 @@ at every integrator stage (state feedback with no sampling or delay).
 
 from __future__ import annotations
 
+import bisect
 import math
 from collections.abc import Callable
 from dataclasses import dataclass
@@ -123,10 +124,26 @@ class SpeedProfile:
         return cls((0.0,), (float(forward_velocity),), (float(yaw_rate),))
 
     def at(self, t: float) -> tuple[float, float]:
-        """(v_ref [m/s], theta_dot_ref [rad/s]) at time t [s]."""
+        """(v_ref [m/s], theta_dot_ref [rad/s]) at time t [s].
+
+        The arithmetic of ``np.interp`` (held before the first knot and after
+        the last, slope (f[j+1] - f[j]) / (t[j+1] - t[j]) times (t - t[j])
+        plus f[j] in between) on Python floats: the same values, without two
+        numpy calls in the controller's hot loop (tests compare both).
+        """
+        times = self.times
+        if t <= times[0] or len(times) == 1:
+            return (float(self.forward_velocity[0]), float(self.yaw_rate[0]))
+        if t >= times[-1]:
+            return (float(self.forward_velocity[-1]), float(self.yaw_rate[-1]))
+        if t != t:  # NaN, as np.interp
+            return (math.nan, math.nan)
+        j = bisect.bisect_right(times, t) - 1
+        t0, span = times[j], times[j + 1] - times[j]
+        v, w = self.forward_velocity, self.yaw_rate
         return (
-            float(np.interp(t, self._t, self._v)),  # type: ignore[attr-defined]
-            float(np.interp(t, self._t, self._w)),  # type: ignore[attr-defined]
+            float((v[j + 1] - v[j]) / span * (t - t0) + v[j]),
+            float((w[j + 1] - w[j]) / span * (t - t0) + w[j]),
         )
 
     def sample(self, times: np.ndarray) -> np.ndarray:
