@@ -256,8 +256,9 @@ class ReducedDynamics:
         self._nu_slots = tuple(int(i) for i in self._nu_index)
         self._wheel_slots = tuple(int(i) for i in wip.layout.wheel_v)
         self._q = q0.copy()
+        #: Pinocchio velocity S nu of the last evaluation (a reused buffer: copy it to keep it).
+        self.velocity = np.zeros(wip.model.nv)
         # reused buffers of the hot path (Pinocchio copies its inputs' values)
-        self._v = np.zeros(wip.model.nv)
         self._nu = np.zeros(3)
         self._generalized_torque = np.zeros(wip.model.nv)
         self._zero_drift = np.zeros(A0.shape[0])
@@ -266,7 +267,7 @@ class ReducedDynamics:
 
     def accelerations(self, q: np.ndarray, nu: np.ndarray, tau: np.ndarray) -> np.ndarray:
         """nu_dot (3,) at configuration q, reduced velocity nu (3,), torques tau (2,)."""
-        v = self._v
+        v = self.velocity
         np.dot(self.S, nu, out=v)
         generalized = self._generalized_torque
         left, right = self._wheel_slots
@@ -321,7 +322,7 @@ class ReducedDynamics:
         nu[0] = alpha_dot
         nu[1] = forward_velocity
         nu[2] = yaw_rate
-        v = self._v
+        v = self.velocity
         np.dot(self.S, nu, out=v)
         generalized = self._generalized_torque
         left, right = self._wheel_slots

@@ -8,8 +8,8 @@ Reported with every simulation and stored in ``metadata["invariants"]``:
   residual max |E - E0 - W| is the integrator's energy error (with zero
   torque, W = 0 and it is the energy drift);
 * the contact-point velocity residual: the largest speed of a wheel's
-  material contact point, from the contact kinematics (frame Jacobians),
-  independently of the basis S used to integrate;
+  material contact point, v_centre + omega x (-r z) from Pinocchio's wheel
+  frame velocities, independently of the basis S used to integrate;
 * momentum equations: p(t) from :func:`compute_nonholonomic_momenta`
   against p(0) + int_0^t p_dot dt with p_dot from
   :func:`compute_momentum_rates` (Pinocchio's Coriolis matrix and
@@ -67,6 +67,7 @@ class MomentumEvaluator:
         self.G = compute_group_generators(wip, wip.configuration())
         self.G_T = np.ascontiguousarray(self.G.T)
         self.G_T_B = self.G_T @ wip.actuation_matrix()
+        self._wheel_v = tuple(int(i) for i in wip.layout.wheel_v)
 
     def momenta(self, q: np.ndarray, v: np.ndarray) -> np.ndarray:
         """(p1, p2) [kg m^2/s]."""
@@ -75,14 +76,28 @@ class MomentumEvaluator:
     def rates(self, q: np.ndarray, v: np.ndarray, tau: np.ndarray) -> np.ndarray:
         """(p1_dot, p2_dot) [kg m^2/s^2] along the constrained motion through (q, v) at torques tau."""
         C = pin.computeCoriolisMatrix(self.model, self.data, q, v)
-        g = pin.computeGeneralizedGravity(self.model, self.data, q)
-        return self.G_T @ (C.T @ v - g) + self.G_T_B @ tau
+        force = np.dot(v, C)  # C^T v
+        force -= pin.computeGeneralizedGravity(self.model, self.data, q)
+        left, right = self._wheel_v
+        force[left] += tau[0]  # + B tau
+        force[right] += tau[1]
+        return np.dot(self.G_T, force)
 
     def bound(self, q: np.ndarray, v: np.ndarray) -> float:
         """max_i ||xi_i||_M ||v||_M [kg m^2/s]: Cauchy-Schwarz bound of |p_i|, the natural momentum scale."""
         M = pin.crba(self.model, self.data, q)
         generator_norms = np.sqrt(np.einsum("ji,jk,ki->i", self.G, M, self.G))
         return float(np.max(generator_norms) * math.sqrt(max(float(v @ M @ v), 0.0)))
+
+    def bounds(self, qs: np.ndarray, vs: np.ndarray) -> np.ndarray:
+        """:meth:`bound` at every row of qs (N, nq), vs (N, nv): one ``crba`` per row, the rest vectorised."""
+        model, data, crba = self.model, self.data, pin.crba
+        M = np.empty((qs.shape[0], model.nv, model.nv))
+        for k, q in enumerate(qs):
+            M[k] = crba(model, data, q)
+        generator_norms = np.sqrt(np.einsum("ji,njk,ki->ni", self.G, M, self.G))
+        speed = np.sqrt(np.maximum(np.einsum("ni,nij,nj->n", vs, M, vs), 0.0))
+        return np.max(generator_norms, axis=1) * speed
 
 
 @dataclass(frozen=True)
@@ -212,7 +227,7 @@ def compute_run_invariants(
     residual = np.max(np.abs(trajectory.momenta - trajectory.momenta[0] - quadratures.momentum_change), axis=0)
     S = wip.reduced_dynamics.S
     evaluator = MomentumEvaluator(wip)
-    scale = max(evaluator.bound(q, S @ nu) for q, nu in zip(trajectory.q, trajectory.nu, strict=True))
+    scale = float(np.max(evaluator.bounds(trajectory.q, trajectory.nu @ S.T)))
     result = RunInvariants(
         energy_initial=e0,
         energy_change=float(np.max(np.abs(energy - e0))),

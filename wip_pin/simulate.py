@@ -40,12 +40,22 @@ from dataclasses import dataclass
 from typing import Any, Protocol
 
 import numpy as np
+import pinocchio as pin
 import scipy.integrate
 
-from .constraints import compute_contact_velocities
 from .control import Controller, ZeroTorque
-from .coordinates import V_FORWARD, V_LATERAL, V_PITCH, V_YAW, paper_configuration
-from .dynamics import compute_energy, compute_motor_power
+from .coordinates import (
+    Q_ALPHA,
+    Q_COS_THETA,
+    Q_SIN_THETA,
+    Q_X,
+    Q_Y,
+    V_FORWARD,
+    V_LATERAL,
+    V_PITCH,
+    V_YAW,
+    CoordinateLayout,
+)
 from .exceptions import ChoiceError, StateError, WipError
 from .invariants import MomentumEvaluator, RunQuadratures, compute_run_invariants
 from .model import WipModel
@@ -206,7 +216,8 @@ class PinocchioReducedSystem:
 
     State :data:`STATE_NAMES`. One configuration buffer is reused by every
     evaluation; the model's ``reduced_dynamics`` evaluator (its Pinocchio
-    data, S) is built once.
+    data, S) is built once. The reconstruction reads the velocity S nu that
+    the evaluator computed for the dynamics.
 
     Args:
         wip: The loaded model.
@@ -217,11 +228,11 @@ class PinocchioReducedSystem:
     def __init__(self, wip: WipModel):
         self.wip = wip
         self.dynamics = wip.reduced_dynamics
-        S = self.dynamics.S
-        self._body_rows = np.ascontiguousarray(S[[V_FORWARD, V_LATERAL, V_YAW, V_PITCH]])
-        self._wheel_rows = np.ascontiguousarray(S[list(wip.layout.wheel_v)])
         self._wheel_slots = tuple(zip(wip.layout.wheel_q, wip.layout.wheel_nq, strict=True))
-        self._q = wip.configuration()
+        self._wheel_v = tuple(int(i) for i in wip.layout.wheel_v)
+        #: Configuration of the last state passed to :meth:`derivative` (a reused buffer).
+        self.q = wip.configuration()
+        self._values = self.q.tolist()
 
     def initial_state(self, initial: InitialState) -> np.ndarray:
         """s0 from the initial state."""
@@ -229,34 +240,44 @@ class PinocchioReducedSystem:
 
     def fill_configuration(self, q: np.ndarray, state: np.ndarray) -> np.ndarray:
         """Write Pinocchio's q for ``state`` into ``q`` (exact cos/sin) and return it."""
-        q[0] = state[S_X]
-        q[1] = state[S_Y]
-        q[2] = math.cos(state[S_THETA])
-        q[3] = math.sin(state[S_THETA])
-        q[4] = state[S_ALPHA]
-        for (index, size), angle in zip(self._wheel_slots, (state[S_PHI_LEFT], state[S_PHI_RIGHT]), strict=True):
+        x, y, theta, alpha, phi_left, phi_right = state[:S_ALPHA_DOT].tolist()
+        values = self._values
+        values[0] = x
+        values[1] = y
+        values[2] = math.cos(theta)
+        values[3] = math.sin(theta)
+        values[4] = alpha
+        for (index, size), angle in zip(self._wheel_slots, (phi_left, phi_right), strict=True):
             if size == 2:
-                q[index] = math.cos(angle)
-                q[index + 1] = math.sin(angle)
+                values[index] = math.cos(angle)
+                values[index + 1] = math.sin(angle)
             else:
-                q[index] = angle
+                values[index] = angle
+        q[:] = values
         return q
 
     def derivative(self, state: np.ndarray, tau: np.ndarray) -> np.ndarray:
-        """(reconstruction, nu_dot): see the module docstring."""
-        q = self.fill_configuration(self._q, state)
-        nu = state[S_ALPHA_DOT:]
-        nu_dot = self.dynamics.accelerations(q, nu, tau)
-        forward, lateral, yaw, pitch = self._body_rows @ nu
-        c, s = q[2], q[3]
+        """(reconstruction, nu_dot): see the module docstring.
+
+        Leaves the configuration of ``state`` in :attr:`q` and its velocity
+        S nu in ``self.dynamics.velocity`` (reused buffers).
+        """
+        q = self.fill_configuration(self.q, state)
+        dynamics = self.dynamics
+        nu_dot = dynamics.accelerations(q, state[S_ALPHA_DOT:], tau)
+        v = dynamics.velocity.tolist()
+        forward, lateral, yaw, pitch = v[V_FORWARD], v[V_LATERAL], v[V_YAW], v[V_PITCH]
+        left, right = self._wheel_v
+        c, s = self.heading_cos_sin()
         out = np.empty(9)
-        out[S_X] = c * forward - s * lateral
-        out[S_Y] = s * forward + c * lateral
-        out[S_THETA] = yaw
-        out[S_ALPHA] = pitch
-        out[S_PHI_LEFT:S_ALPHA_DOT] = self._wheel_rows @ nu
+        out[:S_ALPHA_DOT] = (c * forward - s * lateral, s * forward + c * lateral, yaw, pitch, v[left], v[right])
         out[S_ALPHA_DOT:] = nu_dot
         return out
+
+    def heading_cos_sin(self) -> tuple[float, float]:
+        """(cos theta, sin theta) of the last configuration filled [-]."""
+        values = self._values
+        return values[2], values[3]
 
     def pitch(self, state: np.ndarray) -> float:
         """Alpha [rad]."""
@@ -333,10 +354,15 @@ class ClosedLoop:
         self.momentum = MomentumEvaluator(wip)
         self.wip = wip
         self._q = wip.configuration()
+        self._wheel_v = tuple(int(i) for i in wip.layout.wheel_v)
+        # the Pinocchio system leaves q and S nu of the state it differentiated in its buffers
+        self._pinocchio = isinstance(system, PinocchioReducedSystem) and system.wip is wip
 
     def __call__(self, t: float, y: np.ndarray) -> np.ndarray:
         """dy/dt at (t, y)."""
         self.evaluations += 1
+        if self._pinocchio:
+            return self._pinocchio_field(t, y)
         system = self.system
         n = self.size
         state = y[:n]
@@ -344,16 +370,58 @@ class ClosedLoop:
         tau = self.controller.torque(t, system.pitch(state), nu)
         out = np.empty(n + QUADRATURE_STATES)
         out[:n] = system.derivative(state, tau)
-        q = system.configuration(state, self._q)
-        v = self.S @ nu
-        out[n] = compute_motor_power(self.wip, v, tau)
+        q, v = system.configuration(state, self._q), self.S @ nu
+        left, right = self._wheel_v
+        out[n] = float(tau[0] * v[left] + tau[1] * v[right])  # compute_motor_power
         out[n + 1 :] = self.momentum.rates(q, v, tau)
-        if not math.isfinite(float(out.sum())):
+        if not math.isfinite(float(np.add.reduce(out))):
             raise SimulationError(
                 f"the dynamics became non-finite at t = {t:.6g} s (the integration blew up; "
                 "try a smaller dt or tighter tolerances)"
             )
         return out
+
+
+    def _pinocchio_field(self, t: float, y: np.ndarray) -> np.ndarray:
+        """The same field for :class:`PinocchioReducedSystem`, fused.
+
+        One configuration fill and one S nu (the dynamics' own) serve the
+        reconstruction, the motor power and the momentum rates, and the
+        scalar arithmetic runs on Python floats, where numpy would cost more
+        than the arithmetic itself.
+        """
+        system: PinocchioReducedSystem = self.system  # type: ignore[assignment]
+        nu = y[S_ALPHA_DOT : S_YAW_RATE + 1].copy()  # the controller gets a fresh array, as from reduced_velocity
+        tau = self.controller.torque(t, float(y[S_ALPHA]), nu)
+        q = system.fill_configuration(system.q, y)
+        dynamics = system.dynamics
+        alpha_ddot, v_dot, theta_ddot = dynamics.accelerations(q, nu, tau).tolist()
+        v_array = dynamics.velocity
+        p1_dot, p2_dot = self.momentum.rates(q, v_array, tau).tolist()
+        v = v_array.tolist()
+        forward, lateral, wheel_left, wheel_right = v[V_FORWARD], v[V_LATERAL], v[self._wheel_v[0]], v[self._wheel_v[1]]
+        c, s = system.heading_cos_sin()
+        power = float(tau[0]) * wheel_left + float(tau[1]) * wheel_right  # compute_motor_power
+        values = (
+            c * forward - s * lateral,
+            s * forward + c * lateral,
+            v[V_YAW],
+            v[V_PITCH],
+            wheel_left,
+            wheel_right,
+            alpha_ddot,
+            v_dot,
+            theta_ddot,
+            power,
+            p1_dot,
+            p2_dot,
+        )
+        if not math.isfinite(sum(values)):
+            raise SimulationError(
+                f"the dynamics became non-finite at t = {t:.6g} s (the integration blew up; "
+                "try a smaller dt or tighter tolerances)"
+            )
+        return np.array(values)
 
 
 def _rk4_step(f: RightHandSide, t: float, s: np.ndarray, h: float) -> np.ndarray:
@@ -473,6 +541,24 @@ def integrate_adaptive(
     return out_times, states, contact
 
 
+def paper_configurations(layout: CoordinateLayout, q: np.ndarray) -> np.ndarray:
+    """:func:`wip_pin.coordinates.paper_configuration` (relative wheel angles) of every row of q (N, nq).
+
+    The same ``math`` functions on the same floats, row by row, so every
+    value equals ``paper_configuration``'s to the last bit.
+    """
+    atan2, sin, cos = math.atan2, math.sin, math.cos
+    wheels = tuple(zip(layout.wheel_q, layout.wheel_nq, strict=True))
+    rows = []
+    for row in q.tolist():
+        out = [row[Q_X], row[Q_Y], atan2(row[Q_SIN_THETA], row[Q_COS_THETA]), row[Q_ALPHA]]
+        for index, size in wheels:
+            relative = atan2(row[index + 1], row[index]) if size == 2 else row[index]
+            out.append(atan2(sin(relative), cos(relative)))
+        rows.append(out)
+    return np.array(rows, dtype=float).reshape(q.shape[0], 6)
+
+
 def compute_samples(
     wip: WipModel,
     system: ReducedSystem,
@@ -480,31 +566,59 @@ def compute_samples(
     times: np.ndarray,
     states: np.ndarray,
 ) -> dict[str, np.ndarray]:
-    """The trajectory arrays at every sample: q, q_paper, nu, tau, energy, momenta, contact residual."""
+    """The trajectory arrays at every sample: q, q_paper, nu, tau, energy, momenta, contact residual.
+
+    Per sample, Pinocchio gives M (``crba``: the momenta G^T M v) and one
+    forward kinematics pass (q, v) for the kinetic and potential energy and
+    the wheel frames' velocities; the contact-point velocity v_centre + omega
+    x (-r z) of each wheel follows from those, independently of the basis S
+    the run was integrated in. Everything else is vectorised over samples.
+    """
     n = times.shape[0]
+    model, data = wip.model, wip.data
     S = wip.reduced_dynamics.S
     momentum = MomentumEvaluator(wip)
-    out = {
-        "q": np.empty((n, wip.model.nq)),
-        "q_paper": np.empty((n, 6)),
-        "nu": np.empty((n, 3)),
-        "tau": np.empty((n, 2)),
-        "energy": np.empty(n),
-        "momenta": np.empty((n, 2)),
-        "constraint_residual": np.empty(n),
-    }
+    q = np.empty((n, model.nq))
+    nu = np.empty((n, 3))
+    tau = np.empty((n, 2))
     for k in range(n):
         state = states[k]
-        q = system.configuration(state)
-        nu = system.reduced_velocity(state)
-        v = S @ nu
-        out["q"][k] = q
-        out["q_paper"][k] = paper_configuration(wip.layout, q)
-        out["nu"][k] = nu
-        out["tau"][k] = controller.torque(float(times[k]), system.pitch(state), nu)
-        out["energy"][k] = compute_energy(wip, q, v)
-        out["momenta"][k] = momentum.momenta(q, v)
-        out["constraint_residual"][k] = float(np.max(np.linalg.norm(compute_contact_velocities(wip, q, v), axis=1)))
+        system.configuration(state, q[k])
+        nu_k = system.reduced_velocity(state)
+        nu[k] = nu_k
+        tau[k] = controller.torque(float(times[k]), system.pitch(state), nu_k)
+    v = nu @ S.T
+    M = np.empty((n, model.nv, model.nv))
+    kinetic = np.empty(n)
+    potential = np.empty(n)
+    frame_velocities = np.empty((n, 2, 6))  # (linear, angular) of each wheel frame, world-aligned
+    frames = (wip.wheel_frames.left, wip.wheel_frames.right)
+    world = pin.LOCAL_WORLD_ALIGNED
+    crba, forward_kinematics = pin.crba, pin.forwardKinematics
+    kinetic_energy, potential_energy, frame_velocity = (
+        pin.computeKineticEnergy,
+        pin.computePotentialEnergy,
+        pin.getFrameVelocity,
+    )
+    for k in range(n):
+        q_k, v_k = q[k], v[k]
+        M[k] = crba(model, data, q_k)
+        forward_kinematics(model, data, q_k, v_k)
+        kinetic[k] = kinetic_energy(model, data)
+        potential[k] = potential_energy(model, data)
+        frame_velocities[k, 0] = frame_velocity(model, data, frames[0], world).vector
+        frame_velocities[k, 1] = frame_velocity(model, data, frames[1], world).vector
+    offset = np.array([0.0, 0.0, -wip.wheel_radius])  # centre to contact point
+    contact_velocities = frame_velocities[:, :, :3] + np.cross(frame_velocities[:, :, 3:], offset)
+    out = {
+        "q": q,
+        "q_paper": paper_configurations(wip.layout, q),
+        "nu": nu,
+        "tau": tau,
+        "energy": kinetic + potential,
+        "momenta": np.einsum("ki,nij,nj->nk", momentum.G_T, M, v),
+        "constraint_residual": np.max(np.linalg.norm(contact_velocities, axis=2), axis=1),
+    }
     for name, values in out.items():
         if not np.all(np.isfinite(values)):
             raise SimulationError(f"non-finite '{name}' along the run")
@@ -606,5 +720,6 @@ __all__ = [
     "compute_samples",
     "integrate_adaptive",
     "integrate_rk4",
+    "paper_configurations",
     "simulate",
 ]
