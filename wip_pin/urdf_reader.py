@@ -35,7 +35,7 @@ import numpy as np
 import yourdfpy
 
 from .exceptions import NotExpressibleError, ParameterError, UrdfError
-from .parameters import WipParameters
+from .parameters import WipParameters, check_parameter_values
 
 #: Geometric slack when comparing positions and axes read from a URDF [m] or
 #: [-]: a micrometre, well above the rounding of numbers written with six
@@ -264,11 +264,14 @@ def _check_meshes(
             candidates = _resolve_mesh(mesh.filename, base_dir, package_dirs)
             existing = [c for c in candidates if c.is_file()]
             if not existing:
-                where = ", ".join(str(c) for c in candidates) or "no package directory given"
+                if candidates:
+                    where = "looked for " + ", ".join(str(c) for c in candidates)
+                else:
+                    where = "no package directory was given to look in"
                 raise UrdfError(
                     label,
                     f"link '{link.name}' references mesh '{mesh.filename}', which does not exist "
-                    f"(looked for {where}; pass package_dirs for package:// paths)",
+                    f"({where}; pass package_dirs for package:// paths)",
                 )
             found.append(str(existing[0]))
     return tuple(found)
@@ -489,12 +492,14 @@ def read_parameters(source: str | Path, gravity: float = 9.81, *, label: str | N
         build_urdf(p)``.
 
     Raises:
+        ParameterError: When gravity is not a finite number > 0.
         UrdfError: When the URDF is not a WIP (see :func:`inspect_urdf`).
         NotExpressibleError: When it is a valid two-wheeled robot that
             ``WipParameters`` cannot express; the message names what differs
             (use :func:`wip_pin.load_wip` for the Pinocchio dynamics of such
             a robot).
     """
+    check_parameter_values({"gravity": gravity})  # a bad g is bad input, not a robot WipParameters cannot express
     structure = inspect_urdf(source, label=label)
     label = label or (str(source) if isinstance(source, Path) or "<" not in source else "<URDF text>")
     return parameters_from_structure(structure, gravity, label)
