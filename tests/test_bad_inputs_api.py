@@ -1,0 +1,68 @@
+"""The bad-input corpus through the Python API: each raises its own ``WipError`` subclass.
+
+The same cases as ``tests/test_bad_inputs.py`` (:data:`bad_inputs.cases.BAD_INPUTS`),
+called as a library user would: ``load_parameters``, ``load_wip``,
+``load_trajectory`` and the replay's robot check, ``InitialState.check``,
+``SimulationOptions``, ``get_scenario``, ``run_check``. The exception must be
+the documented class (never a bare assertion, a numpy, yourdfpy or Pinocchio
+error) and its message must name the file or field and what is valid, as
+the command line prints it.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+from bad_inputs.cases import BAD_INPUTS, CORPUS, make_trajectory_files
+
+import wip_pin
+
+#: Cases that exist only on the command line (an argparse value, an option
+#: the API does not have, an output path), with the reason.
+COMMAND_LINE_ONLY = {
+    "state_overflowing_speed",
+    "option_infinite_torque_limit",
+    "option_negative_value_as_flag",
+    "option_output_directory_missing",
+    "option_output_given_twice",
+}
+#: Fragments that only the command line adds (argparse's wording).
+ARGPARSE_FRAGMENTS = ("argument --", "invalid int value", "--help")
+
+API_CASES = [case for case in BAD_INPUTS if case.api is not None]
+
+
+@pytest.fixture(scope="module")
+def trajectory_dir(tmp_path_factory) -> Path:
+    directory = tmp_path_factory.mktemp("trajectories")
+    make_trajectory_files(directory)
+    return directory
+
+
+def test_only_command_line_inputs_lack_an_api_case():
+    assert {case.id for case in BAD_INPUTS if case.api is None} == COMMAND_LINE_ONLY
+
+
+@pytest.mark.parametrize("case", API_CASES, ids=lambda case: case.id)
+def test_bad_input_raises_the_packages_own_exception(case, trajectory_dir):
+    def path(argument: str) -> Path:
+        prefix, _, rest = argument.partition("/")
+        return {"CORPUS": CORPUS, "TRAJ": trajectory_dir}[prefix] / rest if rest else trajectory_dir
+
+    with pytest.raises(wip_pin.WipError) as info:
+        case.api(path)
+    error = info.value
+    assert type(error) is case.error, (case.id, type(error))
+    message = str(error)
+    assert "\n" not in message
+    for fragment in case.fragments:
+        if any(fragment.startswith(word) for word in ARGPARSE_FRAGMENTS):
+            continue
+        assert fragment in message, (case.id, fragment, message)
+
+
+def test_every_exception_class_has_one_root():
+    classes = {case.error for case in BAD_INPUTS}
+    assert all(issubclass(c, wip_pin.WipError) for c in classes)
+    assert len(classes) >= 6  # parameter, parameter file, URDF, state, choice, trajectory, output errors
