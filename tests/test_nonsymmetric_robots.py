@@ -1,0 +1,271 @@
+"""Two-wheeled robots outside the paper's closed forms are not bad input.
+
+Three robots are built by editing the generated URDF text of the default
+robot: the body inertia with products of inertia (its principal axes turned
+away from the body axes), the body centre of mass off the body's vertical
+axis, and unequal wheels (different masses and inertias). For each:
+``load_wip`` loads it, the Pinocchio reduced dynamics agree with the KKT
+solve and show the asymmetry, a simulation runs and keeps its invariants,
+the HTML replay is exported, ``read_parameters`` refuses it with
+:class:`NotExpressibleError` naming what differs, and ``wip-pin check``
+reports every equation "not evaluable" with that reason (exit 0) instead of
+false failures.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import re
+
+import numpy as np
+import pytest
+from robots import random_state, relative_difference
+
+import wip_pin
+from wip_pin.cli import main
+from wip_pin.simulate import InitialState, SimulationOptions
+from wip_pin.trajectory import load_trajectory, save_trajectory
+
+#: Projection against Pinocchio's KKT solve [-]: two direct solves of a
+#: system with cond(M) < 1e5 agree to ~1e-13 (measured); as in test_dynamics.
+KKT_AGREEMENT = 1e-10
+#: The fast evaluator against the projection [-] (same reasoning).
+FAST_AGREEMENT = 1e-10
+#: Random states per robot for the two-path comparison.
+STATES = 30
+#: An asymmetry counts as visible in the dynamics above this [rad/s^2] (a
+#: symmetric robot gives exactly 0 up to rounding, ~1e-15; the edits below
+#: give 1e-2 and more).
+ASYMMETRY_FLOOR = 1e-6
+#: Energy balance of a free run, relative (invariants of the simulator):
+#: RK4 at dt = 2 ms over 1 s gives ~1e-10 for these robots; 1e-6 still
+#: flags any missing term (a wrong model gives order one).
+ENERGY_BALANCE_TOLERANCE = 1e-6
+#: Largest contact-point speed along the run [m/s] (velocities are S nu:
+#: rounding only).
+ROLLING_TOLERANCE = 1e-12
+#: Length and step of the free runs [s].
+RUN_DURATION = 1.0
+RUN_DT = 2e-3
+
+#: Rotation of the body's principal axes (products of inertia) [rad], COM
+#: offsets [m] and wheel changes [-] of the three robots.
+BODY_ROTATION = (0.3, -0.2, 0.4)
+COM_OFFSET = (0.03, -0.02)
+LEFT_WHEEL_MASS_FACTOR = 1.6
+LEFT_WHEEL_INERTIA_FACTOR = 1.3
+
+
+def _number(x: float) -> str:
+    return repr(float(x))
+
+
+def _body_inertial(text: str) -> re.Match:
+    match = re.search(r'(<link name="body">\s*<inertial>\s*<origin xyz=")([^"]*)(".*?<inertia )([^/]*)(/>)', text, re.S)
+    assert match is not None
+    return match
+
+
+def rotation_matrix(rotation_vector) -> np.ndarray:
+    """Rodrigues' formula for a rotation vector [rad]."""
+    w = np.asarray(rotation_vector, dtype=float)
+    angle = float(np.linalg.norm(w))
+    if angle == 0.0:
+        return np.eye(3)
+    k = w / angle
+    K = np.array([[0.0, -k[2], k[1]], [k[2], 0.0, -k[0]], [-k[1], k[0], 0.0]])
+    return np.eye(3) + math.sin(angle) * K + (1.0 - math.cos(angle)) * K @ K
+
+
+def inertia_attributes(inertia: np.ndarray) -> str:
+    """The attributes of a URDF ``<inertia>`` element for a 3 x 3 tensor."""
+    names = {"ixx": (0, 0), "ixy": (0, 1), "ixz": (0, 2), "iyy": (1, 1), "iyz": (1, 2), "izz": (2, 2)}
+    return " ".join(f'{name}="{_number(inertia[i, j])}"' for name, (i, j) in names.items()) + " "
+
+
+def with_products_of_inertia(params: wip_pin.WipParameters, rotation_vector) -> str:
+    """The URDF of ``params`` with the body's principal axes turned by ``rotation_vector``."""
+    text = wip_pin.build_urdf(params)
+    R = rotation_matrix(rotation_vector)
+    inertia = R @ np.diag(params.body_inertia) @ R.T
+    m = _body_inertial(text)
+    return text[: m.start(4)] + inertia_attributes(inertia) + text[m.end(4) :]
+
+
+def with_com_offset(params: wip_pin.WipParameters, dx: float, dy: float) -> str:
+    """The URDF of ``params`` with the body COM moved by (dx, dy) [m] off the body z axis."""
+    text = wip_pin.build_urdf(params)
+    m = _body_inertial(text)
+    origin = f"{_number(dx)} {_number(dy)} {_number(params.com_distance)}"
+    return text[: m.start(2)] + origin + text[m.end(2) :]
+
+
+def with_unequal_wheels(params: wip_pin.WipParameters, mass_factor: float, inertia_factor: float) -> str:
+    """The URDF of ``params`` with the left wheel's mass and inertias scaled."""
+    text = wip_pin.build_urdf(params)
+    match = re.search(r'<link name="left_wheel">.*?</link>', text, re.S)
+    assert match is not None
+    link = match.group(0)
+    link = link.replace(
+        f'<mass value="{_number(params.wheel_mass)}"/>', f'<mass value="{_number(params.wheel_mass * mass_factor)}"/>'
+    )
+    diametral, axial = params.wheel_inertia_diametral, params.wheel_inertia_axial
+    inertia = np.diag([diametral, axial, diametral]) * inertia_factor
+    link = re.sub(r"<inertia [^/]*/>", f"<inertia {inertia_attributes(inertia)}/>", link)
+    return text.replace(match.group(0), link)
+
+
+ROBOTS = {
+    "products_of_inertia": (
+        lambda p: with_products_of_inertia(p, BODY_ROTATION),
+        "products of inertia",
+    ),
+    "com_off_axis": (lambda p: with_com_offset(p, *COM_OFFSET), "off the body z axis"),
+    "unequal_wheels": (
+        lambda p: with_unequal_wheels(p, LEFT_WHEEL_MASS_FACTOR, LEFT_WHEEL_INERTIA_FACTOR),
+        "different masses",
+    ),
+}
+
+
+@pytest.fixture(params=sorted(ROBOTS))
+def robot(request, tmp_path):
+    """(name, URDF file, loaded model, the reason read_parameters must give)."""
+    build, reason = ROBOTS[request.param]
+    path = tmp_path / f"{request.param}.urdf"
+    path.write_text(build(wip_pin.WipParameters.default()))
+    return request.param, path, wip_pin.load_wip(path), reason
+
+
+def test_read_parameters_refuses_and_names_what_differs(robot):
+    _, path, wip, reason = robot
+    with pytest.raises(wip_pin.NotExpressibleError, match=reason) as info:
+        wip_pin.read_parameters(path)
+    assert str(path) in str(info.value) and "load_wip" in str(info.value)
+    assert wip.params is None and reason in wip.params_unavailable_reason
+    code = main(["params", "--urdf", str(path)])
+    assert code == 2
+
+
+def test_the_edit_reached_the_model(robot):
+    """The URDF edit shows in Pinocchio's inertias, not only in the text."""
+    name, _, wip, _ = robot
+    symmetric = wip_pin.load_wip(wip_pin.WipParameters.default())
+    body = wip.structure.body
+    if name == "products_of_inertia":
+        R = rotation_matrix(BODY_ROTATION)
+        expected = R @ np.diag(wip_pin.WipParameters.default().body_inertia) @ R.T
+        assert relative_difference(body.inertia_at_com, expected) < KKT_AGREEMENT
+    elif name == "com_off_axis":
+        assert relative_difference(body.com[:2], COM_OFFSET) < KKT_AGREEMENT
+    else:
+        assert wip.structure.left.inertia.mass == pytest.approx(
+            LEFT_WHEEL_MASS_FACTOR * wip.structure.right.inertia.mass, rel=KKT_AGREEMENT
+        )
+    total = sum(inertia.mass for inertia in wip.model.inertias)
+    reference = sum(inertia.mass for inertia in symmetric.model.inertias)
+    if name == "unequal_wheels":
+        assert total > reference
+    else:
+        assert total == pytest.approx(reference, rel=KKT_AGREEMENT)
+
+
+def test_reduced_dynamics_agree_with_the_kkt_solve(robot, rng):
+    _, _, wip, _ = robot
+    worst_a = worst_lambda = worst_fast = 0.0
+    for _ in range(STATES):
+        q, v, tau = random_state(wip, rng)
+        projected = wip_pin.compute_constrained_dynamics(wip, q, v, tau)
+        a_kkt, lambda_kkt = wip_pin.compute_kkt_dynamics(wip, q, v, tau)
+        fast = wip.reduced_dynamics.accelerations(q, projected.nu, tau)
+        worst_a = max(worst_a, relative_difference(projected.a, a_kkt))
+        worst_lambda = max(worst_lambda, relative_difference(projected.multipliers, lambda_kkt))
+        worst_fast = max(worst_fast, relative_difference(fast, projected.nu_dot))
+    assert worst_a < KKT_AGREEMENT
+    assert worst_lambda < KKT_AGREEMENT
+    assert worst_fast < FAST_AGREEMENT
+
+
+def test_the_asymmetry_shows_in_the_dynamics(robot):
+    """Where the symmetric robot gives exactly zero, the edited one does not."""
+    name, _, wip, _ = robot
+    symmetric = wip_pin.load_wip(wip_pin.WipParameters.default())
+    if name == "unequal_wheels":
+        # equal torques from rest: the symmetric robot does not turn, this one does
+        state = (0.1, 0.0, 0.0, 0.0, 0.05, 0.05)
+        index = 2
+    elif name == "com_off_axis":
+        # upright at rest: an equilibrium of the symmetric robot only
+        state = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+        index = 0
+    else:
+        # turning at constant speed: the products of inertia couple yaw and pitch
+        state = (0.0, 0.0, 0.0, 1.5, 0.0, 0.0)
+        index = 0
+    assert abs(symmetric.reduced_accelerations(*state)[index]) < ASYMMETRY_FLOOR
+    assert abs(wip.reduced_accelerations(*state)[index]) > ASYMMETRY_FLOOR
+
+
+def test_a_free_run_keeps_its_invariants_and_replays(robot, tmp_path):
+    from wip_pin.viewer import export_html
+
+    name, _, wip, _ = robot
+    options = SimulationOptions(RUN_DURATION, dt=RUN_DT)
+    trajectory = wip_pin.simulate(wip, InitialState(alpha=0.1, forward_velocity=0.3, yaw_rate=0.5), options)
+    invariants = trajectory.metadata["invariants"]
+    assert trajectory.params is None
+    assert invariants["energy_balance_relative"] < ENERGY_BALANCE_TOLERANCE
+    assert float(np.max(trajectory.constraint_residual)) < ROLLING_TOLERANCE
+    path = tmp_path / f"{name}.npz"
+    save_trajectory(trajectory, path)
+    loaded = load_trajectory(path)
+    assert loaded.params is None and np.array_equal(loaded.q, trajectory.q)
+    html = tmp_path / f"{name}.html"
+    export_html(loaded, html)
+    assert html.read_text(encoding="utf-8").startswith("<!DOCTYPE html>")
+    code = main(["replay", str(path), "--html", str(tmp_path / "cli.html")])
+    assert code == 0 and (tmp_path / "cli.html").stat().st_size > 0
+
+
+def test_replay_refuses_another_nonsymmetric_robot(capsys, tmp_path):
+    """Without WipParameters the robots are compared through their Pinocchio models."""
+    params = wip_pin.WipParameters.default()
+    first, second = tmp_path / "first.urdf", tmp_path / "second.urdf"
+    first.write_text(with_com_offset(params, *COM_OFFSET))
+    second.write_text(with_com_offset(params, COM_OFFSET[0], -COM_OFFSET[1]))
+    wip = wip_pin.load_wip(first)
+    trajectory = wip_pin.simulate(wip, InitialState(alpha=0.1), SimulationOptions(0.1, dt=0.01))
+    run = tmp_path / "run.npz"
+    save_trajectory(trajectory, run)
+    out = tmp_path / "out.html"
+    assert main(["replay", str(run), "--urdf", str(first), "--html", str(out)]) == 0
+    out.unlink()
+    capsys.readouterr()
+    assert main(["replay", str(run), "--urdf", str(second), "--html", str(out)]) == 2
+    err = capsys.readouterr().err.strip()
+    assert len(err.splitlines()) == 1 and "another robot" in err and "inertia" in err
+    assert not out.exists()
+
+
+def test_check_reports_not_evaluable_with_the_reason(robot, capsys, tmp_path):
+    _, path, _, reason = robot
+    report = tmp_path / "report.json"
+    code = main(["check", "--urdf", str(path), "--states", "3", "--json", str(report)])
+    out, err = capsys.readouterr()
+    assert code == 0, err
+    document = json.loads(report.read_text())
+    assert reason in document["not_evaluable_reason"]
+    verdicts = {entry["verdict"] for entry in document["entries"]}
+    assert verdicts == {"not evaluable"}
+    assert all(reason in entry["not_evaluable"] for entry in document["entries"])
+    summary = out.strip().splitlines()[-1]
+    assert "0 hold, 0 fail" in summary and f"{len(document['entries'])} not evaluable" in summary
+
+
+def test_simulate_says_why_the_second_model_is_skipped(robot, capsys):
+    _, path, _, _ = robot
+    code = main(["simulate", "--urdf", str(path), "--duration", "0.2", "--dt", "0.01", "--no-progress"])
+    out, _ = capsys.readouterr()
+    assert code == 0
+    assert "second model: skipped (the robot is not expressible as WipParameters)" in out
