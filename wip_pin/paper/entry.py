@@ -220,10 +220,12 @@ def component_residual(terms: list, scale: float) -> np.ndarray:
     total = np.zeros(shape)
     magnitude = np.zeros(shape)
     for v in values:
-        if not np.all(np.isfinite(v)):
-            raise NonFiniteTermError("non-finite term")
-        total = total + v
-        magnitude = magnitude + np.abs(v)
+        total += v
+        magnitude += np.abs(v)
+    # a NaN or infinite term makes the sum of magnitudes non-finite: then find it
+    # (finite terms whose magnitudes overflow are not an error here, as before)
+    if not np.isfinite(magnitude).all() and not all(np.isfinite(v).all() for v in values):
+        raise NonFiniteTermError("non-finite term")
     residual = np.abs(total) / np.maximum(magnitude, scale)
     if residual.ndim == 0:
         return residual.reshape(1)

@@ -187,25 +187,19 @@ class Truth:
         evaluator = wip.reduced_dynamics  # checks that A, hence every S, is constant
         self.S_body = evaluator.S
         self.A_pin = compute_constraint_matrix(wip, wip.configuration())
-        configurations = np.array(
-            [
-                wip.configuration(x, y, th, al, pl, pr)
-                for x, y, th, al, pl, pr in zip(
-                    sample.x, sample.y, sample.theta, sample.alpha, sample.phi_left, sample.phi_right, strict=True
-                )
-            ]
-        ).reshape(n, model.nq)
+        configurations = configurations_from_paper(
+            wip.layout, sample.x, sample.y, sample.theta, sample.alpha, sample.phi_left, sample.phi_right, "relative"
+        )
         self.q = configurations
         self.v = sample.nu @ self.S_body.T
         self.M = np.empty((n, 6, 6))
-        self.dM = np.empty((n, 6, 6))
         self.h = np.empty((n, 6))
         self.gravity_torque = np.empty((n, 6))
         self.potential = np.empty(n)
         self.wheel_centers = np.empty((n, 2, 3))
         self.wheel_center_velocities = np.empty((n, 2, 3))
         self.axle_velocity = np.empty((n, 3))
-        wheel_frames = (wip.wheel_frames.left, wip.wheel_frames.right)
+        left, right = wip.wheel_frames.left, wip.wheel_frames.right
         axle_frame = model.getFrameId(AXLE_FRAME)
         world = pin.LOCAL_WORLD_ALIGNED
         step = PITCH_STENCIL_STEP
@@ -215,22 +209,31 @@ class Truth:
             qs = configurations.copy()
             qs[:, Q_ALPHA] += offset * step
             shifted.append(qs)
+        stencil = np.empty((len(weights), n, 6, 6))
+        crba, nle, gravity = pin.crba, pin.nonLinearEffects, pin.computeGeneralizedGravity
+        kinematics, frames, potential = pin.forwardKinematics, pin.updateFramePlacements, pin.computePotentialEnergy
+        frame_velocity = pin.getFrameVelocity
+        oMf = data.oMf
         for i in range(n):
-            qi = configurations[i]
-            self.M[i] = pin.crba(model, data, qi)
-            self.h[i] = pin.nonLinearEffects(model, data, qi, self.v[i])
-            self.potential[i] = pin.computePotentialEnergy(model, data, qi)
-            self.gravity_torque[i] = pin.computeGeneralizedGravity(model, data, qi)
-            pin.forwardKinematics(model, data, qi, self.v[i])
-            pin.updateFramePlacements(model, data)
-            for k, frame in enumerate(wheel_frames):
-                self.wheel_centers[i, k] = data.oMf[frame].translation
-                self.wheel_center_velocities[i, k] = pin.getFrameVelocity(model, data, frame, world).linear
-            self.axle_velocity[i] = pin.getFrameVelocity(model, data, axle_frame, world).linear
-            acc = np.zeros((6, 6))
-            for (_, weight), qs in zip(weights, shifted, strict=True):
-                acc += weight * pin.crba(model, data, qs[i])
-            self.dM[i] = acc / (12.0 * step)
+            qi, vi = configurations[i], self.v[i]
+            self.M[i] = crba(model, data, qi)
+            self.h[i] = nle(model, data, qi, vi)
+            self.gravity_torque[i] = gravity(model, data, qi)
+            kinematics(model, data, qi, vi)
+            self.potential[i] = potential(model, data)  # at the placements of this forward kinematics
+            frames(model, data)
+            self.wheel_centers[i, 0] = oMf[left].translation
+            self.wheel_centers[i, 1] = oMf[right].translation
+            self.wheel_center_velocities[i, 0] = frame_velocity(model, data, left, world).linear
+            self.wheel_center_velocities[i, 1] = frame_velocity(model, data, right, world).linear
+            self.axle_velocity[i] = frame_velocity(model, data, axle_frame, world).linear
+            for k, qs in enumerate(shifted):
+                stencil[k, i] = crba(model, data, qs[i])
+        # five-point stencil, summed in the order of the weights
+        acc = np.zeros((n, 6, 6))
+        for (_, weight), M_shifted in zip(weights, stencil, strict=True):
+            acc += weight * M_shifted
+        self.dM = acc / (12.0 * step)
         upright = wip.configuration()
         self.potential_upright = float(pin.computePotentialEnergy(model, data, upright))
         self.V = self.potential - self.potential_upright
@@ -240,6 +243,7 @@ class Truth:
         #: Quantities shared by the contexts of every reading (see context.shared).
         self.shared: dict = {}
         self._accelerations: dict[str, np.ndarray] = {}
+        self._reduced_mass: np.ndarray | None = None
         self._energies: dict[str, tuple[np.ndarray, np.ndarray]] = {}
         self.kinetic_free = 0.5 * np.einsum("ni,nij,nj->n", sample.v_free, self.M, sample.v_free)
         self.kinetic = 0.5 * np.einsum("ni,nij,nj->n", self.v, self.M, self.v)
@@ -287,8 +291,10 @@ class Truth:
         """A (N, 6) from the projection, for a torque reading."""
         if torque not in self._accelerations:
             S = self.S_body
-            K = np.einsum("ia,nij,jb->nab", S, self.M, S)
-            rhs = np.einsum("ia,ni->na", S, self.generalized_force(torque) - self.h)
+            if self._reduced_mass is None:
+                self._reduced_mass = np.matmul(np.matmul(S.T, self.M), S)  # S^T M S, shared by every torque
+            K = self._reduced_mass
+            rhs = (self.generalized_force(torque) - self.h) @ S
             nu_dot = np.linalg.solve(K, rhs[..., None])[..., 0]
             self._accelerations[torque] = nu_dot @ S.T
         return self._accelerations[torque]
