@@ -24,7 +24,7 @@ def add_parser(subparsers) -> None:
             "check's cost per state as the number of states grows; TIAGo's wheeled base, nv 51, against "
             "pin.aba). Times are medians over interleaved rounds, and figures are ratios against a baseline "
             "timed in the same process, so they hold on a noisy machine. Each target gets PASS or MISS. "
-            "A full run takes about two minutes; --quick is a smoke run of a few seconds (figures marked "
+            "A full run takes about 20 s on a 2-core machine; --quick is a smoke run of about 2 s (figures marked "
             "'smoke', not comparable with the targets). Exit status 0 whatever the verdicts (speed depends on "
             "the machine), 2 for bad input."
         ),
