@@ -67,8 +67,11 @@ REPLAY_DURATION = 10.0  # [s]
 REPLAY_FPS = 60.0  # [1/s]
 REPLAY_SAMPLE_RATE = 200.0  # [Hz]
 
-#: The reduced-dynamics state of the micro-benchmark (an ordinary state).
-BENCH_STATE = {"alpha": 0.2, "alpha_dot": 0.1, "forward_velocity": 0.5, "yaw_rate": 0.3, "tau": (0.05, -0.02)}
+#: The reduced-dynamics state of the micro-benchmark, an ordinary one: alpha
+#: [rad], nu = (alpha_dot [rad/s], v [m/s], theta_dot [rad/s]), tau [N m].
+BENCH_ALPHA = 0.2
+BENCH_NU = (0.1, 0.5, 0.3)
+BENCH_TAU = (0.05, -0.02)
 
 
 @dataclass(frozen=True)
@@ -169,16 +172,15 @@ def bench_reduced_dynamics(wip: WipModel, quick: bool = False) -> list[BenchRow]
     from .constraints import compute_constraint_matrix
 
     model, data = wip.model, wip.model.createData()
-    s = BENCH_STATE
     evaluator = wip.reduced_dynamics
-    q = wip.configuration(alpha=s["alpha"])
-    nu = np.array([s["alpha_dot"], s["forward_velocity"], s["yaw_rate"]])
-    tau = np.array(s["tau"])
+    q = wip.configuration(alpha=BENCH_ALPHA)
+    nu = np.array(BENCH_NU)
+    tau = np.array(BENCH_TAU)
     v = evaluator.S @ nu
-    generalized = wip.generalized_torque(*s["tau"])
+    generalized = wip.generalized_torque(*BENCH_TAU)
     A = compute_constraint_matrix(wip, q)
     zero = np.zeros(A.shape[0])
-    scalars = (s["alpha"], s["alpha_dot"], s["forward_velocity"], s["yaw_rate"], *s["tau"])
+    scalars = (BENCH_ALPHA, *BENCH_NU, *BENCH_TAU)
     comparison = compare_interleaved(
         {
             "aba": lambda: pin.aba(model, data, q, v, generalized),
