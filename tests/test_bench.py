@@ -88,6 +88,15 @@ def test_unknown_group_is_a_one_line_error(capsys):
     assert len(err) == 1 and "nonsense" in err[0] and "reduced" in err[0]
 
 
+def test_bad_json_path_is_refused_before_the_run(tmp_path, capsys):
+    missing = tmp_path / "no_such_directory" / "bench.json"
+    assert main(["bench", "--quick", "--json", str(missing)]) == 2
+    captured = capsys.readouterr()
+    assert "no_such_directory" in captured.err and len(captured.err.strip().splitlines()) == 1
+    assert "measuring" not in captured.err  # nothing was run
+    assert not missing.parent.exists()
+
+
 def test_benchmark_script_runs_its_group():
     result = subprocess.run(
         [sys.executable, str(REPOSITORY / "benchmarks" / "reduced_dynamics.py"), "--quick"],

@@ -5,8 +5,9 @@ from __future__ import annotations
 import argparse
 import json
 import sys
+from pathlib import Path
 
-from ..exceptions import ChoiceError
+from ..exceptions import ChoiceError, OutputError
 from .common import write_text_output
 
 
@@ -21,9 +22,9 @@ def add_parser(subparsers) -> None:
             "against pin.aba on the same model (and Pinocchio's own constrained solve, the floor), the check's "
             "throughput in states per second, 10 s of closed-loop simulation at 1 kHz against the same run on "
             "the corrected closed-form Case II equations, the standalone replay export, and the scaling (the "
-            "check's cost per state as the number of states grows; TIAGo's wheeled base, nv 51, against "
-            "pin.aba). Times are medians over interleaved rounds, and figures are ratios against a baseline "
-            "timed in the same process, so they hold on a noisy machine. Each target gets PASS or MISS. "
+            "check's cost per state as the number of states grows; TIAGo, nv 51, rolling on its base's two "
+            "wheels, against pin.aba). Times are medians over interleaved rounds, and figures are ratios against "
+            "a baseline timed in the same process, so they hold on a noisy machine. Each target gets PASS or MISS. "
             "A full run takes about 20 s on a 2-core machine; --quick is a smoke run of about 2 s (figures marked "
             "'smoke', not comparable with the targets). Exit status 0 whatever the verdicts (speed depends on "
             "the machine), 2 for bad input."
@@ -46,6 +47,13 @@ def run(args: argparse.Namespace) -> int:
     for name in args.only or []:
         if name not in GROUPS:
             raise ChoiceError("benchmark group", name, GROUPS)
+    if args.json and args.json != "-":
+        # refuse a bad output before a run of 20 s, not after it
+        directory = Path(args.json).parent
+        if not directory.is_dir():
+            raise OutputError(args.json, f"directory '{directory}' does not exist")
+        if Path(args.json).is_dir():
+            raise OutputError(args.json, "is a directory, expected a file path")
 
     def progress(name: str) -> None:
         print(f"wip-pin bench: measuring {name} ...", file=sys.stderr, flush=True)
