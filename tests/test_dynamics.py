@@ -183,15 +183,15 @@ def test_velocity_outside_d_is_refused(default_wip):
         wip_pin.compute_constrained_dynamics(default_wip, q, v, np.zeros(2))
 
 
-def test_reduced_accelerations_match_the_full_solution(wip, rng):
+def test_reduced_accelerations_match_the_projection(wip, rng):
+    """The public fast path (one KKT call with the cached A) against the general projection."""
     for _ in range(20):
         alpha = rng.uniform(-1.2, 1.2)
         nu = rng.normal(size=3)
         tau = rng.normal(size=2)
         q, v = body_state(wip, alpha, *nu)
-        a_kkt, _ = wip_pin.compute_kkt_dynamics(wip, q, v, tau)
-        E = wip_pin.constraints.selection_matrix(wip, "body")
-        assert relative_difference(wip.reduced_accelerations(alpha, *nu, *tau), E @ a_kkt) < KKT_AGREEMENT
+        projected = wip_pin.compute_constrained_dynamics(wip, q, v, tau, "body").nu_dot
+        assert relative_difference(wip.reduced_accelerations(alpha, *nu, *tau), projected) < KKT_AGREEMENT
 
 
 def test_model_mass_and_potential_match_the_parameters(wip):
