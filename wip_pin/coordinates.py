@@ -38,7 +38,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .exceptions import ChoiceError
+from .exceptions import ChoiceError, StateError
 
 #: Wheel-angle conventions understood everywhere an angle or rate of a wheel
 #: is read or written.
@@ -88,6 +88,15 @@ def _wrap(angle: float) -> float:
     return math.atan2(math.sin(angle), math.cos(angle))
 
 
+def _check_coordinates(**values: float) -> None:
+    """Raise :class:`StateError` naming the first coordinate that is not a finite real number."""
+    for name, value in values.items():
+        if isinstance(value, bool) or not isinstance(value, (int, float, np.integer, np.floating)):
+            raise StateError(name, value, "a real number [m or rad]")
+        if not math.isfinite(float(value)):
+            raise StateError(name, value, "a finite number [m or rad]")
+
+
 def build_configuration(
     layout: CoordinateLayout,
     x: float = 0.0,
@@ -112,7 +121,17 @@ def build_configuration(
 
     Returns:
         q (nq,), with every cos/sin pair on the unit circle.
+
+    Raises:
+        StateError: When a coordinate is not a finite real number.
+        ChoiceError: For an unknown ``wheel_angles`` convention.
     """
+    try:
+        finite = math.isfinite(x + y + theta + alpha + phi_left + phi_right)
+    except TypeError:
+        finite = False
+    if not finite:
+        _check_coordinates(x=x, y=y, theta=theta, alpha=alpha, phi_left=phi_left, phi_right=phi_right)
     check_wheel_angles(wheel_angles)
     q = np.zeros(layout.nq)
     q[Q_X], q[Q_Y] = x, y
