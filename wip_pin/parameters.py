@@ -167,6 +167,9 @@ class WipParameters:
     def with_values(self, **changes: Any) -> WipParameters:
         """A copy with some fields changed (validated like the constructor)."""
         values = self._raw_values()
+        for key in changes:
+            if key not in values:
+                raise ParameterError(key, changes[key], f"one of the fields {', '.join(values)}")
         values.update(changes)
         return WipParameters(**values)
 
