@@ -66,3 +66,81 @@ def test_every_exception_class_has_one_root():
     classes = {case.error for case in BAD_INPUTS}
     assert all(issubclass(c, wip_pin.WipError) for c in classes)
     assert len(classes) >= 6  # parameter, parameter file, URDF, state, choice, trajectory, output errors
+
+
+def _default_wip() -> wip_pin.WipModel:
+    return wip_pin.load_wip(wip_pin.WipParameters.default())
+
+
+#: Bad input that only the Python API can receive: (id, call, exception, message fragments).
+API_ONLY = [
+    (
+        "configuration_nan",
+        lambda: _default_wip().configuration(alpha=float("nan")),
+        wip_pin.StateError,
+        ("'alpha' = nan", "a finite number"),
+    ),
+    (
+        "configuration_text",
+        lambda: _default_wip().configuration(theta="0.1"),
+        wip_pin.StateError,
+        ("'theta' = '0.1'", "a real number"),
+    ),
+    (
+        "configuration_convention",
+        lambda: _default_wip().configuration(wheel_angles="abs"),
+        wip_pin.ChoiceError,
+        ("'abs'", "valid are absolute, relative"),
+    ),
+    (
+        "unknown_basis",
+        lambda: wip_pin.compute_distribution_basis(_default_wip(), _default_wip().configuration(), "paper"),
+        wip_pin.ChoiceError,
+        ("'paper'", "valid are body, case1, case2"),
+    ),
+    (
+        "with_values_typo",
+        lambda: wip_pin.WipParameters.default().with_values(body_mas=2.0),
+        wip_pin.ParameterError,
+        ("'body_mas'", "one of the fields body_mass"),
+    ),
+    (
+        "from_dict_nan",
+        lambda: wip_pin.WipParameters.from_dict({**wip_pin.WipParameters.default().to_dict(), "gravity": float("nan")}),
+        wip_pin.ParameterError,
+        ("'gravity' = nan", "a finite number"),
+    ),
+    (
+        "load_wip_gravity",
+        lambda: wip_pin.load_wip(wip_pin.build_urdf(wip_pin.WipParameters.default()), gravity=float("inf")),
+        wip_pin.ParameterError,
+        ("'gravity' = inf", "a finite number > 0"),
+    ),
+    (
+        "urdf_text_without_links",
+        lambda: wip_pin.load_wip('<robot name="empty"/>'),
+        wip_pin.UrdfError,
+        ("<URDF text>", "no links"),
+    ),
+    (
+        "reduced_accelerations_text",
+        lambda: _default_wip().reduced_accelerations(0.1, "fast", 0.0, 0.0, 0.0, 0.0),
+        wip_pin.StateError,
+        ("'alpha_dot' = 'fast'", "a real number"),
+    ),
+    (
+        "simulate_through_the_ground",
+        lambda: wip_pin.simulate(_default_wip(), wip_pin.InitialState(alpha=2.0), wip_pin.SimulationOptions(1.0)),
+        wip_pin.StateError,
+        ("'alpha' = 2.0", "reaches the ground"),
+    ),
+]
+
+
+@pytest.mark.parametrize(("call", "error", "fragments"), [c[1:] for c in API_ONLY], ids=[c[0] for c in API_ONLY])
+def test_bad_input_only_the_api_receives(call, error, fragments):
+    with pytest.raises(wip_pin.WipError) as info:
+        call()
+    assert type(info.value) is error
+    for fragment in fragments:
+        assert fragment in str(info.value), (fragment, str(info.value))
