@@ -58,8 +58,10 @@ class Context:
     def __init__(self, truth: Truth, reading: Reading):
         self.truth = truth
         self.reading = reading
-        #: Cache of the paper's expressions at this context (see symbols.memo).
-        self.memo: dict = {}
+        #: Cache of the paper's expressions (see symbols.memo). They depend only on
+        #: the parameters (d by the track reading) and the sampled configuration,
+        #: so the readings with one track share it.
+        self.memo: dict = truth.shared.setdefault(("memo", reading.track), {})
         params = truth.wip.params
         if params is None:
             raise ValueError("the paper check needs a robot that WipParameters can express")
@@ -309,14 +311,18 @@ class Context:
         Acal = np.einsum("nig,ng->ni", Gamma, K_ga) - Xi[None, :, 0]
         return Acal, Gamma
 
-    @shared("wheel_angles")
+    @shared()
     def moved_by_g1(self):
-        """Energies and constrained velocity after the printed SE(2) action (Case I)."""
+        """Energies and constrained velocity after the printed SE(2) action (Case I).
+
+        The moved state is one physical state whichever wheel-angle convention it
+        was computed in, so both conventions share it.
+        """
         from .entries_symmetry import moved_energies
 
         return moved_energies(self, False)
 
-    @shared("wheel_angles")
+    @shared()
     def moved_by_g2(self):
         """Energies and constrained velocity after the printed SE(2) x S^1 action (Case II)."""
         from .entries_symmetry import moved_energies
@@ -328,9 +334,7 @@ class Context:
         """dim(D n span{d/dx, d/dy, d/dtheta}) (N,) from Pinocchio's D."""
         from .entries_symmetry import _intersection_dimension
 
-        orbit = np.zeros((6, 3))
-        orbit[0, 0] = orbit[1, 1] = orbit[2, 2] = 1.0
-        return _intersection_dimension(self.true_horizontal_lifts, orbit).astype(float)
+        return _intersection_dimension(self.true_horizontal_lifts, (0, 1, 2)).astype(float)
 
     @shared("wheel_angles")
     def true_yaw_inertia(self):

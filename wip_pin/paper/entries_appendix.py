@@ -4,7 +4,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from .entries_reduced import _C, _eqn3, _xi_state
+from .entries_reduced import _eqn3, _xi_state
+from .entries_reduced import bracket as se2_bracket
 from .entry import entry, true
 from .se2 import compose, spatial_to_body
 
@@ -13,6 +14,14 @@ AP = "Appendix"
 
 
 def _body_basis(c) -> np.ndarray:
+    """e_i(r) (N, 2, 4), shared by every reading (see :func:`_compute_body_basis`)."""
+    key = ("body_basis",)
+    if key not in c.truth.shared:
+        c.truth.shared[key] = _compute_body_basis(c)
+    return c.truth.shared[key]
+
+
+def _compute_body_basis(c) -> np.ndarray:
     r"""e_i(r) = Ad_{g^-1} xi_i^q (N, 2, 4): body representation of the sections.
 
     xi_1^q = (r cos(theta), r sin(theta), 0, 1) and xi_2^q = (y, -x, 1, 0), as printed (xi.case2,
@@ -66,7 +75,7 @@ def _general_moment(c, corrected):
     for k in range(2):
         e = basis[:, k, :]
         bracket = np.zeros_like(e)
-        bracket[:, 0:3] = np.einsum("ni,nj,ijl->nl", xi[:, 0:3], e[:, 0:3], _C)
+        bracket[:, 0:3] = se2_bracket(xi[:, 0:3], e[:, 0:3])
         terms = [true(c.true_pdot[:, k]), true(-np.einsum("ni,ni->n", mu, bracket))]
         if corrected:
             force = c.truth.generalized_force(c.reading.torque) @ c.truth.generators[:, k]

@@ -471,6 +471,16 @@ def structure_constants() -> np.ndarray:
 
 
 _C = structure_constants()
+#: Nonzero structure constants (i, j, k, C[i, j, k]): the bracket is a sum over these few.
+_C_TERMS = tuple((i, j, k, float(_C[i, j, k])) for i, j, k in zip(*np.nonzero(_C), strict=True))
+
+
+def bracket(xi: np.ndarray, eta: np.ndarray) -> np.ndarray:
+    """[xi, eta] on se(2) (N, 3) from Pinocchio's structure constants."""
+    out = np.zeros((xi.shape[0], 3))
+    for i, j, k, value in _C_TERMS:
+        out[:, k] += value * xi[:, i] * eta[:, j]
+    return out
 
 
 def true_coadjoint(xi: np.ndarray, mu: np.ndarray) -> np.ndarray:
@@ -479,9 +489,9 @@ def true_coadjoint(xi: np.ndarray, mu: np.ndarray) -> np.ndarray:
     With the sign convention under which the paper's first two components
     read (-mu_2 xi_3, mu_1 xi_3); the R factor is abelian (component 0).
     """
-    ad = np.einsum("ni,ijk->nkj", xi[:, 0:3], _C)  # ad[n, k, j] = (ad_xi)_{kj}
     out = np.zeros_like(mu)
-    out[:, 0:3] = -np.einsum("nkj,nk->nj", ad, mu[:, 0:3])
+    for i, j, k, value in _C_TERMS:  # (ad_xi)_{kj} = sum_i xi_i C[i, j, k]
+        out[:, j] -= value * xi[:, i] * mu[:, k]
     return out
 
 

@@ -563,6 +563,7 @@ def _curvature_formula(c, corrected):
     return {name: [true(formula[:, k]), true(-B[:, k])] for k, name in enumerate(("x", "y", "theta"))}
 
 
+@sym.memo
 def _printed_connection_theta_derivative(c, corrected):
     return d_dcoordinate(lambda x: np.array(_printed_connection(x, corrected), dtype=complex), c, "theta")
 
@@ -642,6 +643,7 @@ def lc_metric(c, corrected):
     return np.stack([np.stack([cc, half, half], -1), np.stack([half, a1, a3], -1), np.stack([half, a3, a1], -1)], -2)
 
 
+@sym.memo
 def _lc_derivatives(c, corrected):
     """(K, dK/dalpha, dV/dalpha) of the printed L_c, the derivatives exact (complex step)."""
     K = lc_metric(c, corrected)

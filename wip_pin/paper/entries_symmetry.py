@@ -80,7 +80,8 @@ def moved_energies(c, with_phi: bool):
     """(T, V - V_upright, v in D moved) after the printed action: Pinocchio at the moved states."""
     free = (c.xdot_f, c.ydot_f, c.thetadot_f, c.alphadot_f, c.phi1dot_f, c.phi2dot_f)
     q, v = _moved_state(c, with_phi, free)
-    key = f"{'G2' if with_phi else 'G1'}/{c.reading.wheel_angles}/free"
+    # the moved configuration is the same physical state in both wheel-angle conventions
+    key = f"{'G2' if with_phi else 'G1'}/free"
     kinetic, potential = c.truth.energies_at(key, q, v)
     _, v_d = _moved_state(c, with_phi, (c.xdot, c.ydot, c.thetadot, c.alphadot, c.phi1dot, c.phi2dot))
     return kinetic, potential, v_d
@@ -261,11 +262,14 @@ def _dq_case1(c, corrected):
     return out
 
 
-def _intersection_dimension(lifts: np.ndarray, orbit: np.ndarray) -> np.ndarray:
-    """dim(span(lifts) and span(orbit)) per state = rank(lifts) + rank(orbit) - rank([lifts | orbit])."""
-    stacked = np.concatenate([lifts, np.broadcast_to(orbit, lifts.shape[:1] + orbit.shape)], axis=2)
-    rank = np.linalg.matrix_rank(stacked)
-    return np.linalg.matrix_rank(lifts) + orbit.shape[1] - rank
+def _intersection_dimension(lifts: np.ndarray, orbit_axes: tuple[int, ...]) -> np.ndarray:
+    r"""dim(span(lifts) n span of coordinate axes) per state.
+
+    With O the coordinate axes ``orbit_axes``, rank([X | O]) = |O| + rank(X
+    without the rows of O), so the dimension is rank(X) - rank(X without those rows).
+    """
+    others = [k for k in range(lifts.shape[1]) if k not in orbit_axes]
+    return np.linalg.matrix_rank(lifts) - np.linalg.matrix_rank(lifts[:, others, :])
 
 
 @entry(

@@ -18,8 +18,9 @@ cos, sin = np.cos, np.sin
 def memo(fn):
     """Cache ``fn(ctx, corrected)`` on a plain context (never on a complex-step view).
 
-    The paper's expressions depend only on the context's symbols, which do not
-    change once the context is built, so each is evaluated once per reading.
+    Only for expressions of the parameters and the configuration (not of
+    velocities, accelerations or torques): they are the same for every reading
+    with the same track, which share one cache.
     """
 
     @functools.wraps(fn)
@@ -27,7 +28,7 @@ def memo(fn):
         store = getattr(c, "memo", None)
         if not isinstance(store, dict):
             return fn(c, corrected)
-        key = (fn.__name__, corrected)
+        key = (fn.__module__, fn.__qualname__, corrected)
         if key not in store:
             store[key] = fn(c, corrected)
         return store[key]
