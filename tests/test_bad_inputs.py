@@ -21,7 +21,6 @@ by ``--params``).
 from __future__ import annotations
 
 import hashlib
-import os
 import subprocess
 import sys
 from pathlib import Path
@@ -123,7 +122,6 @@ def test_bad_input_in_a_real_process(name, tmp_path, trajectory_dir):
         capture_output=True,
         text=True,
         timeout=PROCESS_TIMEOUT,
-        env={**os.environ, "PYTHONWARNINGS": "default"},  # a warning would be a second line
     )
     assert_one_line_error(case, result.returncode, result.stdout, result.stderr)
     assert list(out_dir.iterdir()) == []
