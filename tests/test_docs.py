@@ -8,7 +8,9 @@ from wip_pin.paper import run_check
 from wip_pin.paper.report import report_to_markdown
 
 ROOT = Path(__file__).resolve().parents[1]
-ROW = re.compile(r"^\| \[`(?P<id>[^`]+)`\]\(#[^)]*\) \| (?P<verdict>[^|]+) \| [^|]+ \| (?P<holds>[^|]+) \| (?P<diag>.*) \|$")
+ROW = re.compile(
+    r"^\| \[`(?P<id>[^`]+)`\]\(#[^)]*\) \| (?P<verdict>[^|]+) \| [^|]+ \| (?P<holds>[^|]+) \| (?P<diag>.*) \|$"
+)
 
 
 def summary_rows(markdown: str) -> dict[str, tuple[str, str, str]]:

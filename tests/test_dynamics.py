@@ -217,3 +217,23 @@ def test_momentum_rates_match_differences_along_the_motion(wip, rng):
         fd = (momenta(step) - momenta(-step)) / (2 * step)
         rates = wip_pin.dynamics.compute_momentum_rates(wip, q, v, tau)
         np.testing.assert_allclose(rates, fd, rtol=1e-6, atol=1e-7 * (1 + np.abs(fd).max()))
+
+
+@pytest.mark.parametrize(
+    ("call", "message"),
+    [
+        (lambda w, q: wip_pin.compute_energy(w, q[:5], np.zeros(6)), "'q'"),
+        (lambda w, q: wip_pin.compute_kkt_dynamics(w, q, np.zeros(5), np.zeros(2)), "'v'"),
+        (lambda w, q: wip_pin.compute_constrained_dynamics(w, q, np.zeros(6), np.zeros(3)), "'tau'"),
+        (lambda w, q: wip_pin.compute_nonholonomic_momenta(w, q, np.full(6, np.nan)), "finite"),
+        (lambda w, q: wip_pin.dynamics.compute_momentum_rates(w, q, np.zeros(6), np.array(["a", "b"])), "'tau'"),
+    ],
+)
+def test_wrong_vectors_are_state_errors_not_pinocchio_errors(default_wip, call, message):
+    with pytest.raises(wip_pin.StateError, match=message):
+        call(default_wip, default_wip.configuration())
+
+
+def test_overflowing_state_is_an_error_not_nan(default_wip):
+    with pytest.raises(wip_pin.StateError, match="finite accelerations"):
+        default_wip.reduced_accelerations(0.1, 1e300, 1e300, 0.0, 1e300, 0.0)

@@ -8,8 +8,8 @@ axis, and unequal wheels (different masses and inertias). For each:
 solve and show the asymmetry, a simulation runs and keeps its invariants,
 the HTML replay is exported, ``read_parameters`` refuses it with
 :class:`NotExpressibleError` naming what differs, and ``wip-pin check``
-reports every equation "not evaluable" with that reason (exit 0) instead of
-false failures.
+reports every explicit equation "not evaluable" with that reason (exit 0),
+and still evaluates the general forms, instead of false failures.
 """
 
 from __future__ import annotations
@@ -249,18 +249,28 @@ def test_replay_refuses_another_nonsymmetric_robot(capsys, tmp_path):
 
 
 def test_check_reports_not_evaluable_with_the_reason(robot, capsys, tmp_path):
+    """Explicit entries (the paper's symbols) are 'not evaluable', with the reason; the general
+    forms are evaluated on Pinocchio's ingredients and keep the verdicts they have for the paper's robot."""
+    from test_paper_verdicts import EXPECTED
+
     _, path, _, reason = robot
     report = tmp_path / "report.json"
-    code = main(["check", "--urdf", str(path), "--states", "3", "--json", str(report)])
+    code = main(["check", "--urdf", str(path), "--states", "30", "--json", str(report)])
     out, err = capsys.readouterr()
     assert code == 0, err
     document = json.loads(report.read_text())
     assert reason in document["not_evaluable_reason"]
-    verdicts = {entry["verdict"] for entry in document["entries"]}
-    assert verdicts == {"not evaluable"}
-    assert all(reason in entry["not_evaluable"] for entry in document["entries"])
+    explicit = [entry for entry in document["entries"] if entry["evaluation"] == "explicit"]
+    general = [entry for entry in document["entries"] if entry["evaluation"] == "general"]
+    assert explicit and general
+    assert {entry["verdict"] for entry in explicit} == {"not evaluable"}
+    assert all(reason in entry["not_evaluable"] for entry in explicit)
+    for entry in general:
+        expected = {f"{r.track}/{r.wheel_angles}/{r.torque}" for r in EXPECTED[entry["id"]]}
+        assert set(entry["holds_under"]) == expected, entry["id"]
+        assert entry["corrected_max_rel_residual"] is None or entry["corrected_max_rel_residual"] < 1e-9
     summary = out.strip().splitlines()[-1]
-    assert "0 hold, 0 fail" in summary and f"{len(document['entries'])} not evaluable" in summary
+    assert f"{len(explicit)} not evaluable" in summary
 
 
 def test_simulate_says_why_the_second_model_is_skipped(robot, capsys):

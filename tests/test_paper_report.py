@@ -138,7 +138,22 @@ def test_non_expressible_robot_is_reported_not_failed(capsys, tmp_path):
     path = tmp_path / "tilted.urdf"
     path.write_text(text)
     report = run_check(wip_pin.load_wip(path), states=10, seed=0)
-    assert all(r.verdict == "not evaluable" for r in report.results)
-    assert all("products of inertia" in r.not_evaluable for r in report.results)
+    for r in report.results:
+        if r.entry.explicit:
+            assert r.verdict == "not evaluable" and "products of inertia" in r.not_evaluable
+        else:
+            assert r.verdict in ("holds", "fails") and r.corrected_holds in (True, None)
     assert main(["check", "--urdf", str(path), "--states", "10", "--quiet"]) == 0
     assert "not evaluable" in capsys.readouterr().out
+
+
+def test_unbalanced_wheel_makes_even_the_general_forms_not_evaluable(tmp_path):
+    """A wheel whose COM is off its axle: M depends on the wheel angle, which the truth side does not allow."""
+    text = wip_pin.build_urdf(wip_pin.WipParameters.default())
+    marker = '<link name="left_wheel">\n    <inertial>\n      <origin xyz="0 0 0" rpy="0 0 0"/>'
+    assert marker in text
+    text = text.replace(marker, marker.replace('xyz="0 0 0"', 'xyz="0.01 0 0"'))
+    report = run_check(wip_pin.load_wip(text), states=5, seed=0)
+    assert all(r.verdict == "not evaluable" for r in report.results)
+    general = [r for r in report.results if not r.entry.explicit]
+    assert general and all("pitch only" in r.not_evaluable for r in general)

@@ -62,6 +62,22 @@ class ConstrainedDynamics:
     basis: str
 
 
+def check_vectors(wip: WipModel, **vectors) -> None:
+    """Raise :class:`StateError` unless each named vector has the size it must have.
+
+    Names: ``q`` (nq), ``v`` (nv), ``tau`` (2 motor torques). Pinocchio's own
+    message for a wrong size is a multi-line C++ error; this names the argument.
+    """
+    sizes = {"q": wip.model.nq, "v": wip.model.nv, "tau": 2}
+    for name, value in vectors.items():
+        array = np.asarray(value)
+        if array.shape != (sizes[name],):
+            raise StateError(name, f"an array of shape {array.shape}", f"a vector of {sizes[name]} numbers")
+        if not np.issubdtype(array.dtype, np.number) or not np.all(np.isfinite(array)):
+            raise StateError(name, np.round(array.astype(float, copy=False), 6).tolist() if np.issubdtype(
+                array.dtype, np.number) else str(array), "finite numbers")
+
+
 def check_in_distribution(wip: WipModel, q: np.ndarray, v: np.ndarray, A: np.ndarray | None = None) -> None:
     """Raise :class:`StateError` unless v satisfies the rolling constraints A(q) v = 0."""
     A = compute_constraint_matrix(wip, q) if A is None else A
@@ -93,6 +109,7 @@ def compute_constrained_dynamics(
     Raises:
         StateError: When v does not satisfy the rolling constraints.
     """
+    check_vectors(wip, q=q, v=v, tau=tau)
     model, data = wip.model, wip.data
     v = np.asarray(v, dtype=float)
     A = compute_constraint_matrix(wip, q)
@@ -124,6 +141,7 @@ def compute_kkt_dynamics(wip: WipModel, q: np.ndarray, v: np.ndarray, tau: np.nd
         (a (nv,), lambda (3,)) with the sign convention of
         :class:`ConstrainedDynamics`.
     """
+    check_vectors(wip, q=q, v=v, tau=tau)
     model, data = wip.model, wip.data
     v = np.asarray(v, dtype=float)
     A = compute_constraint_matrix(wip, q)
@@ -144,11 +162,13 @@ def compute_reduced_mass_matrix(
 
 def compute_kinetic_energy(wip: WipModel, q: np.ndarray, v: np.ndarray) -> float:
     """Kinetic energy 1/2 v^T M v [J] (Pinocchio)."""
+    check_vectors(wip, q=q, v=v)
     return float(pin.computeKineticEnergy(wip.model, wip.data, q, v))
 
 
 def compute_potential_energy(wip: WipModel, q: np.ndarray) -> float:
     """Gravitational potential energy [J] (Pinocchio; zero at the ground plane)."""
+    check_vectors(wip, q=q)
     return float(pin.computePotentialEnergy(wip.model, wip.data, q))
 
 
@@ -182,6 +202,7 @@ def compute_nonholonomic_momenta(wip: WipModel, q: np.ndarray, v: np.ndarray) ->
     with the generators of :func:`compute_group_generators`. p1 [kg m^2/s]
     is the forward (rolling) momentum, p2 [kg m^2/s] the yaw momentum.
     """
+    check_vectors(wip, q=q, v=v)
     M = pin.crba(wip.model, wip.data, q)
     return compute_group_generators(wip, q).T @ (M @ np.asarray(v, dtype=float))
 
@@ -330,6 +351,12 @@ class ReducedDynamics:
         generalized[right] = tau_right
         a = pin.forwardDynamics(self.model, self.data, q, v, generalized, self.A, self._zero_drift, 0.0).tolist()
         i, j, k = self._nu_slots
+        if not math.isfinite(a[i] + a[j] + a[k]):  # finite inputs so large the dynamics overflow
+            raise StateError(
+                "state",
+                (alpha, alpha_dot, forward_velocity, yaw_rate, tau_left, tau_right),
+                "velocities and torques small enough for finite accelerations",
+            )
         return (a[i], a[j], a[k])
 
     def configuration_at_pitch(self, alpha: float) -> np.ndarray:
@@ -374,6 +401,7 @@ def compute_momentum_rates(wip: WipModel, q: np.ndarray, v: np.ndarray, tau: np.
         ConstraintError: If the generators are not constant along the motion
             (they are for every robot load_wip accepts).
     """
+    check_vectors(wip, q=q, v=v, tau=tau)
     v = np.asarray(v, dtype=float)
     generators = compute_group_generators(wip, q)
     C = pin.computeCoriolisMatrix(wip.model, wip.data, q, v)

@@ -38,7 +38,7 @@ def add_parser(subparsers) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from ..paper import REGISTRY, run_check
+    from ..paper import REGISTRY, CheckError, run_check
     from ..paper.check import check_sizes
     from ..paper.report import report_to_json, report_to_markdown, report_to_table
 
@@ -52,10 +52,14 @@ def run(args: argparse.Namespace) -> int:
                 raise ChoiceError("paper entry", name, known)
         entries = [known[name] for name in args.only]
     wip = load_robot(args)
-    with ProgressBar("check", total=args.states, unit="states", enabled=args.progress) as bar:
-        report = run_check(
-            wip, states=args.states, seed=args.seed, entries=entries, progress=lambda d, t: bar.update(d)
-        )
+    try:
+        with ProgressBar("check", total=args.states, unit="states", enabled=args.progress) as bar:
+            report = run_check(
+                wip, states=args.states, seed=args.seed, entries=entries, progress=lambda d, t: bar.update(d)
+            )
+    except CheckError as exc:  # a NaN or a broken entry: a bug of ours, never a verdict
+        print(f"wip-pin check: internal error (a bug of wip_pin, please report it): {exc}", file=sys.stderr)
+        return 1
     if args.json:
         write_text_output(args, args.json, report_to_json(report))
     if args.markdown:

@@ -8,7 +8,7 @@ import sys
 from pathlib import Path
 
 from ..atomic import write_text_atomic
-from ..exceptions import OutputError, ParameterFileError, UrdfError
+from ..exceptions import OutputError, ParameterFileError, StateError, UrdfError
 from ..model import WipModel, load_wip
 from ..parameters import WipParameters, load_parameters
 
@@ -18,6 +18,13 @@ def add_robot_options(parser: argparse.ArgumentParser) -> None:
     group = parser.add_mutually_exclusive_group()
     group.add_argument("--params", metavar="FILE", help="robot parameters as TOML (see 'wip-pin params')")
     group.add_argument("--urdf", metavar="FILE", help="a two-wheeled robot's URDF")
+    parser.add_argument(
+        "--package-dir",
+        metavar="DIR",
+        action="append",
+        default=None,
+        help="directory holding the packages of package:// mesh paths in --urdf (repeatable)",
+    )
 
 
 def load_robot_parameters(args: argparse.Namespace) -> WipParameters:
@@ -29,8 +36,14 @@ def load_robot_parameters(args: argparse.Namespace) -> WipParameters:
 
 def load_robot(args: argparse.Namespace) -> WipModel:
     """The robot named by ``--params`` / ``--urdf``, or the default robot."""
+    package_dirs = getattr(args, "package_dir", None)
+    if package_dirs and not getattr(args, "urdf", None):
+        raise StateError("--package-dir", package_dirs[0], "a directory given together with --urdf FILE")
+    for directory in package_dirs or []:
+        if not Path(directory).is_dir():
+            raise StateError("--package-dir", directory, "an existing directory")
     if getattr(args, "urdf", None):
-        return load_wip(Path(args.urdf))
+        return load_wip(Path(args.urdf), package_dirs=package_dirs)
     params = load_robot_parameters(args)
     try:
         return load_wip(params, label=getattr(args, "params", None))

@@ -14,6 +14,7 @@ from collections.abc import Callable
 from dataclasses import dataclass, field
 
 import numpy as np
+import pinocchio as pin
 
 from ..exceptions import StateError
 from ..model import WipModel, load_wip
@@ -297,6 +298,30 @@ def _unit_analysis(
     return out
 
 
+#: Largest relative change of M(q) when only x, y, theta and the wheel angles
+#: change, for the truth side's assumption M = M(alpha) [-] (rounding: 1e-15).
+SYMMETRY_TOLERANCE = 1e-12
+
+
+def truth_symmetry_failure(wip: WipModel, samples: int = 8, seed: int = 0) -> str | None:
+    """Why M(q) depends on more than the pitch (which the truth side assumes), or None.
+
+    True for the paper's robot and for any robot whose wheels are balanced and
+    axisymmetric (a COM off the body axis or products of body inertia keep it);
+    a wheel whose mass or inertia is not symmetric about its axle breaks it.
+    """
+    rng = np.random.default_rng(seed)
+    for _ in range(samples):
+        alpha = float(rng.uniform(-1.0, 1.0))
+        base = pin.crba(wip.model, wip.data, wip.configuration(alpha=alpha)).copy()
+        moved = wip.configuration(*rng.uniform(-3.0, 3.0, 2), rng.uniform(-3.0, 3.0), alpha, *rng.uniform(-3.0, 3.0, 2))
+        other = pin.crba(wip.model, wip.data, moved)
+        change = float(np.max(np.abs(other - base)))
+        if change > SYMMETRY_TOLERANCE * float(np.max(np.abs(base))):
+            return f"it changes by {change:.3g} with the heading or the wheel angles (an unbalanced wheel?)"
+    return None
+
+
 def check_sizes(states: int, seed: int) -> None:
     """Raise :class:`StateError` unless the sample size and seed are valid."""
     if isinstance(states, bool) or not isinstance(states, (int, np.integer)) or states < 1:
@@ -348,12 +373,11 @@ def run_check(
                 )
     evaluable = [e for e in selected if not results[e.id].not_evaluable]
     if wip.params is None and evaluable:
-        # general forms need the symmetric-robot truth (M depending on alpha only)
-        for e in evaluable:
-            results[e.id].not_evaluable = (
-                "the truth side assumes the paper's symmetric robot (M depends on the pitch only): " + reason
-            )
-        evaluable = []
+        symmetry = truth_symmetry_failure(wip)
+        if symmetry is not None:
+            for e in evaluable:
+                results[e.id].not_evaluable = f"the truth side needs M to depend on the pitch only: {symmetry}"
+            evaluable = []
     scales = _scales(wip)
     component_scales = {e.id: _component_scales(e, scales) for e in evaluable}
     worst = {(e.id, reading): 0.0 for e in evaluable for reading in ALL_READINGS}

@@ -63,18 +63,18 @@ class Context:
         #: so the readings with one track share it.
         self.memo: dict = truth.shared.setdefault(("memo", reading.track), {})
         params = truth.wip.params
-        if params is None:
-            raise ValueError("the paper check needs a robot that WipParameters can express")
-        self.m_b = params.body_mass
-        self.m_W = params.wheel_mass
-        self.b = params.com_distance
-        self.r = params.wheel_radius
-        self.d = params.track_width if reading.track == "full" else params.track_width / 2.0
-        self.I_Bxx, self.I_Byy, self.I_Bzz = params.body_inertia
-        self.I_Wyy = params.wheel_inertia_axial
-        self.I_Wzz = params.wheel_inertia_diametral
-        self.g = params.gravity
-        self.m_total = params.total_mass
+        track = truth.wip.track_width
+        self.r = truth.wip.wheel_radius
+        self.d = track if reading.track == "full" else track / 2.0
+        if params is not None:  # the paper's robot symbols exist only for a robot WipParameters expresses
+            self.m_b = params.body_mass
+            self.m_W = params.wheel_mass
+            self.b = params.com_distance
+            self.I_Bxx, self.I_Byy, self.I_Bzz = params.body_inertia
+            self.I_Wyy = params.wheel_inertia_axial
+            self.I_Wzz = params.wheel_inertia_diametral
+            self.g = params.gravity
+            self.m_total = params.total_mass
         conv = reading.wheel_angles
         sample = truth.sample
         _, length_unit, time_unit = sample.units
