@@ -20,7 +20,7 @@ from ..exceptions import StateError
 from ..model import WipModel, load_wip
 from ..parameters import WipParameters
 from . import entries as _entries  # noqa: F401  (registers every entry, in the paper's order)
-from .context import Context
+from .context import SHARED_DEPENDENCIES, Context
 from .entry import HOLDS_TOLERANCE, REGISTRY, Entry, NonFiniteTermError, TrueTerm, component_residual
 from .readings import ALL_READINGS, Reading, primary_reading
 from .truth import StateSample, Truth, rescale_parameters, rescale_sample, sample_states
@@ -206,7 +206,13 @@ class _Recorder:
 
 
 def _relevant_fields(names: set[str]) -> set[str]:
-    """Reading fields an entry depends on, from the attributes it read."""
+    """Reading fields an entry depends on, from the attributes it read.
+
+    Conservative: the wheel angles always count; the track when ``d`` was
+    read; the torque when a torque-dependent attribute was; all three when
+    the entry looked at the reading itself. Shared properties declare their
+    own dependencies (:data:`wip_pin.paper.context.SHARED_DEPENDENCIES`).
+    """
     if "reading" in names:
         return {"track", "wheel_angles", "torque"}
     fields = {"wheel_angles"}
@@ -214,6 +220,8 @@ def _relevant_fields(names: set[str]) -> set[str]:
         fields.add("track")
     if names & _TORQUE_ATTRIBUTES:
         fields.add("torque")
+    for name in names:
+        fields.update(SHARED_DEPENDENCIES.get(name, ()))
     return fields
 
 

@@ -28,6 +28,10 @@ from ..coordinates import V_FORWARD, V_LATERAL, V_PITCH, V_YAW
 from .readings import Reading
 from .truth import Truth, rates_matrices
 
+#: Reading fields each shared property depends on (filled by :func:`shared`), so
+#: that the check knows which readings an entry reading that property depends on.
+SHARED_DEPENDENCIES: dict[str, tuple[str, ...]] = {}
+
 
 def shared(*depends_on: str):
     """A read-only property computed once per truth and per value of the named reading fields.
@@ -38,6 +42,7 @@ def shared(*depends_on: str):
 
     def decorate(fn):
         name = fn.__name__
+        SHARED_DEPENDENCIES[name] = depends_on
 
         def get(self):
             key = (name, *(getattr(self.reading, field) for field in depends_on))
@@ -348,3 +353,17 @@ class Context:
         from .entries_reduced import true_shape_pieces
 
         return true_shape_pieces(self)
+
+    @shared("wheel_angles", "torque")
+    def true_reduced_el_pieces(self):
+        """Pinocchio's pieces of eq:2:1-3 (see entries_section2.reduced_el_pieces)."""
+        from .entries_section2 import reduced_el_pieces
+
+        return reduced_el_pieces(self)
+
+    @shared("wheel_angles")
+    def true_moment_pairings(self):
+        """<dl/dxi, [xi, e_k(r)]> (N, 2) (see entries_appendix)."""
+        from .entries_appendix import moment_pairings
+
+        return moment_pairings(self)

@@ -53,6 +53,18 @@ def _momentum_formula1(c, corrected):
     return {f"p{k + 1}": [true(np.einsum("ni,ni->n", mu, basis[:, k, :])), true(-c.true_p[:, k])] for k in range(2)}
 
 
+def moment_pairings(c) -> np.ndarray:
+    """<dl/dxi, [xi, e_k(r)]> (N, 2) from Pinocchio (shared per wheel convention: ``c.true_moment_pairings``)."""
+    basis = _body_basis(c)
+    mu = c.true_dl_dxi
+    xi = _xi_state(c)
+    pairings = np.empty((len(xi), 2))
+    for k in range(2):
+        bracket = se2_bracket(xi[:, 0:3], basis[:, k, 0:3])
+        pairings[:, k] = np.einsum("ni,ni->n", mu[:, 0:3], bracket)
+    return pairings
+
+
 @entry(
     "general_moment",
     section=AP,
@@ -68,15 +80,10 @@ def _momentum_formula1(c, corrected):
     notes="[xi, eta] from Pinocchio's motion cross product; e_i(r) constant, so de_i/dr = 0.",
 )
 def _general_moment(c, corrected):
-    basis = _body_basis(c)
-    mu = c.true_dl_dxi
-    xi = _xi_state(c)
+    pairings = c.true_moment_pairings
     out = {}
     for k in range(2):
-        e = basis[:, k, :]
-        bracket = np.zeros_like(e)
-        bracket[:, 0:3] = se2_bracket(xi[:, 0:3], e[:, 0:3])
-        terms = [true(c.true_pdot[:, k]), true(-np.einsum("ni,ni->n", mu, bracket))]
+        terms = [true(c.true_pdot[:, k]), true(-pairings[:, k])]
         if corrected:
             force = c.truth.generalized_force(c.reading.torque) @ c.truth.generators[:, k]
             terms.append(true(-force))

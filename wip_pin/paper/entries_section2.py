@@ -495,17 +495,19 @@ _GENERAL_NOTE = (
 _NO_INPUT = "the printed form has no generalized force: it holds with zero torque only"
 
 
-def _reduced_el(c, corrected, beta: int):
+def reduced_el_pieces(c):
+    """(d/dt dL_c/dr_dot (N, 3), dL_c/dr (N, 3), curvature term (N, 3)) from Pinocchio, shared by eq:2:1-3."""
     K, dK, nu, nu_dot = c.reduced("case1")
-    momentum_rate = np.einsum("nj,nj->n", dK[:, beta, :], nu) * c.alphadot + np.einsum(
-        "nj,nj->n", K[:, beta, :], nu_dot
-    )
-    if beta == 0:
-        dL_dr = 0.5 * np.einsum("ni,nij,nj->n", nu, dK, nu) - c.true_dV_dq[:, 3]
-    else:
-        dL_dr = 0.0 * c.alpha  # M and V do not depend on the wheel angles
-    curvature = np.einsum("nb,nbg,ng->n", c.true_dL_dqdot[:, 0:3], c.true_curvature[:, :, beta, :], nu)
-    terms = [true(momentum_rate), true(-dL_dr), true(curvature)]
+    momentum_rate = np.matmul(dK, nu[..., None])[..., 0] * c.alphadot[:, None] + np.matmul(K, nu_dot[..., None])[..., 0]
+    dL_dr = np.zeros_like(nu)  # M and V do not depend on the wheel angles
+    dL_dr[:, 0] = 0.5 * np.einsum("ni,nij,nj->n", nu, dK, nu) - c.true_dV_dq[:, 3]
+    curvature = np.einsum("nb,nbkg,ng->nk", c.true_dL_dqdot[:, 0:3], c.true_curvature, nu)
+    return momentum_rate, dL_dr, curvature
+
+
+def _reduced_el(c, corrected, beta: int):
+    momentum_rate, dL_dr, curvature = c.true_reduced_el_pieces
+    terms = [true(momentum_rate[:, beta]), true(-dL_dr[:, beta]), true(curvature[:, beta])]
     if corrected:
         S1, _ = c.case_basis("case1")
         force = c.truth.generalized_force(c.reading.torque) @ S1
@@ -587,8 +589,14 @@ def _curvature_zero(c, corrected):
     return out
 
 
+@sym.memo
+def _printed_connection_array(c, corrected):
+    """The printed (or corrected) connection as a (3, 3, N) array."""
+    return np.array(_printed_connection(c, corrected), dtype=float)
+
+
 def _printed_curvature(c, corrected, beta: int, gamma: int):
-    A = np.array(_printed_connection(c, corrected), dtype=object)
+    A = _printed_connection_array(c, corrected)
     dA = _printed_connection_theta_derivative(c, corrected)
     return [A[2][beta] * dA[b][gamma] - A[2][gamma] * dA[b][beta] for b in range(3)]
 

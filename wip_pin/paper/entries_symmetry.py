@@ -269,7 +269,23 @@ def _intersection_dimension(lifts: np.ndarray, orbit_axes: tuple[int, ...]) -> n
     without the rows of O), so the dimension is rank(X) - rank(X without those rows).
     """
     others = [k for k in range(lifts.shape[1]) if k not in orbit_axes]
-    return np.linalg.matrix_rank(lifts) - np.linalg.matrix_rank(lifts[:, others, :])
+    return _rank(lifts) - _rank(lifts[:, others, :])
+
+
+#: A Gram determinant below this fraction of the product of the squared column
+#: norms counts as rank deficient [-] (rounding gives ~1e-16 for independent columns).
+RANK_GRAM_TOLERANCE = 1e-12
+
+
+def _rank(matrices: np.ndarray) -> np.ndarray:
+    """Ranks of a stack of (n x k) matrices, n >= k: a Gram-determinant test, SVD where it is not full."""
+    gram = np.matmul(np.swapaxes(matrices, 1, 2), matrices)
+    norms = np.prod(np.einsum("nii->ni", gram), axis=1)
+    full = np.linalg.det(gram) > RANK_GRAM_TOLERANCE * norms
+    ranks = np.full(len(matrices), matrices.shape[2])
+    if not np.all(full):
+        ranks[~full] = np.linalg.matrix_rank(matrices[~full])
+    return ranks
 
 
 @entry(
