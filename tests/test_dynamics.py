@@ -235,5 +235,5 @@ def test_wrong_vectors_are_state_errors_not_pinocchio_errors(default_wip, call, 
 
 
 def test_overflowing_state_is_an_error_not_nan(default_wip):
-    with pytest.raises(wip_pin.StateError, match="finite accelerations"):
-        default_wip.reduced_accelerations(0.1, 1e300, 1e300, 0.0, 1e300, 0.0)
+    with pytest.raises(wip_pin.StateError, match="'forward_velocity' = 1e\\+300.*stay finite"):
+        default_wip.reduced_accelerations(0.1, 1e30, 1e300, 0.0, 1e3, 0.0)

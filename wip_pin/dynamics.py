@@ -74,8 +74,13 @@ def check_vectors(wip: WipModel, **vectors) -> None:
         if array.shape != (sizes[name],):
             raise StateError(name, f"an array of shape {array.shape}", f"a vector of {sizes[name]} numbers")
         if not np.issubdtype(array.dtype, np.number) or not np.all(np.isfinite(array)):
-            raise StateError(name, np.round(array.astype(float, copy=False), 6).tolist() if np.issubdtype(
-                array.dtype, np.number) else str(array), "finite numbers")
+            raise StateError(
+                name,
+                np.round(array.astype(float, copy=False), 6).tolist()
+                if np.issubdtype(array.dtype, np.number)
+                else str(array),
+                "finite numbers",
+            )
 
 
 def check_in_distribution(wip: WipModel, q: np.ndarray, v: np.ndarray, A: np.ndarray | None = None) -> None:
@@ -352,10 +357,18 @@ class ReducedDynamics:
         a = pin.forwardDynamics(self.model, self.data, q, v, generalized, self.A, self._zero_drift, 0.0).tolist()
         i, j, k = self._nu_slots
         if not math.isfinite(a[i] + a[j] + a[k]):  # finite inputs so large the dynamics overflow
+            state = {
+                "alpha_dot": alpha_dot,
+                "forward_velocity": forward_velocity,
+                "yaw_rate": yaw_rate,
+                "tau_left": tau_left,
+                "tau_right": tau_right,
+            }
+            name = max(state, key=lambda key: abs(state[key]))
             raise StateError(
-                "state",
-                (alpha, alpha_dot, forward_velocity, yaw_rate, tau_left, tau_right),
-                "velocities and torques small enough for finite accelerations",
+                name,
+                state[name],
+                "a magnitude for which the dynamics stay finite (they overflow double precision here)",
             )
         return (a[i], a[j], a[k])
 
@@ -372,19 +385,6 @@ def body_state(
     q = wip.configuration(alpha=alpha)
     S = compute_distribution_basis(wip, q, "body")
     return q, S @ np.array([alpha_dot, forward_velocity, yaw_rate], dtype=float)
-
-
-def compute_reduced_accelerations(
-    wip: WipModel,
-    alpha: float,
-    alpha_dot: float,
-    forward_velocity: float,
-    yaw_rate: float,
-    tau_left: float,
-    tau_right: float,
-) -> tuple[float, float, float]:
-    """(alpha_ddot, v_dot, theta_ddot); see :meth:`WipModel.reduced_accelerations`."""
-    return wip.reduced_dynamics.body_accelerations(alpha, alpha_dot, forward_velocity, yaw_rate, tau_left, tau_right)
 
 
 def compute_momentum_rates(wip: WipModel, q: np.ndarray, v: np.ndarray, tau: np.ndarray) -> np.ndarray:

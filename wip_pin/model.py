@@ -32,7 +32,7 @@ from .coordinates import CoordinateLayout, build_configuration
 from .exceptions import NotExpressibleError, ParameterError, StateError, UrdfError
 from .parameters import WipParameters
 from .urdf import build_urdf
-from .urdf_reader import GEOMETRY_TOLERANCE, WipStructure, inspect_urdf, parameters_from_structure
+from .urdf_reader import GEOMETRY_TOLERANCE, WipStructure, inspect_urdf, parameters_from_structure, read_urdf_text
 
 #: Names of the root joints in the Pinocchio model.
 PLANAR_JOINT = "root_planar"
@@ -442,12 +442,7 @@ def load_wip(
         raise ParameterError("gravity", g, "a finite number > 0 [m/s^2]")
     if isinstance(source, Path) or (isinstance(source, str) and "<" not in source):
         path = Path(source)
-        try:
-            text = path.read_text(encoding="utf-8")
-        except FileNotFoundError:
-            raise UrdfError(str(path), "no such URDF file") from None
-        except (OSError, UnicodeDecodeError) as exc:
-            raise UrdfError(str(path), f"cannot read as UTF-8 text: {exc}") from None
+        text = read_urdf_text(path)
         if "<" not in text:  # WipModel would take XML-free text for a file name
             empty = " (it is empty)" if not text.strip() else ""
             raise UrdfError(str(path), f"not a URDF: the file holds no XML{empty}")

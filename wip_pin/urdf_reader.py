@@ -134,19 +134,40 @@ class WipStructure:
         return float(self.left.center[1] - self.right.center[1])
 
 
+def read_urdf_bytes(path: str | Path) -> bytes:
+    """The bytes of a URDF file.
+
+    Raises:
+        UrdfError: When the file is missing, a directory or unreadable.
+    """
+    path = Path(path)
+    try:
+        return path.read_bytes()
+    except FileNotFoundError:
+        raise UrdfError(str(path), "no such URDF file") from None
+    except IsADirectoryError:
+        raise UrdfError(str(path), "is a directory, expected a URDF file") from None
+    except OSError as exc:
+        raise UrdfError(str(path), f"cannot read: {exc.strerror}") from None
+
+
+def read_urdf_text(path: str | Path) -> str:
+    """The text of a URDF file (UTF-8).
+
+    Raises:
+        UrdfError: When the file is missing, a directory, unreadable or not UTF-8.
+    """
+    try:
+        return read_urdf_bytes(path).decode("utf-8")
+    except UnicodeDecodeError as exc:
+        raise UrdfError(str(path), f"cannot read as UTF-8 text: {exc}") from None
+
+
 def _describe(source: str | Path) -> tuple[str, bytes, Path | None]:
     """Return (label for messages, URDF bytes, directory for relative files)."""
     if isinstance(source, Path) or ("<" not in source):
         path = Path(source)
-        try:
-            data = path.read_bytes()
-        except FileNotFoundError:
-            raise UrdfError(str(path), "no such URDF file") from None
-        except IsADirectoryError:
-            raise UrdfError(str(path), "is a directory, expected a URDF file") from None
-        except OSError as exc:
-            raise UrdfError(str(path), f"cannot read: {exc.strerror}") from None
-        return str(path), data, path.resolve().parent
+        return str(path), read_urdf_bytes(path), path.resolve().parent
     return "<URDF text>", source.encode("utf-8"), None
 
 

@@ -5,17 +5,16 @@ from __future__ import annotations
 import argparse
 import json
 import sys
-from pathlib import Path
 from typing import Any
 
 from ..control import check_torque_limit, compute_torque_limit
-from ..exceptions import OutputError, StateError
+from ..exceptions import StateError
 from ..invariants import RunInvariants
 from ..progress import ProgressBar
 from ..scenarios import SCENARIOS, Scenario, ScenarioResult, free_scenario, get_scenario, run_scenario
 from ..simulate import DEFAULT_ATOL, DEFAULT_DT, DEFAULT_RTOL, INTEGRATORS, SimulationOptions
 from ..trajectory import Trajectory, save_trajectory
-from .common import add_robot_options, check_output_path, load_robot
+from .common import add_robot_options, check_output_path, check_output_targets, load_robot
 
 #: Defaults of a free run (no --scenario).
 DEFAULT_ALPHA0 = 0.1  # [rad]
@@ -133,17 +132,7 @@ def select_scenario(args: argparse.Namespace) -> Scenario:
 
 def check_outputs(args: argparse.Namespace) -> None:
     """Refuse unusable output paths before the run, not after it."""
-    paths = [p for p in (args.out, args.plot, args.html) if p]
-    resolved = [Path(p).resolve() for p in paths]
-    if len(set(resolved)) != len(resolved):
-        raise OutputError(paths[-1], "is given for two outputs (--out, --plot, --html); choose different files")
-    for path in paths:
-        target = check_output_path(args, path)
-        directory = target.parent if str(target.parent) else Path(".")
-        if not directory.is_dir():
-            raise OutputError(path, f"directory '{directory}' does not exist")
-        if target.is_dir():
-            raise OutputError(path, "is a directory, expected a file path")
+    check_output_targets(args, {"--out": args.out, "--plot": args.plot, "--html": args.html})
 
 
 def write_outputs(args: argparse.Namespace, trajectory: Trajectory) -> None:

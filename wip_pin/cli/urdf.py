@@ -6,8 +6,8 @@ import argparse
 import sys
 from pathlib import Path
 
-from ..exceptions import UrdfError
 from ..urdf import build_urdf
+from ..urdf_reader import read_urdf_text
 from .common import load_robot_parameters, write_text_output
 
 
@@ -31,12 +31,7 @@ def run(args: argparse.Namespace) -> int:
     text = build_urdf(load_robot_parameters(args))
     if args.check:
         path = Path(args.check)
-        try:
-            current = path.read_text(encoding="utf-8")
-        except FileNotFoundError:
-            raise UrdfError(str(path), "no such URDF file to check") from None
-        except (OSError, UnicodeDecodeError) as exc:
-            raise UrdfError(str(path), f"cannot read: {exc}") from None
+        current = read_urdf_text(path)
         if current != text:
             print(
                 f"wip-pin urdf: {path} is stale: it differs from the URDF the parameters generate "
