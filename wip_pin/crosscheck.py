@@ -97,7 +97,8 @@ class CorrectedCase2System:
 
     def configuration(self, state: np.ndarray, out: np.ndarray | None = None) -> np.ndarray:
         """Pinocchio q of the state."""
-        q = self.wip.configuration(*(float(v) for v in state[:6]))
+        x, y, theta, alpha, phi_left, phi_right = (float(v) for v in state[:6])
+        q = self.wip.configuration(x=x, y=y, theta=theta, alpha=alpha, phi_left=phi_left, phi_right=phi_right)
         if out is not None:
             out[:] = q
             return out

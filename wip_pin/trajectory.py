@@ -123,7 +123,7 @@ def check_trajectory_arrays(arrays: dict[str, np.ndarray], source: str) -> None:
 def save_trajectory(trajectory: Trajectory, path: str | Path) -> None:
     """Write ``trajectory`` to ``path`` (``.npz``), atomically."""
     params_toml = trajectory.params.to_toml() if trajectory.params is not None else ""
-    payload = {name: np.asarray(getattr(trajectory, name), dtype=float) for name in _ARRAYS}
+    payload: dict[str, Any] = {name: np.asarray(getattr(trajectory, name), dtype=float) for name in _ARRAYS}
     with atomic_output(path) as stream:
         np.savez_compressed(
             stream,

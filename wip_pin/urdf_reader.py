@@ -245,7 +245,7 @@ def merge_inertias(parts: list[RigidInertia]) -> RigidInertia:
     for p in parts:
         offset = p.com - com
         inertia += p.inertia_at_com + p.mass * (offset @ offset * np.eye(3) - np.outer(offset, offset))
-    return RigidInertia(mass, com, inertia)
+    return RigidInertia(mass, np.asarray(com, dtype=float), inertia)
 
 
 def _rigid_group(root: str, children: dict[str, list], start: np.ndarray) -> dict[str, np.ndarray]:

@@ -16,7 +16,7 @@ its attributes.
 
 from __future__ import annotations
 
-from collections.abc import Callable, Sequence
+from collections.abc import Callable
 
 import numpy as np
 
@@ -61,25 +61,3 @@ def d_dvelocity(fn: Callable, ctx, name: str, step) -> np.ndarray:
     minus = fn(Override(ctx, **{name: value - step}))
     return (plus - minus) / (2.0 * step)
 
-
-def time_derivative(
-    fn: Callable,
-    ctx,
-    coordinates: Sequence[tuple[str, str]],
-    velocities: Sequence[tuple[str, str, float]],
-) -> np.ndarray:
-    """d/dt fn along the true motion through the sampled state.
-
-    Args:
-        fn: Expression of the context, analytic in the coordinates and of
-            degree at most 2 in the velocities.
-        ctx: The context.
-        coordinates: (coordinate, its rate) attribute pairs fn depends on.
-        velocities: (velocity, its rate, difference step) triples.
-    """
-    total = 0.0
-    for name, rate in coordinates:
-        total = total + d_dcoordinate(fn, ctx, name) * getattr(ctx, rate)
-    for name, rate, step in velocities:
-        total = total + d_dvelocity(fn, ctx, name, step) * getattr(ctx, rate)
-    return total

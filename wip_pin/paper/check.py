@@ -322,7 +322,8 @@ def truth_symmetry_failure(wip: WipModel, samples: int = 8, seed: int = 0) -> st
     for _ in range(samples):
         alpha = float(rng.uniform(-1.0, 1.0))
         base = pin.crba(wip.model, wip.data, wip.configuration(alpha=alpha)).copy()
-        moved = wip.configuration(*rng.uniform(-3.0, 3.0, 2), rng.uniform(-3.0, 3.0), alpha, *rng.uniform(-3.0, 3.0, 2))
+        x, y, theta, phi_left, phi_right = (float(value) for value in rng.uniform(-3.0, 3.0, 5))
+        moved = wip.configuration(x=x, y=y, theta=theta, alpha=alpha, phi_left=phi_left, phi_right=phi_right)
         other = pin.crba(wip.model, wip.data, moved)
         change = float(np.max(np.abs(other - base)))
         if change > SYMMETRY_TOLERANCE * float(np.max(np.abs(base))):

@@ -247,11 +247,11 @@ class Context:
                 truth.v @ E.T,
             )
         K, dK, nu = truth.shared[key]
-        key = ("reduced_rate", name, conv, torque)
-        if key not in truth.shared:
+        rate_key = ("reduced_rate", name, conv, torque)
+        if rate_key not in truth.shared:
             _, E = self.case_basis(name)
-            truth.shared[key] = truth.accelerations(torque) @ E.T
-        return K, dK, nu, truth.shared[key]
+            truth.shared[rate_key] = truth.accelerations(torque) @ E.T
+        return K, dK, nu, truth.shared[rate_key]
 
     @shared()
     def true_p(self) -> np.ndarray:

@@ -139,7 +139,11 @@ def rescale_parameters(params: WipParameters, mass: float, length: float, time: 
     return WipParameters(
         body_mass=params.body_mass * mass,
         com_distance=params.com_distance * length,
-        body_inertia=tuple(i * inertia for i in params.body_inertia),
+        body_inertia=(
+            params.body_inertia[0] * inertia,
+            params.body_inertia[1] * inertia,
+            params.body_inertia[2] * inertia,
+        ),
         wheel_mass=params.wheel_mass * mass,
         wheel_radius=params.wheel_radius * length,
         wheel_inertia_axial=params.wheel_inertia_axial * inertia,
