@@ -157,3 +157,13 @@ def test_unbalanced_wheel_makes_even_the_general_forms_not_evaluable(tmp_path):
     assert all(r.verdict == "not evaluable" for r in report.results)
     general = [r for r in report.results if not r.entry.explicit]
     assert general and all("pitch only" in r.not_evaluable for r in general)
+
+
+def test_entries_come_in_the_papers_order(report):
+    from wip_pin.paper.entry import SECTIONS
+
+    ids = [r.entry.id for r in report.results]
+    assert ids[0] == "wheel_constraint.contact_points" and ids[-1] == "appendix.action"
+    sections = [r.entry.section for r in report.results]
+    assert sections == sorted(sections, key=SECTIONS.index)
+    assert ids.index("constraint_eqn1") < ids.index("lagrangian") < ids.index("X1.case1") < ids.index("eqn:8")

@@ -21,7 +21,7 @@ from ..model import WipModel, load_wip
 from ..parameters import WipParameters
 from . import entries as _entries  # noqa: F401  (registers every entry, in the paper's order)
 from .context import SHARED_DEPENDENCIES, Context
-from .entry import HOLDS_TOLERANCE, REGISTRY, Entry, NonFiniteTermError, TrueTerm, component_residual
+from .entry import HOLDS_TOLERANCE, REGISTRY, SECTIONS, Entry, NonFiniteTermError, TrueTerm, component_residual
 from .readings import ALL_READINGS, Reading, primary_reading
 from .truth import StateSample, Truth, rescale_parameters, rescale_sample, sample_states
 from .units import RESCALE_FACTORS, characteristic_scale, format_units, measure_exponents, parse_units
@@ -368,7 +368,8 @@ def run_check(
     check_sizes(states, seed)
     start = time.perf_counter()
     wip = source if isinstance(source, WipModel) else load_wip(source)
-    selected = list(entries if entries is not None else REGISTRY.entries)
+    # in the paper's order: by section, then as registered (the entry modules follow the text)
+    selected = sorted(entries if entries is not None else REGISTRY.entries, key=lambda e: SECTIONS.index(e.section))
     results = {e.id: EntryResult(e) for e in selected}
     reason = None
     if wip.params is None:

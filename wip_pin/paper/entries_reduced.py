@@ -176,34 +176,28 @@ _CONNECTION_EQ = r"g^{-1}\dot{g} + \mathcal{A}(\alpha)\dot{\alpha} = \Gamma(\alp
 _CONNECTION_NOTE = "With Acal and Gamma as printed in Claim 1; xi and p from Pinocchio."
 
 
-@entry(
-    "nonholo_connection",
+_CONNECTION_ENTRY = dict(
     section=R2,
+    printed=_CONNECTION_EQ,
+    corrected=_CONNECTION_EQ + r"\ \text{with the corrected } \mathcal{A}, \Gamma",
+    dims=_XI_DIMS,
+    notes=_CONNECTION_NOTE,
+)
+# The same equation, printed twice: in Claim 1 and in the summary.
+entry(
+    "nonholo_connection",
     label="nonholo_connection",
     title="the constraints through the nonholonomic connection",
-    printed=_CONNECTION_EQ,
-    corrected=_CONNECTION_EQ + r"\ \text{with the corrected } \mathcal{A}, \Gamma",
-    dims=_XI_DIMS,
     diagnosis="Acal misses a factor r in both components (claim1.A); Gamma fails through f(alpha)",
-    notes=_CONNECTION_NOTE,
-)
-def _nonholo(c, corrected):
-    return _connection_equation(c, corrected)
-
-
-@entry(
+    **_CONNECTION_ENTRY,
+)(_connection_equation)
+entry(
     "eqn:5",
-    section=R2,
     label="eqn:5",
     title="reconstruction through the nonholonomic connection (summary)",
-    printed=_CONNECTION_EQ,
-    corrected=_CONNECTION_EQ + r"\ \text{with the corrected } \mathcal{A}, \Gamma",
-    dims=_XI_DIMS,
     diagnosis="as nonholo_connection",
-    notes=_CONNECTION_NOTE,
-)
-def _eqn5(c, corrected):
-    return _connection_equation(c, corrected)
+    **_CONNECTION_ENTRY,
+)(_connection_equation)
 
 
 # -- Theorem 1 -----------------------------------------------------------------------------------
@@ -301,11 +295,8 @@ _SHAPE_NOTE = (
 )
 
 
-@entry(
-    "shape_dynamics_eqn",
+_SHAPE_ENTRY = dict(
     section=R2,
-    label="shape_dynamics_eqn",
-    title="shape (pitch) dynamics in Theorem 1",
     printed=_SHAPE,
     corrected=_SHAPE_CORRECTED,
     corrected_inputs=True,
@@ -313,24 +304,11 @@ _SHAPE_NOTE = (
     diagnosis=_SHAPE_DIAGNOSIS,
     notes=_SHAPE_NOTE,
 )
-def _shape_dynamics(c, corrected):
-    return _shape_terms(c, corrected)
-
-
-@entry(
-    "eqn:8",
-    section=R2,
-    label="eqn:8",
-    title="shape (pitch) dynamics, summary",
-    printed=_SHAPE,
-    corrected=_SHAPE_CORRECTED,
-    corrected_inputs=True,
-    dims="kg m^2 s^-2",
-    diagnosis=_SHAPE_DIAGNOSIS,
-    notes=_SHAPE_NOTE,
+# The same equation, printed twice: in Theorem 1 and in the summary.
+entry("shape_dynamics_eqn", label="shape_dynamics_eqn", title="shape (pitch) dynamics in Theorem 1", **_SHAPE_ENTRY)(
+    _shape_terms
 )
-def _eqn8(c, corrected):
-    return _shape_terms(c, corrected)
+entry("eqn:8", label="eqn:8", title="shape (pitch) dynamics, summary", **_SHAPE_ENTRY)(_shape_terms)
 
 
 @entry(
