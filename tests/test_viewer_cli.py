@@ -174,7 +174,8 @@ def test_live_replay_listens_on_loopback_only_and_stops_after_playing(run_file):
     code, stderr = command.finish()
     assert code == 0, stderr
     assert wait_until(lambda: is_gone(pid), EXIT_TIMEOUT)
-    assert not set(sockets) & set(listening_sockets())
+    # the kernel may list a dead process's sockets a moment longer: wait for them to go, within the timeout
+    assert wait_until(lambda: not set(sockets) & set(listening_sockets()), EXIT_TIMEOUT)
 
 
 @pytest.mark.parametrize("how", ["SIGINT", "SIGTERM", "SIGKILL"])
@@ -194,7 +195,8 @@ def test_no_server_survives_the_command(run_file, how):
     else:
         assert code == -signal.SIGKILL  # no finally block ran: the server's watchdog must stop it
     assert wait_until(lambda: is_gone(pid), EXIT_TIMEOUT)
-    assert not set(sockets) & set(listening_sockets())
+    # the kernel may list a dead process's sockets a moment longer: wait for them to go, within the timeout
+    assert wait_until(lambda: not set(sockets) & set(listening_sockets()), EXIT_TIMEOUT)
 
 
 def run_cli(capsys, *argv):
