@@ -101,23 +101,17 @@ def build_figure(trajectory: Trajectory):
     ax.set_ylabel("alpha [rad]")
     ax.set_title("pitch (> 0: COM forward)")
 
-    ax = axes[0, 1]
-    ax.plot(t, trajectory.nu[:, 1], color="tab:blue", label="v")
-    if reference is not None:
-        ax.plot(t, reference[:, 0], color="black", linestyle="--", linewidth=1.0, label="v_ref")
-    _floor_span(ax, trajectory.nu[:, 1], MIN_SPAN)
-    ax.set_ylabel("v [m/s]")
-    ax.set_title("forward speed")
-    ax.legend(loc="best", fontsize="small")
-
-    ax = axes[1, 0]
-    ax.plot(t, trajectory.nu[:, 2], color="tab:blue", label="theta_dot")
-    if reference is not None:
-        ax.plot(t, reference[:, 1], color="black", linestyle="--", linewidth=1.0, label="theta_dot_ref")
-    _floor_span(ax, trajectory.nu[:, 2], MIN_SPAN)
-    ax.set_ylabel("theta_dot [rad/s]")
-    ax.set_title("yaw rate")
-    ax.legend(loc="best", fontsize="small")
+    for ax, column, name, unit, title in (
+        (axes[0, 1], 1, "v", "m/s", "forward speed"),
+        (axes[1, 0], 2, "theta_dot", "rad/s", "yaw rate"),
+    ):
+        ax.plot(t, trajectory.nu[:, column], color="tab:blue", label=name)
+        if reference is not None:
+            ax.plot(t, reference[:, column - 1], color="black", linestyle="--", linewidth=1.0, label=f"{name}_ref")
+        _floor_span(ax, trajectory.nu[:, column], MIN_SPAN)
+        ax.set_ylabel(f"{name} [{unit}]")
+        ax.set_title(title)
+        ax.legend(loc="best", fontsize="small")
 
     ax = axes[1, 1]
     ax.plot(t, trajectory.tau[:, 0], color="tab:orange", label="left")

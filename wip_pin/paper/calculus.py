@@ -60,4 +60,3 @@ def d_dvelocity(fn: Callable, ctx, name: str, step) -> np.ndarray:
     plus = fn(Override(ctx, **{name: value + step}))
     minus = fn(Override(ctx, **{name: value - step}))
     return (plus - minus) / (2.0 * step)
-

@@ -311,6 +311,26 @@ def _p(c):
     return c.true_p[:, 0], c.true_p[:, 1]
 
 
+def forward_momentum_terms(c, corrected):
+    """p1_dot - m_b r b sin(alpha) p2^2 / f^2, as terms (momentum_dyn1, eqn:6)."""
+    _, p2 = _p(c)
+    return [true(c.true_pdot[:, 0]), -c.m_b * c.r * c.b * sin(c.alpha) / sym.f_yaw(c, corrected) ** 2 * p2**2]
+
+
+def yaw_momentum_terms(c, corrected):
+    """p2_dot + (m_b b r sin(alpha) p2 / (f h)) [bracket], as terms (momentum_dyn2, eqn:7).
+
+    Printed bracket: m_b b cos(alpha) alpha_dot + p1; corrected: p1 - r m_b b cos(alpha) alpha_dot.
+    """
+    p1, p2 = _p(c)
+    k = c.m_b * c.b * c.r * sin(c.alpha) * p2 / (sym.f_yaw(c, corrected) * sym.h_forward(c))
+    if corrected:
+        bracket = [p1, -c.r * c.m_b * c.b * cos(c.alpha) * c.alphadot]
+    else:
+        bracket = [c.m_b * c.b * cos(c.alpha) * c.alphadot, p1]
+    return [true(c.true_pdot[:, 1])] + [k * t for t in bracket]
+
+
 @entry(
     "momentum_dyn1",
     section=C2,
@@ -325,8 +345,7 @@ def _p(c):
     notes="p1, p2 are the state's momenta from Pinocchio.",
 )
 def _momentum_dyn1(c, corrected):
-    _, p2 = _p(c)
-    terms = [true(c.true_pdot[:, 0]), -c.m_b * c.r * c.b * sin(c.alpha) / sym.f_yaw(c, corrected) ** 2 * p2**2]
+    terms = forward_momentum_terms(c, corrected)
     return terms + [-sym.u1(c, True)] if corrected else terms
 
 
@@ -346,11 +365,5 @@ def _momentum_dyn1(c, corrected):
     "and lacks r (units differ), and f(alpha) as in f_alpha",
 )
 def _momentum_dyn2(c, corrected):
-    p1, p2 = _p(c)
-    k = c.m_b * c.b * c.r * sin(c.alpha) * p2 / (sym.f_yaw(c, corrected) * sym.h_forward(c))
-    if corrected:
-        bracket = [p1, -c.r * c.m_b * c.b * cos(c.alpha) * c.alphadot]
-    else:
-        bracket = [c.m_b * c.b * cos(c.alpha) * c.alphadot, p1]
-    terms = [true(c.true_pdot[:, 1])] + [k * t for t in bracket]
+    terms = yaw_momentum_terms(c, corrected)
     return terms + [-sym.u2(c, True)] if corrected else terms

@@ -6,12 +6,20 @@ and shape dynamics), the summary eqn:5-8 and the inputs u1, u2.
 
 from __future__ import annotations
 
+from typing import Any
+
 import numpy as np
 import pinocchio as pin
 
 from . import symbols as sym
 from .calculus import d_dvelocity
-from .entries_momentum import _F_CORRECTED, _free_five, _true_lagrangian_five
+from .entries_momentum import (
+    _F_CORRECTED,
+    _free_five,
+    _true_lagrangian_five,
+    forward_momentum_terms,
+    yaw_momentum_terms,
+)
 from .entry import entry, true
 
 cos, sin = np.cos, np.sin
@@ -176,7 +184,7 @@ _CONNECTION_EQ = r"g^{-1}\dot{g} + \mathcal{A}(\alpha)\dot{\alpha} = \Gamma(\alp
 _CONNECTION_NOTE = "With Acal and Gamma as printed in Claim 1; xi and p from Pinocchio."
 
 
-_CONNECTION_ENTRY = dict(
+_CONNECTION_ENTRY: dict[str, Any] = dict(
     section=R2,
     printed=_CONNECTION_EQ,
     corrected=_CONNECTION_EQ + r"\ \text{with the corrected } \mathcal{A}, \Gamma",
@@ -295,7 +303,7 @@ _SHAPE_NOTE = (
 )
 
 
-_SHAPE_ENTRY = dict(
+_SHAPE_ENTRY: dict[str, Any] = dict(
     section=R2,
     printed=_SHAPE,
     corrected=_SHAPE_CORRECTED,
@@ -668,12 +676,7 @@ def _eqn3_entry(c, corrected):
     "u_1 = tau1 + tau2; and f(alpha) as in f_alpha",
 )
 def _eqn6(c, corrected):
-    p2 = c.true_p[:, 1]
-    return [
-        true(c.true_pdot[:, 0]),
-        -c.m_b * c.r * c.b * sin(c.alpha) / sym.f_yaw(c, corrected) ** 2 * p2**2,
-        -sym.u1(c, corrected),
-    ]
+    return forward_momentum_terms(c, corrected) + [-sym.u1(c, corrected)]
 
 
 @entry(
@@ -691,13 +694,7 @@ def _eqn6(c, corrected):
     diagnosis="as momentum_dyn2, and the input map is inverted: u_2 = d (tau2 - tau1)/(2 r), not r (tau2 - tau1)/d",
 )
 def _eqn7(c, corrected):
-    p1, p2 = c.true_p[:, 0], c.true_p[:, 1]
-    k = c.m_b * c.b * c.r * sin(c.alpha) * p2 / (sym.f_yaw(c, corrected) * sym.h_forward(c))
-    if corrected:
-        bracket = [p1, -c.r * c.m_b * c.b * cos(c.alpha) * c.alphadot]
-    else:
-        bracket = [c.m_b * c.b * cos(c.alpha) * c.alphadot, p1]
-    return [true(c.true_pdot[:, 1])] + [k * t for t in bracket] + [-sym.u2(c, corrected)]
+    return yaw_momentum_terms(c, corrected) + [-sym.u2(c, corrected)]
 
 
 def _generator_force(c, index: int):
