@@ -21,7 +21,7 @@ from ..model import WipModel, load_wip
 from ..parameters import WipParameters
 from . import entries as _entries  # noqa: F401  (registers every entry, in the paper's order)
 from .context import SHARED_DEPENDENCIES, Context
-from .entry import HOLDS_TOLERANCE, REGISTRY, SECTIONS, Entry, NonFiniteTermError, TrueTerm, component_residual
+from .entry import HOLDS_TOLERANCE, REGISTRY, SECTIONS, Entry, NonFiniteTermError, TrueTerm, component_max_residual
 from .readings import ALL_READINGS, Reading, primary_reading
 from .truth import StateSample, Truth, rescale_parameters, rescale_sample, sample_states
 from .units import RESCALE_FACTORS, characteristic_scale, format_units, measure_exponents, parse_units
@@ -263,10 +263,9 @@ def _evaluate(entry: Entry, ctx, corrected: bool, scales: _Scales) -> float:
     worst = 0.0
     for name, terms in components.items():
         try:
-            residual = component_residual(terms, scales[name])
+            value = component_max_residual(terms, scales[name])
         except NonFiniteTermError:
             raise CheckError(f"{entry.id}: a term of component {name!r} is not finite") from None
-        value = float(np.max(residual))
         if not math.isfinite(value):
             raise CheckError(f"{entry.id}: residual of {name!r} is not finite")
         worst = max(worst, value)

@@ -20,6 +20,7 @@ at every state and component. A non-finite term is an error, never a pass.
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable
 from dataclasses import dataclass, field
 
@@ -204,6 +205,34 @@ class NonFiniteTermError(ArithmeticError):
     """A term of an entry is NaN or infinite: a bug of ours, never a verdict."""
 
 
+def _sums(terms: list) -> tuple[np.ndarray, np.ndarray]:
+    """(sum of terms, sum of |terms|) over the broadcast shape, after the finiteness test.
+
+    The sums are accumulated term by term from zero, in the terms' order (the
+    first addition to zero is exact, so it is a copy).
+    """
+    values = [np.asarray(term_value(t), dtype=float) for t in terms]
+    shape = np.broadcast_shapes(*[np.shape(v) for v in values])
+    total = np.empty(shape)
+    magnitude = np.empty(shape)
+    np.copyto(total, values[0])
+    np.abs(values[0], out=magnitude)
+    if len(values) > 1:
+        scratch = np.empty(shape)
+        for v in values[1:]:
+            total += v
+            np.abs(v, out=scratch)
+            magnitude += scratch
+    # a NaN or infinite term makes the sum of magnitudes non-finite: then find it
+    # (finite terms whose magnitudes overflow are not an error here, as before).
+    # The magnitudes are >= 0, so their sum is finite exactly when each is (or
+    # the sum overflows, and the elementwise test decides).
+    if not math.isfinite(float(np.add.reduce(magnitude, axis=None))):
+        if not np.isfinite(magnitude).all() and not all(np.isfinite(v).all() for v in values):
+            raise NonFiniteTermError("non-finite term")
+    return total, magnitude
+
+
 def component_residual(terms: list, scale: float) -> np.ndarray:
     """Relative residual per state of one component (see the module docstring).
 
@@ -215,18 +244,17 @@ def component_residual(terms: list, scale: float) -> np.ndarray:
     Returns:
         (N,) residuals, the maximum over any non-state axes.
     """
-    values = [np.asarray(term_value(t), dtype=float) for t in terms]
-    shape = np.broadcast_shapes(*[np.shape(v) for v in values])
-    total = np.zeros(shape)
-    magnitude = np.zeros(shape)
-    for v in values:
-        total += v
-        magnitude += np.abs(v)
-    # a NaN or infinite term makes the sum of magnitudes non-finite: then find it
-    # (finite terms whose magnitudes overflow are not an error here, as before)
-    if not np.isfinite(magnitude).all() and not all(np.isfinite(v).all() for v in values):
-        raise NonFiniteTermError("non-finite term")
+    total, magnitude = _sums(terms)
     residual = np.abs(total) / np.maximum(magnitude, scale)
     if residual.ndim == 0:
         return residual.reshape(1)
     return residual.reshape(residual.shape[0], -1).max(axis=1)
+
+
+def component_max_residual(terms: list, scale: float) -> float:
+    """The largest of :func:`component_residual` over the states (NaN if any is), without the per-state array."""
+    total, magnitude = _sums(terms)
+    np.abs(total, out=total)
+    np.maximum(magnitude, scale, out=magnitude)
+    np.divide(total, magnitude, out=total)
+    return float(np.max(total))
