@@ -9,7 +9,7 @@ import wip_pin
 from wip_pin.dynamics import compute_momentum_rates
 from wip_pin.paper import REGISTRY
 from wip_pin.paper.calculus import d_dcoordinate, d_dvelocity
-from wip_pin.paper.check import UNIT_READING, CheckError, _evaluate, _Scales, run_check
+from wip_pin.paper.check import UNIT_READING, CheckError, _evaluate, _Scales, _scales, run_check
 from wip_pin.paper.context import Context
 from wip_pin.paper.entry import Entry, TrueTerm
 from wip_pin.paper.readings import ALL_READINGS
@@ -164,3 +164,19 @@ def test_a_nan_term_is_an_error_not_a_verdict(truth):
         _evaluate(entry, ctx, False, _Scales(entry, (1.0, 1.0, 9.81)))
     with pytest.raises(CheckError):
         run_check(wip_pin.WipParameters.default(), states=5, entries=[entry], units=False)
+
+
+def test_each_entry_evaluated_only_under_the_readings_it_depends_on_loses_nothing():
+    """run_check evaluates an entry once per value of the reading fields it reads (and copies the result to
+    the other readings); evaluating every entry under all twelve readings gives the very same residuals."""
+    params = wip_pin.WipParameters.default()
+    sample = sample_states(40, seed=0)
+    report = run_check(params, states=40, seed=0, units=False)
+    truth = Truth(wip_pin.load_wip(params), sample)
+    scales = _scales(truth.wip)
+    for reading in ALL_READINGS:
+        ctx = Context(truth, reading)
+        for result in report.results:
+            direct = _evaluate(result.entry, ctx, False, _Scales(result.entry, scales))
+            reported = next(r.max_rel_residual for r in result.readings if r.reading == reading)
+            assert direct == reported, (result.entry.id, reading.name)

@@ -190,6 +190,54 @@ _TORQUE_ATTRIBUTES = frozenset(
     }
 )
 
+#: Context attributes whose values are the same under both wheel-angle readings:
+#: the parameters, the truth (a reading reaches it only through ``reading``), the
+#: coordinates other than the wheel angles and their rates (rows x, y, theta,
+#: alpha of q_dot = P v do not involve the wheel columns), the body velocity but
+#: phi_dot, and the torques. Anything not listed (the wheel angles, P, the
+#: bases, the methods that read the reading) counts as depending on the wheel
+#: angles; shared properties declare their own dependencies.
+_WHEEL_ANGLE_FREE_ATTRIBUTES = frozenset(
+    {
+        "truth",
+        "r",
+        "d",
+        "m_b",
+        "m_W",
+        "b",
+        "I_Bxx",
+        "I_Byy",
+        "I_Bzz",
+        "I_Wyy",
+        "I_Wzz",
+        "g",
+        "m_total",
+        "rate_unit",
+        "speed_unit",
+        "x",
+        "y",
+        "theta",
+        "alpha",
+        "xdot",
+        "ydot",
+        "thetadot",
+        "alphadot",
+        "xddot",
+        "yddot",
+        "thetaddot",
+        "alphaddot",
+        "xi1",
+        "xi2",
+        "xi3",
+        "tau1",
+        "tau2",
+        "xdot_f",
+        "ydot_f",
+        "thetadot_f",
+        "alphadot_f",
+    }
+)
+
 
 class _Recorder:
     """A view of a context that records which attributes an entry reads."""
@@ -208,20 +256,25 @@ class _Recorder:
 def _relevant_fields(names: set[str]) -> set[str]:
     """Reading fields an entry depends on, from the attributes it read.
 
-    Conservative: the wheel angles always count; the track when ``d`` was
-    read; the torque when a torque-dependent attribute was; all three when
-    the entry looked at the reading itself. Shared properties declare their
-    own dependencies (:data:`wip_pin.paper.context.SHARED_DEPENDENCIES`).
+    Conservative: the wheel angles count unless every attribute read is
+    known not to depend on them (:data:`_WHEEL_ANGLE_FREE_ATTRIBUTES`); the
+    track when ``d`` was read; the torque when a torque-dependent attribute
+    was; all three when the entry looked at the reading itself. Shared
+    properties declare their own dependencies
+    (:data:`wip_pin.paper.context.SHARED_DEPENDENCIES`).
     """
     if "reading" in names:
         return {"track", "wheel_angles", "torque"}
-    fields = {"wheel_angles"}
+    fields = set()
     if "d" in names:
         fields.add("track")
     if names & _TORQUE_ATTRIBUTES:
         fields.add("torque")
     for name in names:
-        fields.update(SHARED_DEPENDENCIES.get(name, ()))
+        if name in SHARED_DEPENDENCIES:
+            fields.update(SHARED_DEPENDENCIES[name])
+        elif name not in _WHEEL_ANGLE_FREE_ATTRIBUTES:
+            fields.add("wheel_angles")
     return fields
 
 
