@@ -29,6 +29,7 @@ class Override:
 
     #: Never cache expressions on a view: its symbols differ from its base's.
     memo = None
+    velocity_memo = None
 
     def __init__(self, base, **values):
         object.__setattr__(self, "_base", base)

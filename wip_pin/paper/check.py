@@ -243,6 +243,7 @@ class _Recorder:
     """A view of a context that records which attributes an entry reads."""
 
     memo = None  # expressions are not cached through the recorder
+    velocity_memo = None
 
     def __init__(self, ctx):
         object.__setattr__(self, "_ctx", ctx)

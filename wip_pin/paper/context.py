@@ -67,6 +67,9 @@ class Context:
         #: the parameters (d by the track reading) and the sampled configuration,
         #: so the readings with one track share it.
         self.memo: dict = truth.shared.setdefault(("memo", reading.track), {})
+        #: Cache of the paper's expressions of the velocities too (see symbols.memo_velocities),
+        #: shared by the readings with one track and one wheel-angle convention.
+        self.velocity_memo: dict = truth.shared.setdefault(("velocity_memo", reading.track, reading.wheel_angles), {})
         params = truth.wip.params
         track = truth.wip.track_width
         self.r = truth.wip.wheel_radius
@@ -134,12 +137,17 @@ class Context:
     def _free_rates(self):
         return np.matmul(self.P, self.truth.sample.v_free[..., None])[..., 0]
 
+    @shared()
+    def _rates_drift(self):
+        """theta_dot dP/dtheta v (N, 6): the same for every reading (dP has no wheel-angle entries)."""
+        v = self.truth.v
+        theta_dot = v[:, V_YAW]
+        return theta_dot[:, None] * np.matmul(self.dP, v[..., None])[..., 0]
+
     @shared("wheel_angles", "torque")
     def _accelerations(self):
         a = self.truth.accelerations(self.reading.torque)
-        v = self.truth.v
-        theta_dot = v[:, V_YAW]
-        return np.matmul(self.P, a[..., None])[..., 0] + theta_dot[:, None] * np.matmul(self.dP, v[..., None])[..., 0]
+        return np.matmul(self.P, a[..., None])[..., 0] + self._rates_drift
 
     # -- truth in the paper's coordinates --------------------------------------
 
@@ -353,6 +361,13 @@ class Context:
         from .entries_reduced import true_shape_pieces
 
         return true_shape_pieces(self)
+
+    @shared("wheel_angles")
+    def true_reduced_el_motion_pieces(self):
+        """The torque-independent pieces of eq:2:1-3 (see entries_section2.reduced_el_motion_pieces)."""
+        from .entries_section2 import reduced_el_motion_pieces
+
+        return reduced_el_motion_pieces(self)
 
     @shared("wheel_angles", "torque")
     def true_reduced_el_pieces(self):

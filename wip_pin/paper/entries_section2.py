@@ -495,13 +495,21 @@ _GENERAL_NOTE = (
 _NO_INPUT = "the printed form has no generalized force: it holds with zero torque only"
 
 
-def reduced_el_pieces(c):
-    """(d/dt dL_c/dr_dot (N, 3), dL_c/dr (N, 3), curvature term (N, 3)) from Pinocchio, shared by eq:2:1-3."""
-    K, dK, nu, nu_dot = c.reduced("case1")
-    momentum_rate = np.matmul(dK, nu[..., None])[..., 0] * c.alphadot[:, None] + np.matmul(K, nu_dot[..., None])[..., 0]
+def reduced_el_motion_pieces(c):
+    """(dK/dalpha nu alpha_dot, dL_c/dr, curvature term), each (N, 3): the pieces of eq:2:1-3 free of torques."""
+    K, dK, nu = c.metric("case1")
+    metric_rate = np.matmul(dK, nu[..., None])[..., 0] * c.alphadot[:, None]
     dL_dr = np.zeros_like(nu)  # M and V do not depend on the wheel angles
     dL_dr[:, 0] = 0.5 * np.einsum("ni,nij,nj->n", nu, dK, nu) - c.true_dV_dq[:, 3]
     curvature = np.einsum("nb,nbkg,ng->nk", c.true_dL_dqdot[:, 0:3], c.true_curvature, nu)
+    return metric_rate, dL_dr, curvature
+
+
+def reduced_el_pieces(c):
+    """(d/dt dL_c/dr_dot (N, 3), dL_c/dr (N, 3), curvature term (N, 3)) from Pinocchio, shared by eq:2:1-3."""
+    K, _, _, nu_dot = c.reduced("case1")
+    metric_rate, dL_dr, curvature = c.true_reduced_el_motion_pieces
+    momentum_rate = metric_rate + np.matmul(K, nu_dot[..., None])[..., 0]
     return momentum_rate, dL_dr, curvature
 
 
@@ -660,14 +668,22 @@ def _lc_derivatives(c, corrected):
     return K, dK, dV
 
 
+@sym.memo_velocities
+def _lc_metric_rate(c, corrected, index: int):
+    """(dK/dalpha nu)_index alpha_dot, the part of :func:`_lc_momentum_rate` the accelerations do not enter."""
+    _, dK, _ = _lc_derivatives(c, corrected)
+    nu = np.column_stack([c.alphadot, c.phi1dot, c.phi2dot])
+    return np.einsum("nj,nj->n", dK[:, index, :], nu) * c.alphadot
+
+
 def _lc_momentum_rate(c, corrected, index: int):
     """d/dt (dL_c/dnu_index) along the true motion, for the printed (or corrected) L_c."""
-    K, dK, _ = _lc_derivatives(c, corrected)
-    nu = np.column_stack([c.alphadot, c.phi1dot, c.phi2dot])
+    K, _, _ = _lc_derivatives(c, corrected)
     nu_dot = np.column_stack([c.alphaddot, c.phi1ddot, c.phi2ddot])
-    return np.einsum("nj,nj->n", dK[:, index, :], nu) * c.alphadot + np.einsum("nj,nj->n", K[:, index, :], nu_dot)
+    return _lc_metric_rate(c, corrected, index) + np.einsum("nj,nj->n", K[:, index, :], nu_dot)
 
 
+@sym.memo_velocities
 def _lc_pitch_derivative(c, corrected):
     """dL_c/dalpha of the printed (or corrected) L_c."""
     _, dK, dV = _lc_derivatives(c, corrected)

@@ -36,6 +36,28 @@ def memo(fn):
     return cached
 
 
+def memo_velocities(fn):
+    """Cache ``fn(c, corrected, *args)`` per track and wheel-angle reading (never on a view).
+
+    Only for expressions of the parameters, the configuration and the
+    velocities (not of accelerations or torques): they are the same for the
+    three torque readings with the same track and wheel angles, which share
+    one cache.
+    """
+
+    @functools.wraps(fn)
+    def cached(c, corrected: bool = False, *args):
+        store = getattr(c, "velocity_memo", None)
+        if not isinstance(store, dict):
+            return fn(c, corrected, *args)
+        key = (fn.__module__, fn.__qualname__, corrected, *args)
+        if key not in store:
+            store[key] = fn(c, corrected, *args)
+        return store[key]
+
+    return cached
+
+
 def m_total(c):
     """m_b + 2 m_W [kg]."""
     return c.m_b + 2.0 * c.m_W
