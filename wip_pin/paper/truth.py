@@ -215,24 +215,30 @@ class Truth:
             shifted.append(qs)
         stencil = np.empty((len(weights), n, 6, 6))
         crba, nle, gravity = pin.crba, pin.nonLinearEffects, pin.computeGeneralizedGravity
-        kinematics, frames, potential = pin.forwardKinematics, pin.updateFramePlacements, pin.computePotentialEnergy
-        frame_velocity = pin.getFrameVelocity
-        oMf = data.oMf
+        kinematics, potential = pin.forwardKinematics, pin.computePotentialEnergy
+        frame_placement, frame_velocity = pin.updateFramePlacement, pin.getFrameVelocity
+        # plain names and lists of rows: the loop body is Pinocchio calls and stores only
+        M, h, gravity_torque, energy = self.M, self.h, self.gravity_torque, self.potential
+        centers, center_velocities, axle_velocity = self.wheel_centers, self.wheel_center_velocities, self.axle_velocity
+        q_rows, v_rows = list(configurations), list(self.v)
+        shifted_rows = [list(qs) for qs in shifted]
+        stencil_rows = list(stencil)
         for i in range(n):
-            qi, vi = configurations[i], self.v[i]
-            self.M[i] = crba(model, data, qi)
-            self.h[i] = nle(model, data, qi, vi)
-            self.gravity_torque[i] = gravity(model, data, qi)
+            qi, vi = q_rows[i], v_rows[i]
+            M[i] = crba(model, data, qi)
+            h[i] = nle(model, data, qi, vi)
+            gravity_torque[i] = gravity(model, data, qi)
             kinematics(model, data, qi, vi)
-            self.potential[i] = potential(model, data)  # at the placements of this forward kinematics
-            frames(model, data)
-            self.wheel_centers[i, 0] = oMf[left].translation
-            self.wheel_centers[i, 1] = oMf[right].translation
-            self.wheel_center_velocities[i, 0] = frame_velocity(model, data, left, world).linear
-            self.wheel_center_velocities[i, 1] = frame_velocity(model, data, right, world).linear
-            self.axle_velocity[i] = frame_velocity(model, data, axle_frame, world).linear
-            for k, qs in enumerate(shifted):
-                stencil[k, i] = crba(model, data, qs[i])
+            energy[i] = potential(model, data)  # at the placements of this forward kinematics
+            center = centers[i]
+            center[0] = frame_placement(model, data, left).translation
+            center[1] = frame_placement(model, data, right).translation
+            center_velocity = center_velocities[i]
+            center_velocity[0] = frame_velocity(model, data, left, world).linear
+            center_velocity[1] = frame_velocity(model, data, right, world).linear
+            axle_velocity[i] = frame_velocity(model, data, axle_frame, world).linear
+            for rows, out in zip(shifted_rows, stencil_rows, strict=True):
+                out[i] = crba(model, data, rows[i])
         # five-point stencil, summed in the order of the weights
         acc = np.zeros((n, 6, 6))
         for (_, weight), M_shifted in zip(weights, stencil, strict=True):
