@@ -180,3 +180,25 @@ def test_each_entry_evaluated_only_under_the_readings_it_depends_on_loses_nothin
             direct = _evaluate(result.entry, ctx, False, _Scales(result.entry, scales))
             reported = next(r.max_rel_residual for r in result.readings if r.reading == reading)
             assert direct == reported, (result.entry.id, reading.name)
+
+
+def test_reused_trigonometry_is_numpys():
+    """symbols.sin/cos reuse their value for a read-only array only, bit for bit np.sin/np.cos, and never for
+    anything that may change (writeable arrays, complex-step arrays, floats)."""
+    from wip_pin.paper import symbols
+
+    values = np.random.default_rng(3).uniform(-3.0, 3.0, 50)
+    fixed = symbols.read_only(values)
+    first = symbols.sin(fixed)
+    assert symbols.sin(fixed) is first and np.array_equal(first, np.sin(values))
+    assert not first.flags.writeable  # a caller cannot change the kept value
+    with pytest.raises(ValueError):
+        first += 1.0
+    writeable = values.copy()
+    assert symbols.cos(writeable) is not symbols.cos(writeable)
+    assert np.array_equal(symbols.cos(writeable), np.cos(values))
+    stepped = fixed + 1j * 1e-30
+    assert np.array_equal(symbols.sin(stepped), np.sin(stepped))
+    assert symbols.cos(0.5) == np.cos(0.5)
+    writeable[:] = 0.0  # a writeable array is recomputed after a change
+    assert np.array_equal(symbols.cos(writeable), np.ones(50))

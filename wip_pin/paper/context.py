@@ -26,6 +26,7 @@ import numpy as np
 
 from ..coordinates import V_FORWARD, V_LATERAL, V_PITCH, V_YAW
 from .readings import Reading
+from .symbols import read_only
 from .truth import Truth, rates_matrices
 
 #: Reading fields each shared property depends on (filled by :func:`shared`), so
@@ -83,19 +84,14 @@ class Context:
             self.I_Wzz = params.wheel_inertia_diametral
             self.g = params.gravity
             self.m_total = params.total_mass
-        conv = reading.wheel_angles
         sample = truth.sample
         _, length_unit, time_unit = sample.units
         #: Unit rate [1/s] and unit speed [m/s] in this sample's units (difference steps).
         self.rate_unit = 1.0 / time_unit
         self.speed_unit = length_unit / time_unit
         qdot, qddot = self._rates, self._accelerations
-        alpha = sample.alpha
-        phi_l, phi_r = (sample.phi_left, sample.phi_right)
-        if conv == "absolute":
-            phi_l, phi_r = alpha + phi_l, alpha + phi_r
-        self.x, self.y, self.theta, self.alpha = sample.x, sample.y, sample.theta, alpha
-        self.phi1, self.phi2 = phi_l, phi_r
+        self.x, self.y, self.theta, self.alpha = self._coordinates
+        self.phi1, self.phi2 = self._wheel_angles
         (self.xdot, self.ydot, self.thetadot, self.alphadot, self.phi1dot, self.phi2dot) = qdot.T
         (self.xddot, self.yddot, self.thetaddot, self.alphaddot, self.phi1ddot, self.phi2ddot) = qddot.T
         self.qdot, self.qddot = qdot, qddot
@@ -109,6 +105,21 @@ class Context:
         free = self._free_rates
         (self.xdot_f, self.ydot_f, self.thetadot_f, self.alphadot_f, self.phi1dot_f, self.phi2dot_f) = free.T
         self.qdot_f = free
+
+    @shared()
+    def _coordinates(self):
+        """(x, y, theta, alpha), read-only: the paper's sin and cos are computed once for each (symbols.reusing)."""
+        sample = self.truth.sample
+        return tuple(read_only(value) for value in (sample.x, sample.y, sample.theta, sample.alpha))
+
+    @shared("wheel_angles")
+    def _wheel_angles(self):
+        """(phi1, phi2) in this reading's convention, read-only like the other coordinates."""
+        sample = self.truth.sample
+        phi_l, phi_r = (sample.phi_left, sample.phi_right)
+        if self.reading.wheel_angles == "absolute":
+            phi_l, phi_r = sample.alpha + phi_l, sample.alpha + phi_r
+        return read_only(phi_l), read_only(phi_r)
 
     @shared("wheel_angles")
     def _rates_matrices(self):

@@ -8,8 +8,8 @@ from .entries_reduced import _eqn3, _xi_state
 from .entries_reduced import bracket as se2_bracket
 from .entry import entry, true
 from .se2 import compose, spatial_to_body
+from .symbols import cos, sin  # np.cos and np.sin, once per coordinate array
 
-cos, sin = np.cos, np.sin
 AP = "Appendix"
 
 

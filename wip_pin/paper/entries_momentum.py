@@ -7,7 +7,7 @@ import numpy as np
 from . import symbols as sym
 from .entry import entry, true
 
-cos, sin = np.cos, np.sin
+cos, sin = sym.cos, sym.sin  # np.cos and np.sin, once per coordinate array
 C2 = "3 Case II: SE(2) x S^1"
 
 _POTENTIAL_NOTE = "Lagrangians are compared up to their additive constant (both sides minus their rest value)."

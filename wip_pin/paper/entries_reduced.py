@@ -22,7 +22,7 @@ from .entries_momentum import (
 )
 from .entry import entry, true
 
-cos, sin = np.cos, np.sin
+cos, sin = sym.cos, sym.sin  # np.cos and np.sin, once per coordinate array
 R2 = "3 Case II: reduced dynamics"
 _POTENTIAL_NOTE = "Lagrangians are compared up to their additive constant (both sides minus their rest value)."
 _XI_DIMS = {"xi1": "m s^-1", "xi2": "m s^-1", "xi3": "s^-1", "xi4": "s^-1"}

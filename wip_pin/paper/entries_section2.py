@@ -12,7 +12,7 @@ from . import symbols as sym
 from .calculus import d_dcoordinate
 from .entry import entry, true
 
-cos, sin = np.cos, np.sin
+cos, sin = sym.cos, sym.sin  # np.cos and np.sin, once per coordinate array
 S2 = "2 System description"
 
 _POTENTIAL_NOTE = (

@@ -11,9 +11,9 @@ import numpy as np
 from ..coordinates import V_FORWARD, V_LATERAL
 from .calculus import COMPLEX_STEP
 from .entry import entry, true
+from .symbols import cos, sin  # np.cos and np.sin, once per coordinate array
 from .truth import configurations_from_paper
 
-cos, sin = np.cos, np.sin
 C1 = "3 Case I: SE(2)"
 C2 = "3 Case II: SE(2) x S^1"
 

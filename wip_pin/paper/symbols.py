@@ -9,10 +9,50 @@ I_Bzz, I_B for I_Byy, m_B for m_b and m_w for m_W; they are read so.
 from __future__ import annotations
 
 import functools
+import weakref
+from collections.abc import Callable
+from typing import Any
 
 import numpy as np
 
-cos, sin = np.cos, np.sin
+
+def reusing(ufunc: np.ufunc) -> Callable[..., Any]:
+    """``ufunc`` of one argument, computed once for each read-only array it is given.
+
+    The check's coordinates (alpha, theta, ...) are read-only arrays shared by
+    every reading of a chunk, and the printed formulas take sin(alpha) and
+    cos(theta) thousands of times: the first value is kept (read-only too, so
+    that no caller can change it) for as long as its argument lives. Anything
+    else (a writeable array, a complex-step view's complex array, a float, extra
+    arguments) is passed to ``ufunc`` as is. A read-only array must not change
+    through another view while it lives (the sampled states never do).
+    """
+    cache: dict[int, tuple[weakref.ref[np.ndarray], np.ndarray]] = {}
+
+    @functools.wraps(ufunc)
+    def apply(x, *args, **kwargs):
+        if args or kwargs or type(x) is not np.ndarray or x.flags.writeable:
+            return ufunc(x, *args, **kwargs)
+        key = id(x)
+        hit = cache.get(key)
+        if hit is not None and hit[0]() is x:
+            return hit[1]
+        value = ufunc(x)
+        value.flags.writeable = False
+        cache[key] = (weakref.ref(x, lambda _, key=key: cache.pop(key, None)), value)
+        return value
+
+    return apply
+
+
+cos, sin = reusing(np.cos), reusing(np.sin)
+
+
+def read_only(array: np.ndarray) -> np.ndarray:
+    """A read-only view of ``array`` (what :func:`reusing` reuses values for)."""
+    view = array.view()
+    view.flags.writeable = False
+    return view
 
 
 def memo(fn):
