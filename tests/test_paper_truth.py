@@ -202,3 +202,15 @@ def test_reused_trigonometry_is_numpys():
     assert symbols.cos(0.5) == np.cos(0.5)
     writeable[:] = 0.0  # a writeable array is recomputed after a change
     assert np.array_equal(symbols.cos(writeable), np.ones(50))
+
+
+def test_rates_inverse_is_the_inverse_of_the_rates_matrix():
+    from wip_pin.paper.truth import rates_inverse, rates_matrices
+
+    wip = wip_pin.load_wip(wip_pin.WipParameters.default())
+    theta = np.random.default_rng(5).uniform(-np.pi, np.pi, 64)
+    for wheel_angles in ("absolute", "relative"):
+        P, _ = rates_matrices(theta, wheel_angles, wip.layout)
+        inverse = rates_inverse(theta, wheel_angles, wip.layout)
+        assert np.max(np.abs(np.matmul(inverse, P) - np.eye(6))) < EXACT
+        assert np.max(np.abs(inverse - np.linalg.inv(P))) < EXACT

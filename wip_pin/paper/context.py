@@ -27,7 +27,7 @@ import numpy as np
 from ..coordinates import V_FORWARD, V_LATERAL, V_PITCH, V_YAW
 from .readings import Reading
 from .symbols import read_only
-from .truth import Truth, rates_matrices
+from .truth import Truth, rates_inverse, rates_matrices
 
 #: Reading fields each shared property depends on (filled by :func:`shared`), so
 #: that the check knows which readings an entry reading that property depends on.
@@ -138,7 +138,7 @@ class Context:
     @shared("wheel_angles")
     def P_inv(self):
         """P^{-1} (N, 6, 6)."""
-        return np.linalg.inv(self.P)
+        return rates_inverse(self.truth.sample.theta, self.reading.wheel_angles, self.truth.wip.layout)
 
     @shared("wheel_angles")
     def _rates(self):

@@ -59,10 +59,9 @@ def _moved_state(c, with_phi: bool, velocities):
     x, y, theta, phi1, phi2 = moved
     q = configurations_from_paper(c.truth.wip.layout, x, y, theta, c.alpha, phi1, phi2, c.reading.wheel_angles)
     qdot = np.column_stack([rates[0], rates[1], rates[2], ald, rates[3], rates[4]])
-    from .truth import rates_matrices
+    from .truth import rates_inverse
 
-    P, _ = rates_matrices(theta, c.reading.wheel_angles, c.truth.wip.layout)
-    v = np.linalg.solve(P, qdot[..., None])[..., 0]
+    v = np.matmul(rates_inverse(theta, c.reading.wheel_angles, c.truth.wip.layout), qdot[..., None])[..., 0]
     return q, v
 
 

@@ -175,6 +175,27 @@ def rates_matrices(theta: np.ndarray, wheel_angles: str, layout) -> tuple[np.nda
     return P, dP
 
 
+def rates_inverse(theta: np.ndarray, wheel_angles: str, layout) -> np.ndarray:
+    """P(q)^{-1} (N, 6, 6): Pinocchio's v from the paper rates, v = P^{-1} q_dot.
+
+    The inverse of :func:`rates_matrices`' P written out (the heading block is
+    a rotation, whose inverse is its transpose), which LAPACK's batched
+    inverse or solve would compute to rounding at a much higher cost.
+    """
+    n = theta.shape[0]
+    c, s = np.cos(theta), np.sin(theta)
+    inverse = np.zeros((n, 6, 6))
+    inverse[:, V_FORWARD, 0], inverse[:, V_FORWARD, 1] = c, s
+    inverse[:, V_LATERAL, 0], inverse[:, V_LATERAL, 1] = -s, c
+    inverse[:, V_YAW, 2] = 1.0
+    inverse[:, V_PITCH, 3] = 1.0
+    for k, index in enumerate(layout.wheel_v):
+        inverse[:, index, 4 + k] = 1.0
+        if wheel_angles == "absolute":
+            inverse[:, index, 3] = -1.0
+    return inverse
+
+
 class Truth:
     """Pinocchio quantities at the sampled states, shared by every reading.
 
