@@ -214,3 +214,16 @@ def test_rates_inverse_is_the_inverse_of_the_rates_matrix():
         inverse = rates_inverse(theta, wheel_angles, wip.layout)
         assert np.max(np.abs(np.matmul(inverse, P) - np.eye(6))) < EXACT
         assert np.max(np.abs(inverse - np.linalg.inv(P))) < EXACT
+
+
+def test_chunks_give_the_residuals_of_one_pass(monkeypatch):
+    """The check evaluates the states chunk by chunk; the worst residual over chunks is that of one pass."""
+    from wip_pin.paper import check
+
+    params = wip_pin.WipParameters.default()
+    whole = run_check(params, states=30, seed=2, units=False)
+    monkeypatch.setattr(check, "CHUNK_STATES", 7)
+    chunked = run_check(params, states=30, seed=2, units=False)
+    for a, b in zip(whole.results, chunked.results, strict=True):
+        assert [r.max_rel_residual for r in a.readings] == [r.max_rel_residual for r in b.readings], a.entry.id
+        assert a.alternative_max_rel_residual == b.alternative_max_rel_residual, a.entry.id

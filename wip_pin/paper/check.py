@@ -26,9 +26,10 @@ from .readings import ALL_READINGS, Reading, primary_reading
 from .truth import StateSample, Truth, rescale_parameters, rescale_sample, sample_states
 from .units import RESCALE_FACTORS, characteristic_scale, format_units, measure_exponents, parse_units
 
-#: States per chunk: bounds memory ((N, 6, 6) arrays) without slowing the
-#: vectorised evaluation.
-CHUNK_STATES = 4096
+#: States per chunk: bounds memory ((N, 6, 6) arrays: about 0.3 GB of working
+#: set at 16384) while the per-call cost of numpy and of the entries' Python
+#: is spread over many states (4096 states per chunk was 6% slower).
+CHUNK_STATES = 16384
 
 #: A printed term smaller than this fraction of its component's scale is
 #: treated as zero by the dimensional analysis (rounding noise has no units).
