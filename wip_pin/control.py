@@ -85,9 +85,64 @@ class ZeroTorque:
         """(0, 0) [N m], a fresh array."""
         return np.zeros(2)
 
+    def torque_values(
+        self, t: float, alpha: float, alpha_dot: float, forward_velocity: float, yaw_rate: float
+    ) -> tuple[float, float]:
+        """(0.0, 0.0) [N m]: :meth:`torque` on Python floats (see :func:`torque_function`)."""
+        return (0.0, 0.0)
+
+    def torques(self, times: np.ndarray, alpha: np.ndarray, nu: np.ndarray) -> np.ndarray:
+        """Zeros (N, 2) [N m] (see :func:`sample_torques`)."""
+        return np.zeros((len(times), 2))
+
     def describe(self) -> dict[str, Any]:
         """Metadata: the controller's name."""
         return {"name": self.name}
+
+
+TorqueValues = Callable[[float, float, float, float, float], tuple[float, float]]
+
+
+def torque_function(controller: Controller) -> TorqueValues:
+    """The controller as (t, alpha, alpha_dot, v, theta_dot) -> (tau_left, tau_right) on Python floats [N m].
+
+    The controller's own ``torque_values`` when it has one (the built-in
+    controllers: the same arithmetic as their ``torque``, without building
+    arrays in the simulator's hot loop); otherwise ``torque`` on a fresh nu
+    array, so any :class:`Controller` works.
+    """
+    fast = getattr(controller, "torque_values", None)
+    if callable(fast):
+        return fast
+
+    def values(
+        t: float, alpha: float, alpha_dot: float, forward_velocity: float, yaw_rate: float
+    ) -> tuple[float, float]:
+        left, right = np.asarray(
+            controller.torque(t, alpha, np.array([alpha_dot, forward_velocity, yaw_rate])), dtype=float
+        )
+        return float(left), float(right)
+
+    return values
+
+
+def sample_torques(controller: Controller, times: np.ndarray, alpha: np.ndarray, nu: np.ndarray) -> np.ndarray:
+    """The controller's torques at every sample (N, 2) [N m].
+
+    Its vectorised ``torques`` when it has one (:class:`LqrController`,
+    :class:`ZeroTorque`), else :func:`torque_function` sample by sample.
+    """
+    vectorised = getattr(controller, "torques", None)
+    if callable(vectorised):
+        return np.asarray(vectorised(times, alpha, nu), dtype=float).reshape(len(times), 2)
+    torque = torque_function(controller)
+    rows = [
+        torque(t, a, *row)
+        for t, a, row in zip(
+            np.asarray(times).tolist(), np.asarray(alpha).tolist(), np.asarray(nu).tolist(), strict=True
+        )
+    ]
+    return np.array(rows, dtype=float).reshape(len(times), 2)
 
 
 @dataclass(frozen=True)
@@ -346,19 +401,49 @@ class LqrController:
 
     def unsaturated_torque(self, t: float, alpha: float, nu: np.ndarray) -> tuple[float, float]:
         """-K (x - x_ref) before clipping [N m]."""
+        return self.torque_values(t, alpha, float(nu[0]), float(nu[1]), float(nu[2]), math.inf)
+
+    def torque_values(
+        self,
+        t: float,
+        alpha: float,
+        alpha_dot: float,
+        forward_velocity: float,
+        yaw_rate: float,
+        limit: float | None = None,
+    ) -> tuple[float, float]:
+        """-K (x - x_ref) clipped to +-limit (default the controller's) [N m], on Python floats.
+
+        The arithmetic of :meth:`torque`, without arrays (the simulator's hot loop).
+        """
         v_ref, w_ref = self.reference.at(t)
-        k = self._k
-        e0, e1, e2, e3 = alpha, float(nu[0]), float(nu[1]) - v_ref, float(nu[2]) - w_ref
-        return (
-            -(k[0] * e0 + k[1] * e1 + k[2] * e2 + k[3] * e3),
-            -(k[4] * e0 + k[5] * e1 + k[6] * e2 + k[7] * e3),
-        )
+        k0, k1, k2, k3, k4, k5, k6, k7 = self._k
+        e2, e3 = forward_velocity - v_ref, yaw_rate - w_ref
+        left = -(k0 * alpha + k1 * alpha_dot + k2 * e2 + k3 * e3)
+        right = -(k4 * alpha + k5 * alpha_dot + k6 * e2 + k7 * e3)
+        if limit is None:
+            limit = self.torque_limit
+        return (min(max(left, -limit), limit), min(max(right, -limit), limit))
+
+    def torques(self, times: np.ndarray, alpha: np.ndarray, nu: np.ndarray) -> np.ndarray:
+        """:meth:`torque` at every sample (N,), (N,), (N, 3) -> (N, 2) [N m], vectorised.
+
+        The same operations in the same order on arrays (the reference by
+        ``np.interp``, which :meth:`SpeedProfile.at` reproduces), so every
+        value equals :meth:`torque`'s (tests compare them).
+        """
+        reference = self.reference.sample(np.asarray(times, dtype=float))
+        k0, k1, k2, k3, k4, k5, k6, k7 = self._k
+        alpha_dot = nu[:, 0]
+        e2, e3 = nu[:, 1] - reference[:, 0], nu[:, 2] - reference[:, 1]
+        left = -(k0 * alpha + k1 * alpha_dot + k2 * e2 + k3 * e3)
+        right = -(k4 * alpha + k5 * alpha_dot + k6 * e2 + k7 * e3)
+        limit = self.torque_limit
+        return np.minimum(np.maximum(np.column_stack([left, right]), -limit), limit)
 
     def torque(self, t: float, alpha: float, nu: np.ndarray) -> np.ndarray:
         """Clipped (tau_left, tau_right) [N m]."""
-        left, right = self.unsaturated_torque(t, alpha, nu)
-        limit = self.torque_limit
-        return np.array([min(max(left, -limit), limit), min(max(right, -limit), limit)])
+        return np.array(self.torque_values(t, alpha, float(nu[0]), float(nu[1]), float(nu[2])))
 
     def closed_loop_poles(self) -> np.ndarray:
         """Eigenvalues of A - B K of the design model [1/s] (empty without one)."""

@@ -231,13 +231,17 @@ class ReducedDynamics:
 
     For loops (simulation, sweeps). In Pinocchio's velocity coordinates the
     rolling constraints of a WIP do not depend on q, so A and S are constant
-    and the drift A_dot v vanishes: the constrained dynamics is one call of
-    Pinocchio's KKT solve, ``pin.forwardDynamics(model, data, q, S nu, B tau,
-    A, 0, 0)`` (Cholesky of M, then of the Delassus matrix A M^-1 A^T), and
-    nu_dot = E a picks (alpha_ddot, v_dot, theta_ddot) out of the joint
-    acceleration a = S nu_dot. That is 1.8 pin.aba of C++ work where the
-    projection S^T M S nu_dot = S^T (B tau - h) written in Python costs 3.5
-    (two Pinocchio calls, the 3 x 3 products and solve; see
+    and the drift A_dot v vanishes: the constrained dynamics is Pinocchio's
+    KKT solve with J = A and zero drift (Cholesky of M, then of the Delassus
+    matrix A M^-1 A^T), and nu_dot = E a picks (alpha_ddot, v_dot,
+    theta_ddot) out of the joint acceleration a = S nu_dot. The solve reads
+    only M and h = nle(q, S nu): they come from ``pin.crba`` and
+    ``pin.nonLinearEffects``, then ``pin.forwardDynamics(model, data, B tau,
+    A, 0, 0)`` (the overload that takes them from data); the overload with q
+    and v runs ``computeAllTerms`` (Jacobians, centre of mass, energies as
+    well) and costs 1.8 pin.aba where this costs 1.5 (tests compare both).
+    The projection S^T M S nu_dot = S^T (B tau - h) written in Python costs
+    3.5 (two Pinocchio calls, the 3 x 3 products and solve; see
     ``docs/performance.md``). The constancy is not assumed: the constructor
     checks A(q) and the drift at sample states and refuses the model
     otherwise; tests compare this evaluator with the projection
@@ -299,8 +303,10 @@ class ReducedDynamics:
         left, right = self._wheel_slots
         generalized[left] = tau[0]
         generalized[right] = tau[1]
-        a = pin.forwardDynamics(self.model, self.data, q, v, generalized, self.A, self._zero_drift, 0.0)
-        return a.take(self._nu_index)
+        model, data = self.model, self.data
+        pin.crba(model, data, q)  # the KKT solve's M and h (see the class docstring)
+        pin.nonLinearEffects(model, data, q, v)
+        return pin.forwardDynamics(model, data, generalized, self.A, self._zero_drift, 0.0).take(self._nu_index)
 
     def body_accelerations(
         self,
@@ -354,7 +360,10 @@ class ReducedDynamics:
         left, right = self._wheel_slots
         generalized[left] = tau_left
         generalized[right] = tau_right
-        a = pin.forwardDynamics(self.model, self.data, q, v, generalized, self.A, self._zero_drift, 0.0).tolist()
+        model, data = self.model, self.data
+        pin.crba(model, data, q)  # the KKT solve's M and h (see the class docstring)
+        pin.nonLinearEffects(model, data, q, v)
+        a = pin.forwardDynamics(model, data, generalized, self.A, self._zero_drift, 0.0).tolist()
         i, j, k = self._nu_slots
         if not math.isfinite(a[i] + a[j] + a[k]):  # finite inputs so large the dynamics overflow
             state = {

@@ -114,3 +114,7 @@ class OutputError(WipError):
 
 class ConstraintError(WipError):
     """The rolling constraints are inconsistent for this model or state."""
+
+
+class SimulationError(WipError):
+    """A run that cannot go on: a non-finite state, or the adaptive integrator failing."""

@@ -44,6 +44,12 @@ from .trajectory import Trajectory
 #: at all reports its absolute residual) [-].
 SCALE_FLOOR = 1e-300
 
+#: Largest |G^T g| relative to max |g| for the gravity's pairing with the
+#: symmetry generators to count as zero [-]: it is zero exactly in exact
+#: arithmetic for a symmetric potential, ~1e-16 in Pinocchio's rounding; an
+#: off-axis wheel centre of mass of 1 um on the default robot gives ~1e-6.
+GRAVITY_PAIRING_TOLERANCE = 1e-12
+
 
 class MomentumEvaluator:
     r"""Lean p and p_dot of the paper's Case II for loops, from Pinocchio's M, C and g.
@@ -55,19 +61,36 @@ class MomentumEvaluator:
     once; then p = G^T M v and p_dot = G^T (C^T v - g + B tau), the
     formulas of :func:`compute_nonholonomic_momenta` and
     :func:`compute_momentum_rates` without rebuilding the constraints at
-    every call (tests compare both).
+    every call (tests compare both). The gravity term is left out when its
+    pairing G^T g vanishes at sample configurations
+    (:attr:`gravity_pairing_vanishes`).
 
     Args:
         wip: The loaded model.
     """
 
-    def __init__(self, wip: WipModel):
+    def __init__(self, wip: WipModel, samples: int = 6, seed: int = 0):
         self.reduced_dynamics = wip.reduced_dynamics  # refuses a model whose constraints depend on q
         self.model, self.data = wip.model, wip.data
         self.G = compute_group_generators(wip, wip.configuration())
         self.G_T = np.ascontiguousarray(self.G.T)
         self.G_T_B = self.G_T @ wip.actuation_matrix()
         self._wheel_v = tuple(int(i) for i in wip.layout.wheel_v)
+        #: True when G^T g vanishes (checked at sample configurations): the
+        #: potential is invariant under the symmetry group, as it is when the
+        #: wheels' centres of mass lie on their axes, and the rates omit it.
+        self.gravity_pairing_vanishes = self._gravity_pairing_vanishes(wip, samples, seed)
+
+    def _gravity_pairing_vanishes(self, wip: WipModel, samples: int, seed: int) -> bool:
+        rng = np.random.default_rng(seed)
+        for _ in range(samples):
+            q = wip.configuration(
+                *rng.uniform(-3.0, 3.0, 2), *rng.uniform(-math.pi, math.pi, 2), *rng.uniform(-3.0, 3.0, 2)
+            )
+            g = pin.computeGeneralizedGravity(self.model, self.data, q)
+            if np.max(np.abs(self.G_T @ g)) > GRAVITY_PAIRING_TOLERANCE * max(float(np.max(np.abs(g))), SCALE_FLOOR):
+                return False
+        return True
 
     def momenta(self, q: np.ndarray, v: np.ndarray) -> np.ndarray:
         """(p1, p2) [kg m^2/s]."""
@@ -77,7 +100,8 @@ class MomentumEvaluator:
         """(p1_dot, p2_dot) [kg m^2/s^2] along the constrained motion through (q, v) at torques tau."""
         C = pin.computeCoriolisMatrix(self.model, self.data, q, v)
         force = np.dot(v, C)  # C^T v
-        force -= pin.computeGeneralizedGravity(self.model, self.data, q)
+        if not self.gravity_pairing_vanishes:
+            force -= pin.computeGeneralizedGravity(self.model, self.data, q)
         left, right = self._wheel_v
         force[left] += tau[0]  # + B tau
         force[right] += tau[1]
@@ -89,12 +113,19 @@ class MomentumEvaluator:
         generator_norms = np.sqrt(np.einsum("ji,jk,ki->i", self.G, M, self.G))
         return float(np.max(generator_norms) * math.sqrt(max(float(v @ M @ v), 0.0)))
 
-    def bounds(self, qs: np.ndarray, vs: np.ndarray) -> np.ndarray:
-        """:meth:`bound` at every row of qs (N, nq), vs (N, nv): one ``crba`` per row, the rest vectorised."""
+    def bounds(self, qs: np.ndarray, vs: np.ndarray, mass_matrices: np.ndarray | None = None) -> np.ndarray:
+        """:meth:`bound` at every row of qs (N, nq), vs (N, nv), vectorised.
+
+        ``mass_matrices`` (N, nv, nv) are M at qs when the caller has them;
+        otherwise one ``crba`` per row.
+        """
         model, data, crba = self.model, self.data, pin.crba
-        M = np.empty((qs.shape[0], model.nv, model.nv))
-        for k, q in enumerate(qs):
-            M[k] = crba(model, data, q)
+        if mass_matrices is not None:
+            M = mass_matrices
+        else:
+            M = np.empty((qs.shape[0], model.nv, model.nv))
+            for k, q in enumerate(qs):
+                M[k] = crba(model, data, q)
         generator_norms = np.sqrt(np.einsum("ji,njk,ki->ni", self.G, M, self.G))
         speed = np.sqrt(np.maximum(np.einsum("ni,nij,nj->n", vs, M, vs), 0.0))
         return np.max(generator_norms, axis=1) * speed
@@ -204,7 +235,10 @@ def compute_sample_quadratures(wip: WipModel, trajectory: Trajectory) -> RunQuad
 
 
 def compute_run_invariants(
-    wip: WipModel, trajectory: Trajectory, quadratures: RunQuadratures | None = None
+    wip: WipModel,
+    trajectory: Trajectory,
+    quadratures: RunQuadratures | None = None,
+    mass_matrices: np.ndarray | None = None,
 ) -> RunInvariants:
     """The invariants of a run (see the module docstring).
 
@@ -213,6 +247,8 @@ def compute_run_invariants(
         trajectory: The run.
         quadratures: W and int p_dot integrated with the run (the simulator
             passes them); None rebuilds them from the samples.
+        mass_matrices: M at every sample (N, nv, nv) when the caller has
+            them (the simulator does); None computes them.
 
     Raises:
         StateError: If any invariant comes out non-finite (it never reaches
@@ -227,7 +263,7 @@ def compute_run_invariants(
     residual = np.max(np.abs(trajectory.momenta - trajectory.momenta[0] - quadratures.momentum_change), axis=0)
     S = wip.reduced_dynamics.S
     evaluator = MomentumEvaluator(wip)
-    scale = float(np.max(evaluator.bounds(trajectory.q, trajectory.nu @ S.T)))
+    scale = float(np.max(evaluator.bounds(trajectory.q, trajectory.nu @ S.T, mass_matrices)))
     result = RunInvariants(
         energy_initial=e0,
         energy_change=float(np.max(np.abs(energy - e0))),

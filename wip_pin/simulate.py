@@ -43,7 +43,7 @@ import numpy as np
 import pinocchio as pin
 import scipy.integrate
 
-from .control import Controller, ZeroTorque
+from .control import Controller, ZeroTorque, sample_torques
 from .coordinates import (
     Q_ALPHA,
     Q_COS_THETA,
@@ -56,7 +56,9 @@ from .coordinates import (
     V_YAW,
     CoordinateLayout,
 )
-from .exceptions import ChoiceError, StateError, WipError
+from .dynamics import CLEAR_TILT_MARGIN
+from .exceptions import ChoiceError, SimulationError, StateError
+from .float_loop import FloatClosedLoop, FloatField, rk4_step_floats
 from .invariants import MomentumEvaluator, RunQuadratures, compute_run_invariants
 from .model import WipModel
 from .trajectory import Trajectory
@@ -92,10 +94,6 @@ PROGRESS_EVERY = 256
 #: Names of the integrated state, in order.
 STATE_NAMES = ("x", "y", "theta", "alpha", "phi_left", "phi_right", "alpha_dot", "forward_velocity", "yaw_rate")
 S_X, S_Y, S_THETA, S_ALPHA, S_PHI_LEFT, S_PHI_RIGHT, S_ALPHA_DOT, S_V, S_YAW_RATE = range(9)
-
-
-class SimulationError(WipError):
-    """A run that cannot go on: a non-finite state, or the adaptive integrator failing."""
 
 
 @dataclass(frozen=True)
@@ -240,21 +238,32 @@ class PinocchioReducedSystem:
 
     def fill_configuration(self, q: np.ndarray, state: np.ndarray) -> np.ndarray:
         """Write Pinocchio's q for ``state`` into ``q`` (exact cos/sin) and return it."""
-        x, y, theta, alpha, phi_left, phi_right = state[:S_ALPHA_DOT].tolist()
+        self.fill_values(q, *state[:S_ALPHA_DOT].tolist())
+        return q
+
+    def fill_values(
+        self, q: np.ndarray, x: float, y: float, theta: float, alpha: float, phi_left: float, phi_right: float
+    ) -> tuple[float, float]:
+        """Write Pinocchio's q for these coordinates [m, rad] into ``q``; return (cos theta, sin theta)."""
         values = self._values
         values[0] = x
         values[1] = y
-        values[2] = math.cos(theta)
-        values[3] = math.sin(theta)
+        values[2] = c = math.cos(theta)
+        values[3] = s = math.sin(theta)
         values[4] = alpha
-        for (index, size), angle in zip(self._wheel_slots, (phi_left, phi_right), strict=True):
-            if size == 2:
-                values[index] = math.cos(angle)
-                values[index + 1] = math.sin(angle)
-            else:
-                values[index] = angle
+        (left, left_size), (right, right_size) = self._wheel_slots
+        if left_size == 2:
+            values[left] = math.cos(phi_left)
+            values[left + 1] = math.sin(phi_left)
+        else:
+            values[left] = phi_left
+        if right_size == 2:
+            values[right] = math.cos(phi_right)
+            values[right + 1] = math.sin(phi_right)
+        else:
+            values[right] = phi_right
         q[:] = values
-        return q
+        return c, s
 
     def derivative(self, state: np.ndarray, tau: np.ndarray) -> np.ndarray:
         """(reconstruction, nu_dot): see the module docstring.
@@ -273,6 +282,20 @@ class PinocchioReducedSystem:
         out[:S_ALPHA_DOT] = (c * forward - s * lateral, s * forward + c * lateral, yaw, pitch, v[left], v[right])
         out[S_ALPHA_DOT:] = nu_dot
         return out
+
+    def configurations(self, states: np.ndarray) -> np.ndarray:
+        """Pinocchio q of every state (N, 9) -> (N, nq), vectorised (:meth:`fill_values` row by row)."""
+        states = np.asarray(states, dtype=float)
+        q = np.empty((states.shape[0], self.wip.model.nq))
+        q[:, Q_X], q[:, Q_Y] = states[:, S_X], states[:, S_Y]
+        q[:, Q_COS_THETA], q[:, Q_SIN_THETA] = np.cos(states[:, S_THETA]), np.sin(states[:, S_THETA])
+        q[:, Q_ALPHA] = states[:, S_ALPHA]
+        for (index, size), column in zip(self._wheel_slots, (S_PHI_LEFT, S_PHI_RIGHT), strict=True):
+            if size == 2:
+                q[:, index], q[:, index + 1] = np.cos(states[:, column]), np.sin(states[:, column])
+            else:
+                q[:, index] = states[:, column]
+        return q
 
     def heading_cos_sin(self) -> tuple[float, float]:
         """(cos theta, sin theta) of the last configuration filled [-]."""
@@ -336,7 +359,10 @@ class ClosedLoop:
     For y = (s, W, I1, I2), with tau = controller.torque(t, alpha, nu):
     s_dot = system.derivative(s, tau), W_dot = P (motor power), I_dot =
     p_dot (:meth:`MomentumEvaluator.rates`). A non-finite derivative
-    raises :class:`SimulationError`.
+    raises :class:`SimulationError`. For the Pinocchio system of the same
+    robot the field is evaluated by :attr:`float_field`, the same
+    quantities on Python floats (tests compare it with the general path,
+    which setting ``float_field = None`` selects).
 
     Args:
         wip: The robot.
@@ -349,20 +375,31 @@ class ClosedLoop:
         self.system = system
         self.controller = controller
         self.size = size
-        self.evaluations = 0
+        self._evaluations = 0
         self.S = wip.reduced_dynamics.S
         self.momentum = MomentumEvaluator(wip)
         self.wip = wip
         self._q = wip.configuration()
         self._wheel_v = tuple(int(i) for i in wip.layout.wheel_v)
-        # the Pinocchio system leaves q and S nu of the state it differentiated in its buffers
-        self._pinocchio = isinstance(system, PinocchioReducedSystem) and system.wip is wip
+        #: The field on Python floats for the Pinocchio system of this robot
+        #: (:mod:`wip_pin.float_loop`): RK4's hot loop, and what this call
+        #: evaluates; None for other systems.
+        self.float_field = (
+            FloatClosedLoop(wip, system.fill_values, controller)
+            if isinstance(system, PinocchioReducedSystem) and system.wip is wip
+            else None
+        )
+
+    @property
+    def evaluations(self) -> int:
+        """Evaluations of the field so far, through either interface."""
+        return self._evaluations + (self.float_field.evaluations if self.float_field is not None else 0)
 
     def __call__(self, t: float, y: np.ndarray) -> np.ndarray:
         """dy/dt at (t, y)."""
-        self.evaluations += 1
-        if self._pinocchio:
-            return self._pinocchio_field(t, y)
+        if self.float_field is not None:
+            return np.array(self.float_field(t, y[: self.size].tolist()))
+        self._evaluations += 1
         system = self.system
         n = self.size
         state = y[:n]
@@ -382,48 +419,6 @@ class ClosedLoop:
         return out
 
 
-    def _pinocchio_field(self, t: float, y: np.ndarray) -> np.ndarray:
-        """The same field for :class:`PinocchioReducedSystem`, fused.
-
-        One configuration fill and one S nu (the dynamics' own) serve the
-        reconstruction, the motor power and the momentum rates, and the
-        scalar arithmetic runs on Python floats, where numpy would cost more
-        than the arithmetic itself.
-        """
-        system: PinocchioReducedSystem = self.system  # type: ignore[assignment]
-        nu = y[S_ALPHA_DOT : S_YAW_RATE + 1].copy()  # the controller gets a fresh array, as from reduced_velocity
-        tau = self.controller.torque(t, float(y[S_ALPHA]), nu)
-        q = system.fill_configuration(system.q, y)
-        dynamics = system.dynamics
-        alpha_ddot, v_dot, theta_ddot = dynamics.accelerations(q, nu, tau).tolist()
-        v_array = dynamics.velocity
-        p1_dot, p2_dot = self.momentum.rates(q, v_array, tau).tolist()
-        v = v_array.tolist()
-        forward, lateral, wheel_left, wheel_right = v[V_FORWARD], v[V_LATERAL], v[self._wheel_v[0]], v[self._wheel_v[1]]
-        c, s = system.heading_cos_sin()
-        power = float(tau[0]) * wheel_left + float(tau[1]) * wheel_right  # compute_motor_power
-        values = (
-            c * forward - s * lateral,
-            s * forward + c * lateral,
-            v[V_YAW],
-            v[V_PITCH],
-            wheel_left,
-            wheel_right,
-            alpha_ddot,
-            v_dot,
-            theta_ddot,
-            power,
-            p1_dot,
-            p2_dot,
-        )
-        if not math.isfinite(sum(values)):
-            raise SimulationError(
-                f"the dynamics became non-finite at t = {t:.6g} s (the integration blew up; "
-                "try a smaller dt or tighter tolerances)"
-            )
-        return np.array(values)
-
-
 def _rk4_step(f: RightHandSide, t: float, s: np.ndarray, h: float) -> np.ndarray:
     k1 = f(t, s)
     k2 = f(t + 0.5 * h, s + (0.5 * h) * k1)
@@ -438,17 +433,27 @@ def integrate_rk4(
     s0: np.ndarray,
     times: np.ndarray,
     progress: Callable[[float], None] | None = None,
+    clear_pitch: tuple[float, float] | None = None,
 ) -> tuple[np.ndarray, np.ndarray, GroundContact | None]:
     """Classical RK4 on the grid ``times``, stopping at the first ground contact.
+
+    When ``f`` has a ``float_field`` (:class:`ClosedLoop` of the Pinocchio
+    system) and ``clear_pitch`` is given, the steps run on Python floats
+    (:mod:`wip_pin.float_loop`); ``clear_pitch`` = (lo, hi) is a pitch
+    interval inside which the body is known to clear the ground, outside it
+    ``clearance`` decides.
 
     Returns:
         (times (M,), states (M, n), the contact or None).
     """
     times = np.array(times, dtype=float)
     n = times.shape[0]
+    report_every = max(1, (n - 1) // 200)
+    float_field = getattr(f, "float_field", None)
+    if float_field is not None and clear_pitch is not None:
+        return _integrate_rk4_floats(f, float_field, clearance, clear_pitch, s0, times, progress)
     states = np.empty((n, s0.shape[0]))
     states[0] = s0
-    report_every = max(1, (n - 1) // 200)
     for k in range(n - 1):
         t = float(times[k])
         h = float(times[k + 1]) - t
@@ -465,6 +470,42 @@ def integrate_rk4(
         if progress is not None and k % report_every == 0:
             progress(t + h)
     return times, states, None
+
+
+def _integrate_rk4_floats(
+    f: RightHandSide,
+    float_field: FloatField,
+    clearance: Callable[[np.ndarray], float],
+    clear_pitch: tuple[float, float],
+    s0: np.ndarray,
+    times: np.ndarray,
+    progress: Callable[[float], None] | None,
+) -> tuple[np.ndarray, np.ndarray, GroundContact | None]:
+    """:func:`integrate_rk4` on lists of floats; a ground contact is bisected with the array field ``f``."""
+    grid = times.tolist()
+    n = len(grid)
+    report_every = max(1, (n - 1) // 200)
+    lo, hi = clear_pitch
+    s = s0.tolist()
+    rows = [s]
+    for k in range(n - 1):
+        t = grid[k]
+        h = grid[k + 1] - t
+        s_next = rk4_step_floats(float_field, t, s, h)
+        if not math.isfinite(sum(s_next)):
+            raise SimulationError(f"the state became non-finite at t = {t + h:.6g} s (RK4 blew up: try a smaller dt)")
+        alpha = s_next[S_ALPHA]
+        if not lo < alpha < hi and clearance(np.array(s_next)) < 0.0:
+            h_hit, s_hit = _bisect_contact(f, clearance, t, np.array(s), h)
+            times = times[: k + 2].copy()
+            times[k + 1] = t + h_hit
+            states = np.array(rows + [s_hit.tolist()])
+            return times, states, GroundContact(float(times[k + 1]), float(s_hit[S_ALPHA]))
+        rows.append(s_next)
+        s = s_next
+        if progress is not None and k % report_every == 0:
+            progress(t + h)
+    return times, np.array(rows), None
 
 
 def _bisect_contact(
@@ -565,64 +606,63 @@ def compute_samples(
     controller: Controller,
     times: np.ndarray,
     states: np.ndarray,
-) -> dict[str, np.ndarray]:
+) -> tuple[dict[str, np.ndarray], np.ndarray]:
     """The trajectory arrays at every sample: q, q_paper, nu, tau, energy, momenta, contact residual.
 
-    Per sample, Pinocchio gives M (``crba``: the momenta G^T M v) and one
-    forward kinematics pass (q, v) for the kinetic and potential energy and
-    the wheel frames' velocities; the contact-point velocity v_centre + omega
-    x (-r z) of each wheel follows from those, independently of the basis S
-    the run was integrated in. Everything else is vectorised over samples.
+    Per sample, Pinocchio gives M (``crba``: the kinetic energy v^T M v / 2
+    and the momenta G^T M v) and one forward kinematics pass (q, v) for the
+    potential energy and the wheel frames' velocities; the contact-point
+    velocity v_centre + omega x (-r z) of each wheel follows from those,
+    independently of the basis S the run was integrated in. Everything else
+    is vectorised over samples.
+
+    Returns:
+        (the arrays by trajectory field name, the mass matrices M (N, nv, nv)).
     """
     n = times.shape[0]
     model, data = wip.model, wip.data
     S = wip.reduced_dynamics.S
     momentum = MomentumEvaluator(wip)
-    q = np.empty((n, model.nq))
-    nu = np.empty((n, 3))
-    tau = np.empty((n, 2))
-    for k in range(n):
-        state = states[k]
-        system.configuration(state, q[k])
-        nu_k = system.reduced_velocity(state)
-        nu[k] = nu_k
-        tau[k] = controller.torque(float(times[k]), system.pitch(state), nu_k)
+    if isinstance(system, PinocchioReducedSystem):
+        q = system.configurations(states)
+        nu = np.array(states[:, S_ALPHA_DOT : S_YAW_RATE + 1], dtype=float)
+    else:
+        q = np.empty((n, model.nq))
+        nu = np.empty((n, 3))
+        for k in range(n):
+            system.configuration(states[k], q[k])
+            nu[k] = system.reduced_velocity(states[k])
+    tau = sample_torques(controller, times, np.array([system.pitch(state) for state in states]), nu)
     v = nu @ S.T
     M = np.empty((n, model.nv, model.nv))
-    kinetic = np.empty(n)
     potential = np.empty(n)
-    frame_velocities = np.empty((n, 2, 6))  # (linear, angular) of each wheel frame, world-aligned
-    frames = (wip.wheel_frames.left, wip.wheel_frames.right)
+    wheels = np.empty((n, 2, 6))  # each wheel frame's velocity (linear, angular), world-aligned
+    left, right = wip.wheel_frames.left, wip.wheel_frames.right
     world = pin.LOCAL_WORLD_ALIGNED
     crba, forward_kinematics = pin.crba, pin.forwardKinematics
-    kinetic_energy, potential_energy, frame_velocity = (
-        pin.computeKineticEnergy,
-        pin.computePotentialEnergy,
-        pin.getFrameVelocity,
-    )
-    for k in range(n):
-        q_k, v_k = q[k], v[k]
+    potential_energy, frame_velocity = pin.computePotentialEnergy, pin.getFrameVelocity
+    for k, (q_k, v_k) in enumerate(zip(q, v, strict=True)):
         M[k] = crba(model, data, q_k)
         forward_kinematics(model, data, q_k, v_k)
-        kinetic[k] = kinetic_energy(model, data)
         potential[k] = potential_energy(model, data)
-        frame_velocities[k, 0] = frame_velocity(model, data, frames[0], world).vector
-        frame_velocities[k, 1] = frame_velocity(model, data, frames[1], world).vector
+        wheels[k, 0] = frame_velocity(model, data, left, world).vector
+        wheels[k, 1] = frame_velocity(model, data, right, world).vector
     offset = np.array([0.0, 0.0, -wip.wheel_radius])  # centre to contact point
-    contact_velocities = frame_velocities[:, :, :3] + np.cross(frame_velocities[:, :, 3:], offset)
+    contact_velocities = wheels[:, :, :3] + np.cross(wheels[:, :, 3:], offset)
+    Mv = np.einsum("nij,nj->ni", M, v)
     out = {
         "q": q,
         "q_paper": paper_configurations(wip.layout, q),
         "nu": nu,
         "tau": tau,
-        "energy": kinetic + potential,
-        "momenta": np.einsum("ki,nij,nj->nk", momentum.G_T, M, v),
+        "energy": 0.5 * np.einsum("ni,ni->n", v, Mv) + potential,
+        "momenta": Mv @ momentum.G,
         "constraint_residual": np.max(np.linalg.norm(contact_velocities, axis=2), axis=1),
     }
     for name, values in out.items():
         if not np.all(np.isfinite(values)):
             raise SimulationError(f"non-finite '{name}' along the run")
-    return out
+    return out, M
 
 
 def simulate(
@@ -669,7 +709,9 @@ def simulate(
     grid = build_time_grid(options.duration, options.dt)
     started = time.perf_counter()
     if options.integrator == "rk4":
-        times, ys, contact = integrate_rk4(closed_loop, clearance, y0, grid, progress)
+        lo, hi = wip.clear_tilt_range()
+        clear_pitch = (lo + CLEAR_TILT_MARGIN, hi - CLEAR_TILT_MARGIN)
+        times, ys, contact = integrate_rk4(closed_loop, clearance, y0, grid, progress, clear_pitch)
     else:
         times, ys, contact = integrate_adaptive(closed_loop, clearance, y0, grid, options.rtol, options.atol, progress)
     states = ys[:, :size]
@@ -677,7 +719,7 @@ def simulate(
     integration_time = time.perf_counter() - started
     if progress is not None:
         progress(float(times[-1]))
-    samples = compute_samples(wip, system, controller, times, states)
+    samples, mass_matrices = compute_samples(wip, system, controller, times, states)
     events = [contact.to_dict()] if contact is not None else []
     info: dict[str, Any] = {
         "integrator": options.to_dict(),
@@ -698,7 +740,7 @@ def simulate(
         gravity=wip.gravity,
         metadata=info,
     )
-    invariants = compute_run_invariants(wip, trajectory, quadratures)
+    invariants = compute_run_invariants(wip, trajectory, quadratures, mass_matrices)
     return dataclasses.replace(trajectory, metadata={**info, "invariants": invariants.to_dict()})
 
 
