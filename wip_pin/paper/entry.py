@@ -205,32 +205,38 @@ class NonFiniteTermError(ArithmeticError):
     """A term of an entry is NaN or infinite: a bug of ours, never a verdict."""
 
 
-def _sums(terms: list) -> tuple[np.ndarray, np.ndarray]:
-    """(sum of terms, sum of |terms|) over the broadcast shape, after the finiteness test.
+def _check_finite(values: list[np.ndarray]) -> None:
+    """Raise :class:`NonFiniteTermError` when a term is NaN or infinite.
+
+    Finite terms whose magnitudes overflow are not an error here (as before).
+    """
+    if not all(np.isfinite(v).all() for v in values):
+        raise NonFiniteTermError("non-finite term")
+
+
+def _sums(terms: list) -> tuple[list[np.ndarray], np.ndarray, np.ndarray]:
+    """(terms as arrays, sum of terms, sum of |terms|) over the broadcast shape.
 
     The sums are accumulated term by term from zero, in the terms' order (the
-    first addition to zero is exact, so it is a copy).
+    first addition to zero is exact, so the first two terms are simply added).
     """
     values = [np.asarray(term_value(t), dtype=float) for t in terms]
     shape = np.broadcast_shapes(*[np.shape(v) for v in values])
     total = np.empty(shape)
     magnitude = np.empty(shape)
-    np.copyto(total, values[0])
     np.abs(values[0], out=magnitude)
-    if len(values) > 1:
-        scratch = np.empty(shape)
-        for v in values[1:]:
-            total += v
-            np.abs(v, out=scratch)
-            magnitude += scratch
-    # a NaN or infinite term makes the sum of magnitudes non-finite: then find it
-    # (finite terms whose magnitudes overflow are not an error here, as before).
-    # The magnitudes are >= 0, so their sum is finite exactly when each is (or
-    # the sum overflows, and the elementwise test decides).
-    if not math.isfinite(float(np.add.reduce(magnitude, axis=None))):
-        if not np.isfinite(magnitude).all() and not all(np.isfinite(v).all() for v in values):
-            raise NonFiniteTermError("non-finite term")
-    return total, magnitude
+    if len(values) == 1:
+        np.copyto(total, values[0])
+        return values, total, magnitude
+    np.add(values[0], values[1], out=total)
+    scratch = np.empty(shape)
+    np.abs(values[1], out=scratch)
+    magnitude += scratch
+    for v in values[2:]:
+        total += v
+        np.abs(v, out=scratch)
+        magnitude += scratch
+    return values, total, magnitude
 
 
 def component_residual(terms: list, scale: float) -> np.ndarray:
@@ -244,7 +250,9 @@ def component_residual(terms: list, scale: float) -> np.ndarray:
     Returns:
         (N,) residuals, the maximum over any non-state axes.
     """
-    total, magnitude = _sums(terms)
+    values, total, magnitude = _sums(terms)
+    if not np.isfinite(magnitude).all():  # a NaN or infinite term shows in its magnitude
+        _check_finite(values)
     residual = np.abs(total) / np.maximum(magnitude, scale)
     if residual.ndim == 0:
         return residual.reshape(1)
@@ -252,9 +260,18 @@ def component_residual(terms: list, scale: float) -> np.ndarray:
 
 
 def component_max_residual(terms: list, scale: float) -> float:
-    """The largest of :func:`component_residual` over the states (NaN if any is), without the per-state array."""
-    total, magnitude = _sums(terms)
+    """The largest of :func:`component_residual` over the states (NaN if any is), without the per-state array.
+
+    A NaN or infinite term makes its state's residual NaN (inf / inf, or NaN),
+    so the terms need a finiteness test only when the largest residual is not
+    finite.
+    """
+    values, total, magnitude = _sums(terms)
     np.abs(total, out=total)
     np.maximum(magnitude, scale, out=magnitude)
-    np.divide(total, magnitude, out=total)
-    return float(np.max(total))
+    with np.errstate(invalid="ignore"):  # inf / inf of a non-finite term: raised below, not warned
+        np.divide(total, magnitude, out=total)
+    worst = float(np.max(total))
+    if not math.isfinite(worst):
+        _check_finite(values)
+    return worst
