@@ -237,14 +237,18 @@ class Context:
         through theta (P(theta), S constant), so
         [X_beta, X_gamma]^b = dX_gamma^b/dtheta X_beta^theta - dX_beta^b/dtheta X_gamma^theta.
         """
-        S1, _ = self.case_basis("case1")
         X = self.true_horizontal_lifts
-        dX = np.einsum("nij,jb->nib", self.dP, S1)
+        dX = self.true_horizontal_lifts_theta_derivative[:, 0:3, :]  # (N, 3, 3): (b, gamma)
         theta_part = X[:, 2, :]  # (N, 3): theta component of each lift
-        lie = np.einsum("nag,nb->nabg", dX[:, 0:3, :], theta_part) - np.einsum(
-            "nab,ng->nabg", dX[:, 0:3, :], theta_part
-        )
+        # lie[n, a, b, g] = dX[n, a, g] X^theta[n, b] - dX[n, a, b] X^theta[n, g] (one product each)
+        lie = dX[:, :, None, :] * theta_part[:, None, :, None] - dX[:, :, :, None] * theta_part[:, None, None, :]
         return lie
+
+    @shared("wheel_angles")
+    def true_horizontal_lifts_theta_derivative(self) -> np.ndarray:
+        """dX_beta/dtheta = dP/dtheta S_case1 e_beta (N, 6, 3): the lifts depend on q through theta only."""
+        S1, _ = self.case_basis("case1")
+        return np.einsum("nij,jb->nib", self.dP, S1)
 
     def metric(self, name: str) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """(K, dK/dalpha, nu) of the metric restricted to D in a basis (see :meth:`reduced`)."""

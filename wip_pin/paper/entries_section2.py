@@ -566,9 +566,11 @@ for _beta, (_id, _latex) in enumerate((("eq:2:1", _EQ21), ("eq:2:2", _EQ22), ("e
 )
 def _curvature_formula(c, corrected):
     A = c.true_ehresmann  # (N, 3, 3): rows x, y, theta
-    S1, _ = c.case_basis("case1")
-    dA_dtheta = -np.einsum("nij,jb->nib", c.dP, S1)[:, 0:3, :]
-    formula = np.einsum("nb,nag->nabg", A[:, 2, :], dA_dtheta) - np.einsum("ng,nab->nabg", A[:, 2, :], dA_dtheta)
+    dA_dtheta = -c.true_horizontal_lifts_theta_derivative[:, 0:3, :]  # A = -X[0:3], A depends on theta only
+    # formula[n, a, b, g] = A^theta_b dA^a_g/dtheta - A^theta_g dA^a_b/dtheta (one product each)
+    A_theta = A[:, 2, :]
+    first = A_theta[:, None, :, None] * dA_dtheta[:, :, None, :]
+    formula = first - A_theta[:, None, None, :] * dA_dtheta[:, :, :, None]
     B = c.true_curvature
     return {name: [true(formula[:, k]), true(-B[:, k])] for k, name in enumerate(("x", "y", "theta"))}
 
