@@ -20,6 +20,8 @@ from collections.abc import Callable
 
 import numpy as np
 
+from .symbols import reusing
+
 #: Complex step [same unit as the variable]: far below rounding of any term.
 COMPLEX_STEP = 1e-30
 
@@ -40,10 +42,20 @@ class Override:
         return getattr(self._base, name)
 
 
+def _add_step(value):
+    return value + 1j * COMPLEX_STEP
+
+
+#: value + i h; for a read-only coordinate array, one read-only array per chunk, so that every
+#: complex-step derivative in that coordinate sees the same array and the formulas' sin and cos
+#: of it are computed once (symbols.reusing).
+_stepped = reusing(_add_step)
+
+
 def d_dcoordinate(fn: Callable, ctx, name: str) -> np.ndarray:
     """D fn / d ctx.<name> by the complex step."""
     value = getattr(ctx, name)
-    shifted = fn(Override(ctx, **{name: value + 1j * COMPLEX_STEP}))
+    shifted = fn(Override(ctx, **{name: _stepped(value)}))
     return np.imag(shifted) / COMPLEX_STEP
 
 

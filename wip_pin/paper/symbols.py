@@ -16,7 +16,7 @@ from typing import Any
 import numpy as np
 
 
-def reusing(ufunc: np.ufunc) -> Callable[..., Any]:
+def reusing(ufunc: Callable[..., Any]) -> Callable[..., Any]:
     """``ufunc`` of one argument, computed once for each read-only array it is given.
 
     The check's coordinates (alpha, theta, ...) are read-only arrays shared by
