@@ -297,10 +297,18 @@ class Truth:
         """
         if key not in self._energies:
             model, data = self.wip.model, self.wip.data
-            kinetic = np.array(
-                [pin.computeKineticEnergy(model, data, q, v) for q, v in zip(configurations, velocities, strict=True)]
+            n = len(configurations)
+            kinetic, potential = np.empty(n), np.empty(n)
+            kinematics, kinetic_energy, potential_energy = (
+                pin.forwardKinematics,
+                pin.computeKineticEnergy,
+                pin.computePotentialEnergy,
             )
-            potential = np.array([pin.computePotentialEnergy(model, data, q) for q in configurations])
+            # one forward kinematics per state; both energies read its placements and velocities
+            for i, (q, v) in enumerate(zip(list(configurations), list(velocities), strict=True)):
+                kinematics(model, data, q, v)
+                kinetic[i] = kinetic_energy(model, data)
+                potential[i] = potential_energy(model, data)
             self._energies[key] = (kinetic, potential - self.potential_upright)
         return self._energies[key]
 
