@@ -19,8 +19,10 @@ The integrated vector is y = (s, W, int p1_dot, int p2_dot) with s of
 
 from __future__ import annotations
 
+import array
 import math
 from collections.abc import Callable
+from typing import TYPE_CHECKING
 
 import numpy as np
 import pinocchio as pin
@@ -30,6 +32,9 @@ from .coordinates import V_FORWARD, V_LATERAL, V_PITCH, V_YAW
 from .exceptions import SimulationError
 from .invariants import MomentumEvaluator
 from .model import WipModel
+
+if TYPE_CHECKING:
+    from .simulate import PinocchioReducedSystem
 
 #: Index of alpha in the integrated state (see :data:`wip_pin.simulate.STATE_NAMES`).
 STATE_ALPHA = 3
@@ -42,21 +47,18 @@ FloatField = Callable[[float, list[float]], list[float]]
 class FloatClosedLoop:
     """dy/dt of the Pinocchio system under its controller, y a list of 12 floats.
 
+    Pinocchio's inputs q, v and B tau are numpy views of ``array.array``
+    buffers, so the floats are written into them item by item, without a
+    list-to-array conversion per call.
+
     Args:
         wip: The robot (its ``reduced_dynamics``: constant A and S).
-        fill_configuration: Writes Pinocchio's q for (x, y, theta, alpha,
-            phi_left, phi_right) into the array it is given and returns
-            (cos theta, sin theta) (the system's own, so both paths build
-            the same q).
+        system: Its :class:`wip_pin.simulate.PinocchioReducedSystem`, whose
+            ``fill_values`` writes q (the same q as the general path).
         controller: The torque law.
     """
 
-    def __init__(
-        self,
-        wip: WipModel,
-        fill_configuration: Callable[..., tuple[float, float]],
-        controller: Controller,
-    ):
+    def __init__(self, wip: WipModel, system: PinocchioReducedSystem, controller: Controller):
         dynamics = wip.reduced_dynamics
         momentum = MomentumEvaluator(wip)
         self.model, self.data = wip.model, wip.data
@@ -68,11 +70,14 @@ class FloatClosedLoop:
         self.G_T = momentum.G_T
         self.gravity_pairing_vanishes = momentum.gravity_pairing_vanishes
         self.G_T_B = [tuple(float(c) for c in row) for row in momentum.G_T_B]
-        self.fill_configuration = fill_configuration
+        self.fill_configuration = system.fill_values
+        self.q = system.q
         self.torque = torque_function(controller)
-        self.q = wip.configuration()
-        self.velocity = np.zeros(wip.model.nv)
-        self.generalized_torque = np.zeros(wip.model.nv)
+        nv = wip.model.nv
+        self._velocity = array.array("d", bytes(8 * nv))
+        self.velocity = np.frombuffer(self._velocity)
+        self._generalized_torque = array.array("d", bytes(8 * nv))
+        self.generalized_torque = np.frombuffer(self._generalized_torque)
         self.evaluations = 0
 
     def __call__(self, t: float, y: list[float]) -> list[float]:
@@ -87,16 +92,16 @@ class FloatClosedLoop:
         q = self.q
         c, s = self.fill_configuration(q, x, y_position, theta, alpha, phi_left, phi_right)
         v = [a * alpha_dot + b * forward_velocity + w * yaw_rate for a, b, w in self.S_rows]
+        self._velocity[:] = array.array("d", v)
         velocity = self.velocity
-        velocity[:] = v
         left, right = self.wheel_v
-        torque = self.generalized_torque
+        torque = self._generalized_torque
         torque[left] = tau_left
         torque[right] = tau_right
         model, data = self.model, self.data
         pin.crba(model, data, q)  # M and h for the KKT solve (as ReducedDynamics.accelerations)
         pin.nonLinearEffects(model, data, q, velocity)
-        a = pin.forwardDynamics(model, data, torque, self.A, self.zero_drift, 0.0).tolist()
+        a = pin.forwardDynamics(model, data, self.generalized_torque, self.A, self.zero_drift, 0.0).tolist()
         i0, i1, i2 = self.nu_index
         # p_dot = G^T (C^T v - g + B tau) (MomentumEvaluator.rates)
         force = np.dot(velocity, pin.computeCoriolisMatrix(model, data, q, velocity))

@@ -32,6 +32,7 @@ alpha_dot, p1, p2 plus reconstruction) for an independent integration.
 
 from __future__ import annotations
 
+import array
 import dataclasses
 import math
 import time
@@ -228,9 +229,11 @@ class PinocchioReducedSystem:
         self.dynamics = wip.reduced_dynamics
         self._wheel_slots = tuple(zip(wip.layout.wheel_q, wip.layout.wheel_nq, strict=True))
         self._wheel_v = tuple(int(i) for i in wip.layout.wheel_v)
+        # q is a numpy view of an array.array: :meth:`fill_values` writes its
+        # floats straight into Pinocchio's input, without a list-to-array copy
+        self._values = array.array("d", wip.configuration().tolist())
         #: Configuration of the last state passed to :meth:`derivative` (a reused buffer).
-        self.q = wip.configuration()
-        self._values = self.q.tolist()
+        self.q = np.frombuffer(self._values)
 
     def initial_state(self, initial: InitialState) -> np.ndarray:
         """s0 from the initial state."""
@@ -244,7 +247,10 @@ class PinocchioReducedSystem:
     def fill_values(
         self, q: np.ndarray, x: float, y: float, theta: float, alpha: float, phi_left: float, phi_right: float
     ) -> tuple[float, float]:
-        """Write Pinocchio's q for these coordinates [m, rad] into ``q``; return (cos theta, sin theta)."""
+        """Write Pinocchio's q for these coordinates [m, rad] into ``q``; return (cos theta, sin theta).
+
+        Written into :attr:`q` in any case (and copied to ``q`` if it is another array).
+        """
         values = self._values
         values[0] = x
         values[1] = y
@@ -262,7 +268,8 @@ class PinocchioReducedSystem:
             values[right + 1] = math.sin(phi_right)
         else:
             values[right] = phi_right
-        q[:] = values
+        if q is not self.q:
+            q[:] = self.q
         return c, s
 
     def derivative(self, state: np.ndarray, tau: np.ndarray) -> np.ndarray:
@@ -385,7 +392,7 @@ class ClosedLoop:
         #: (:mod:`wip_pin.float_loop`): RK4's hot loop, and what this call
         #: evaluates; None for other systems.
         self.float_field = (
-            FloatClosedLoop(wip, system.fill_values, controller)
+            FloatClosedLoop(wip, system, controller)
             if isinstance(system, PinocchioReducedSystem) and system.wip is wip
             else None
         )
@@ -585,19 +592,21 @@ def integrate_adaptive(
 def paper_configurations(layout: CoordinateLayout, q: np.ndarray) -> np.ndarray:
     """:func:`wip_pin.coordinates.paper_configuration` (relative wheel angles) of every row of q (N, nq).
 
-    The same ``math`` functions on the same floats, row by row, so every
-    value equals ``paper_configuration``'s to the last bit.
+    The same ``math`` functions on the same floats, mapped over the columns
+    (numpy's vectorised arctan2 differs from ``math.atan2`` in the last bit
+    for some inputs), so every value equals ``paper_configuration``'s to the
+    last bit.
     """
     atan2, sin, cos = math.atan2, math.sin, math.cos
-    wheels = tuple(zip(layout.wheel_q, layout.wheel_nq, strict=True))
-    rows = []
-    for row in q.tolist():
-        out = [row[Q_X], row[Q_Y], atan2(row[Q_SIN_THETA], row[Q_COS_THETA]), row[Q_ALPHA]]
-        for index, size in wheels:
-            relative = atan2(row[index + 1], row[index]) if size == 2 else row[index]
-            out.append(atan2(sin(relative), cos(relative)))
-        rows.append(out)
-    return np.array(rows, dtype=float).reshape(q.shape[0], 6)
+    q = np.asarray(q, dtype=float).reshape(-1, layout.nq)
+    columns = q.T.tolist()
+    out = np.empty((q.shape[0], 6))
+    out[:, 0], out[:, 1], out[:, 3] = q[:, Q_X], q[:, Q_Y], q[:, Q_ALPHA]
+    out[:, 2] = list(map(atan2, columns[Q_SIN_THETA], columns[Q_COS_THETA]))
+    for k, (index, size) in enumerate(zip(layout.wheel_q, layout.wheel_nq, strict=True)):
+        relative = list(map(atan2, columns[index + 1], columns[index])) if size == 2 else columns[index]
+        out[:, 4 + k] = list(map(atan2, map(sin, relative), map(cos, relative)))
+    return out
 
 
 def compute_samples(
