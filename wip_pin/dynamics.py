@@ -21,7 +21,9 @@ The second, independent path is Pinocchio's own KKT solve
 
 from __future__ import annotations
 
+import array
 import math
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
@@ -257,6 +259,11 @@ class ReducedDynamics:
             :func:`compute_constrained_dynamics`).
     """
 
+    #: accelerations(q, nu, tau) -> nu_dot (3,) at configuration q (nq,), reduced velocity
+    #: nu (3,) [rad/s, m/s, rad/s] and torques tau (2,) [N m]: [rad/s^2, m/s^2, rad/s^2].
+    #: No validation (use :meth:`WipModel.reduced_accelerations` for checked floats).
+    accelerations: Callable[[np.ndarray, np.ndarray, np.ndarray], np.ndarray]
+
     def __init__(self, wip: WipModel, samples: int = 6, seed: int = 0):
         self.wip = wip
         self.model, self.data = wip.model, wip.data
@@ -285,28 +292,48 @@ class ReducedDynamics:
         self._nu_index = np.array([int(np.flatnonzero(row)[0]) for row in E])
         self._nu_slots = tuple(int(i) for i in self._nu_index)
         self._wheel_slots = tuple(int(i) for i in wip.layout.wheel_v)
-        self._q = q0.copy()
         #: Pinocchio velocity S nu of the last evaluation (a reused buffer: copy it to keep it).
         self.velocity = np.zeros(wip.model.nv)
-        # reused buffers of the hot path (Pinocchio copies its inputs' values)
-        self._nu = np.zeros(3)
-        self._generalized_torque = np.zeros(wip.model.nv)
+        # reused buffers of the hot path (Pinocchio copies its inputs' values); those written
+        # float by float are numpy views of array.array buffers, whose items take floats directly
+        self._q_values = array.array("d", q0.tolist())
+        self._q = np.frombuffer(self._q_values)
+        self._nu_values = array.array("d", bytes(8 * 3))
+        self._nu = np.frombuffer(self._nu_values)
+        self._torque_values = array.array("d", bytes(8 * wip.model.nv))
+        self._generalized_torque = np.frombuffer(self._torque_values)
+        left, right = self._wheel_slots
+        # B tau as one slice assignment when the wheels are adjacent, in order
+        self._wheel_slice = slice(left, left + 2) if right == left + 1 else None
         self._zero_drift = np.zeros(A0.shape[0])
         lo, hi = wip.clear_tilt_range()
         self._clear_tilt = (lo + CLEAR_TILT_MARGIN, hi - CLEAR_TILT_MARGIN)
+        self.accelerations = self._bind_accelerations()
 
-    def accelerations(self, q: np.ndarray, nu: np.ndarray, tau: np.ndarray) -> np.ndarray:
-        """nu_dot (3,) at configuration q, reduced velocity nu (3,), torques tau (2,)."""
-        v = self.velocity
-        np.dot(self.S, nu, out=v)
-        generalized = self._generalized_torque
-        left, right = self._wheel_slots
-        generalized[left] = tau[0]
-        generalized[right] = tau[1]
-        model, data = self.model, self.data
-        pin.crba(model, data, q)  # the KKT solve's M and h (see the class docstring)
-        pin.nonLinearEffects(model, data, q, v)
-        return pin.forwardDynamics(model, data, generalized, self.A, self._zero_drift, 0.0).take(self._nu_index)
+    def _bind_accelerations(self) -> Callable[[np.ndarray, np.ndarray, np.ndarray], np.ndarray]:
+        """The evaluator as a closure over its constants and buffers.
+
+        A plain function with local names: the attribute look-ups and the
+        bound-method call of a method cost 0.1-0.2 us, 5 % of a call.
+        """
+        model, data, S_dot, v = self.model, self.data, self.S.dot, self.velocity
+        A, zero_drift, nu_index = self.A, self._zero_drift, self._nu_index
+        generalized, wheel_slice, (left, right) = self._generalized_torque, self._wheel_slice, self._wheel_slots
+        crba, nonlinear_effects, forward_dynamics = pin.crba, pin.nonLinearEffects, pin.forwardDynamics
+
+        def accelerations(q: np.ndarray, nu: np.ndarray, tau: np.ndarray) -> np.ndarray:
+            """nu_dot (3,) at configuration q, reduced velocity nu (3,), torques tau (2,)."""
+            S_dot(nu, out=v)  # the method form: 0.14 us less than np.dot
+            if wheel_slice is not None:
+                generalized[wheel_slice] = tau
+            else:
+                generalized[left] = tau[0]
+                generalized[right] = tau[1]
+            crba(model, data, q)  # the KKT solve's M and h (see the class docstring)
+            nonlinear_effects(model, data, q, v)
+            return forward_dynamics(model, data, generalized, A, zero_drift, 0.0)[nu_index]
+
+        return accelerations
 
     def body_accelerations(
         self,
@@ -349,17 +376,18 @@ class ReducedDynamics:
                 tau_right=tau_right,
             )
         q = self._q
-        q[Q_ALPHA] = alpha
-        nu = self._nu
+        self._q_values[Q_ALPHA] = alpha
+        nu = self._nu_values
         nu[0] = alpha_dot
         nu[1] = forward_velocity
         nu[2] = yaw_rate
         v = self.velocity
-        np.dot(self.S, nu, out=v)
-        generalized = self._generalized_torque
+        self.S.dot(self._nu, out=v)
         left, right = self._wheel_slots
-        generalized[left] = tau_left
-        generalized[right] = tau_right
+        torque = self._torque_values
+        torque[left] = tau_left
+        torque[right] = tau_right
+        generalized = self._generalized_torque
         model, data = self.model, self.data
         pin.crba(model, data, q)  # the KKT solve's M and h (see the class docstring)
         pin.nonLinearEffects(model, data, q, v)
