@@ -181,10 +181,18 @@ def bench_reduced_dynamics(wip: WipModel, quick: bool = False) -> list[BenchRow]
     A = compute_constraint_matrix(wip, q)
     zero = np.zeros(A.shape[0])
     scalars = (BENCH_ALPHA, *BENCH_NU, *BENCH_TAU)
+
+    def pinocchio_calls() -> np.ndarray:
+        # the evaluator's own Pinocchio work: M and h, then the KKT solve that reads them
+        pin.crba(model, data, q)
+        pin.nonLinearEffects(model, data, q, v)
+        return pin.forwardDynamics(model, data, generalized, A, zero, 0.0)
+
     comparison = compare_interleaved(
         {
             "aba": lambda: pin.aba(model, data, q, v, generalized),
             "forwardDynamics": lambda: pin.forwardDynamics(model, data, q, v, generalized, A, zero, 0.0),
+            "pinocchio_calls": pinocchio_calls,
             "accelerations": lambda: evaluator.accelerations(q, nu, tau),
             "reduced_accelerations": lambda: wip.reduced_accelerations(*scalars),
         },
@@ -193,6 +201,7 @@ def bench_reduced_dynamics(wip: WipModel, quick: bool = False) -> list[BenchRow]
     )
     aba = comparison["aba"].median
     floor = comparison.ratio("forwardDynamics", "aba")
+    calls = comparison.ratio("pinocchio_calls", "aba")
     rows = []
     for name, label in (
         ("reduced_accelerations", "reduced dynamics: WipModel.reduced_accelerations (validated floats)"),
@@ -206,7 +215,8 @@ def bench_reduced_dynamics(wip: WipModel, quick: bool = False) -> list[BenchRow]
                 "x pin.aba",
                 f"<= {REDUCED_DYNAMICS_TARGET:g}",
                 _verdict(ratio <= REDUCED_DYNAMICS_TARGET, quick),
-                f"{_us(comparison[name].median)} vs pin.aba {_us(aba)}; {ratio / floor:.2f}x the KKT floor",
+                f"{_us(comparison[name].median)} vs pin.aba {_us(aba)}; {ratio / floor:.2f}x the KKT floor, "
+                f"{ratio / calls:.2f}x its own Pinocchio calls",
             )
         )
     rows.append(
@@ -217,6 +227,16 @@ def bench_reduced_dynamics(wip: WipModel, quick: bool = False) -> list[BenchRow]
             "",
             "-",
             f"{_us(comparison['forwardDynamics'].median)} (min {_us(comparison['forwardDynamics'].minimum)})",
+        )
+    )
+    rows.append(
+        BenchRow(
+            "floor: the evaluator's Pinocchio calls (crba, nonLinearEffects, KKT from data)",
+            calls,
+            "x pin.aba",
+            "",
+            "-",
+            f"{_us(comparison['pinocchio_calls'].median)}: what is left above it is Python",
         )
     )
     return rows

@@ -179,8 +179,17 @@ class RollingDynamics:
         self._zero_drift = np.zeros(self.A.shape[0])
 
     def accelerations(self, q: np.ndarray, v: np.ndarray, tau: np.ndarray) -> np.ndarray:
-        """Joint acceleration (nv,) at (q, v in ker A, generalized force tau)."""
-        return pin.forwardDynamics(self.model, self.data, q, v, tau, self.A, self._zero_drift, 0.0)
+        """Joint acceleration (nv,) at (q, v in ker A, generalized force tau).
+
+        The KKT solve reads M and h from data: ``crba`` and
+        ``nonLinearEffects`` compute just those (the q, v overload of
+        ``forwardDynamics`` runs ``computeAllTerms``; see
+        :class:`wip_pin.dynamics.ReducedDynamics`).
+        """
+        model, data = self.model, self.data
+        pin.crba(model, data, q)
+        pin.nonLinearEffects(model, data, q, v)
+        return pin.forwardDynamics(model, data, tau, self.A, self._zero_drift, 0.0)
 
 
 def example_robot_data_dir() -> Path:
