@@ -184,3 +184,18 @@ def test_gravity_is_left_out_only_where_its_pairing_vanishes(default_wip, rng):
                 float(np.max(np.abs(evaluator.G_T @ pin.computeGeneralizedGravity(wip.model, wip.data, q)))),
             )
         assert (gravity_pairing < ROUNDING) is vanishes
+
+
+def test_the_evaluator_for_non_adjacent_wheel_slots_agrees(wip, rng):
+    """The closure that writes B tau slot by slot (wheel joints apart in v) equals the one that writes a view."""
+    from wip_pin.dynamics import ReducedDynamics
+
+    dynamics = ReducedDynamics(wip)
+    assert dynamics._wheel_slice is not None  # the WIP's wheels are adjacent: the view path is the default
+    dynamics._wheel_slice = None
+    apart = dynamics._bind_accelerations()
+    adjacent = wip.reduced_dynamics.accelerations
+    for _ in range(30):
+        q, v, tau = random_state(wip, rng)
+        nu = v[list(wip.reduced_dynamics._nu_index)]
+        assert relative_difference(apart(q, nu, tau), adjacent(q, nu, tau)) < ROUNDING

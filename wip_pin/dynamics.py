@@ -319,20 +319,29 @@ class ReducedDynamics:
         model, data, S_dot, v = self.model, self.data, self.S.dot, self.velocity
         A, zero_drift, nu_index = self.A, self._zero_drift, self._nu_index
         generalized, wheel_slice, (left, right) = self._generalized_torque, self._wheel_slice, self._wheel_slots
+        # B tau: a view of the two wheel slots when they are adjacent, in order
+        wheel_torques = generalized[wheel_slice if wheel_slice is not None else slice(left, left + 2)]
         crba, nonlinear_effects, forward_dynamics = pin.crba, pin.nonLinearEffects, pin.forwardDynamics
 
         def accelerations(q: np.ndarray, nu: np.ndarray, tau: np.ndarray) -> np.ndarray:
             """nu_dot (3,) at configuration q, reduced velocity nu (3,), torques tau (2,)."""
             S_dot(nu, out=v)  # the method form: 0.14 us less than np.dot
-            if wheel_slice is not None:
-                generalized[wheel_slice] = tau
-            else:
-                generalized[left] = tau[0]
-                generalized[right] = tau[1]
+            wheel_torques[...] = tau  # into a view: 0.1 us less than a slice assignment
             crba(model, data, q)  # the KKT solve's M and h (see the class docstring)
             nonlinear_effects(model, data, q, v)
             return forward_dynamics(model, data, generalized, A, zero_drift, 0.0)[nu_index]
 
+        def accelerations_apart(q: np.ndarray, nu: np.ndarray, tau: np.ndarray) -> np.ndarray:
+            """The same for wheel joints that are not adjacent in v."""
+            S_dot(nu, out=v)
+            generalized[left] = tau[0]
+            generalized[right] = tau[1]
+            crba(model, data, q)
+            nonlinear_effects(model, data, q, v)
+            return forward_dynamics(model, data, generalized, A, zero_drift, 0.0)[nu_index]
+
+        if wheel_slice is None:
+            return accelerations_apart
         return accelerations
 
     def body_accelerations(
