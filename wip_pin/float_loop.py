@@ -1,17 +1,26 @@
 r"""The RK4 hot loop of the Pinocchio closed loop, on Python floats.
 
 A 10 s run at 1 kHz is 40,000 evaluations of the closed-loop field (RK4's
-four stages per step). Through the array interface each evaluation cost
-13.6 us, of which Pinocchio's two calls (the KKT solve and the Coriolis
-matrix with gravity, for the momentum quadrature) are 4.4 us; the rest was
-numpy on 3- to 12-vectors, where one call costs more than its arithmetic.
-Here the same field works on a list of 12 floats: the controller's
-``torque_values``, the configuration written once into Pinocchio's q, v = S
-nu as three multiply-adds per row of the constant S, the two Pinocchio
-calls, and the reconstruction, motor power and momentum rates as float
-arithmetic. The values are those of :class:`wip_pin.simulate.ClosedLoop`
-up to rounding (tests compare both), and RK4's combination of the stages is
-numpy's, element by element.
+four stages per step). Through numpy arrays each evaluation cost 13.6 us,
+of which Pinocchio's calls (the KKT solve, the Coriolis matrix and gravity
+for the momentum quadrature) were 4.4 us; the rest was numpy on 3- to
+12-vectors, where one call costs more than its arithmetic. Here the same
+field works on a list of floats (9 us):
+
+* the controller's ``torque_values`` (floats in, floats out);
+* q, v = S nu (three multiply-adds per row of the constant S) and B tau
+  written into numpy views of ``array.array`` buffers, Pinocchio's inputs;
+* the KKT solve as ``crba``, ``nonLinearEffects`` and the
+  ``forwardDynamics`` overload that reads M and h from data (2.0 us where
+  the overload with q and v, which runs ``computeAllTerms``, is 2.45 us);
+* p_dot = G^T (C^T v + B tau) with Pinocchio's Coriolis matrix; the
+  gravity term G^T g is left out where it vanishes
+  (:attr:`wip_pin.invariants.MomentumEvaluator.gravity_pairing_vanishes`);
+* the reconstruction and the motor power as float arithmetic.
+
+The values are those of the general path of
+:class:`wip_pin.simulate.ClosedLoop` up to rounding (tests compare both),
+and RK4's combination of the stages is numpy's, element by element.
 
 The integrated vector is y = (s, W, int p1_dot, int p2_dot) with s of
 :data:`wip_pin.simulate.STATE_NAMES` (12 floats).
