@@ -39,30 +39,35 @@ def printed_action(c, x, y, theta, phi1, phi2, group, with_phi: bool, corrected_
     )
 
 
-def _moved_state(c, with_phi: bool, velocities):
-    """Configuration and velocity moved by the printed action (velocity: exact derivative)."""
-    group = c.truth.sample.group
-    xd, yd, thd, ald, p1d, p2d = velocities
-    moved = printed_action(c, c.x, c.y, c.theta, c.phi1, c.phi2, group, with_phi)
-    h = COMPLEX_STEP
-    stepped = printed_action(
-        c,
-        c.x + 1j * h * xd,
-        c.y + 1j * h * yd,
-        c.theta + 1j * h * thd,
-        c.phi1 + 1j * h * p1d,
-        c.phi2 + 1j * h * p2d,
-        group,
-        with_phi,
-    )
-    rates = [np.imag(s) / h for s in stepped]
-    x, y, theta, phi1, phi2 = moved
-    q = configurations_from_paper(c.truth.wip.layout, x, y, theta, c.alpha, phi1, phi2, c.reading.wheel_angles)
-    qdot = np.column_stack([rates[0], rates[1], rates[2], ald, rates[3], rates[4]])
+def _moved_state(c, with_phi: bool, *velocity_sets):
+    """Configuration moved by the printed action, and each velocity moved with it (exact derivative).
+
+    One moved configuration and one P^-1 at the moved heading serve every velocity set.
+    """
     from .truth import rates_inverse
 
-    v = np.matmul(rates_inverse(theta, c.reading.wheel_angles, c.truth.wip.layout), qdot[..., None])[..., 0]
-    return q, v
+    group = c.truth.sample.group
+    moved = printed_action(c, c.x, c.y, c.theta, c.phi1, c.phi2, group, with_phi)
+    x, y, theta, phi1, phi2 = moved
+    q = configurations_from_paper(c.truth.wip.layout, x, y, theta, c.alpha, phi1, phi2, c.reading.wheel_angles)
+    inverse = rates_inverse(theta, c.reading.wheel_angles, c.truth.wip.layout)
+    h = COMPLEX_STEP
+    velocities = []
+    for xd, yd, thd, ald, p1d, p2d in velocity_sets:
+        stepped = printed_action(
+            c,
+            c.x + 1j * h * xd,
+            c.y + 1j * h * yd,
+            c.theta + 1j * h * thd,
+            c.phi1 + 1j * h * p1d,
+            c.phi2 + 1j * h * p2d,
+            group,
+            with_phi,
+        )
+        rates = [np.imag(s) / h for s in stepped]
+        qdot = np.column_stack([rates[0], rates[1], rates[2], ald, rates[3], rates[4]])
+        velocities.append(np.matmul(inverse, qdot[..., None])[..., 0])
+    return q, velocities
 
 
 def _invariance(c, with_phi: bool):
@@ -78,11 +83,11 @@ def _invariance(c, with_phi: bool):
 def moved_energies(c, with_phi: bool):
     """(T, V - V_upright, v in D moved) after the printed action: Pinocchio at the moved states."""
     free = (c.xdot_f, c.ydot_f, c.thetadot_f, c.alphadot_f, c.phi1dot_f, c.phi2dot_f)
-    q, v = _moved_state(c, with_phi, free)
+    constrained = (c.xdot, c.ydot, c.thetadot, c.alphadot, c.phi1dot, c.phi2dot)
+    q, (v, v_d) = _moved_state(c, with_phi, free, constrained)
     # the moved configuration is the same physical state in both wheel-angle conventions
     key = f"{'G2' if with_phi else 'G1'}/free"
     kinetic, potential = c.truth.energies_at(key, q, v)
-    _, v_d = _moved_state(c, with_phi, (c.xdot, c.ydot, c.thetadot, c.alphadot, c.phi1dot, c.phi2dot))
     return kinetic, potential, v_d
 
 
