@@ -9,13 +9,13 @@ import wip_pin
 from wip_pin.dynamics import compute_momentum_rates
 from wip_pin.paper import REGISTRY
 from wip_pin.paper.calculus import d_dcoordinate, d_dvelocity
-from wip_pin.paper.check import UNIT_READING, CheckError, _evaluate, _Scales, _scales, run_check
+from wip_pin.paper.check import UNIT_READING, CheckError, _evaluate, _Scales, _scales, _unit_robot, run_check
 from wip_pin.paper.context import Context
 from wip_pin.paper.entry import Entry, TrueTerm
 from wip_pin.paper.readings import ALL_READINGS
 from wip_pin.paper.se2 import compose, spatial_to_body
 from wip_pin.paper.truth import Truth, rescale_parameters, rescale_sample, sample_states
-from wip_pin.paper.units import RESCALE_FACTORS, format_units, measure_exponents, parse_units
+from wip_pin.paper.units import RESCALE_FACTORS, format_units, measure_exponents, measure_exponents_many, parse_units
 
 #: Agreement between two exact computations of the same quantity [-] (rounding).
 EXACT = 1e-12
@@ -227,3 +227,77 @@ def test_chunks_give_the_residuals_of_one_pass(monkeypatch):
     for a, b in zip(whole.results, chunked.results, strict=True):
         assert [r.max_rel_residual for r in a.readings] == [r.max_rel_residual for r in b.readings], a.entry.id
         assert a.alternative_max_rel_residual == b.alternative_max_rel_residual, a.entry.id
+
+
+def _printed_term_values(params, sample):
+    """(base, scaled, zero) of every printed term of every entry, as the unit analysis measures them."""
+    contexts = [Context(Truth(wip_pin.load_wip(params), sample), UNIT_READING)]
+    for axis, factor in enumerate(RESCALE_FACTORS):
+        units = [1.0, 1.0, 1.0]
+        units[axis] = factor
+        scaled = Truth(wip_pin.load_wip(rescale_parameters(params, *units)), rescale_sample(sample, *units))
+        contexts.append(Context(scaled, UNIT_READING))
+    out = []
+    for entry in REGISTRY.entries:
+        evaluations = [entry.terms(ctx, False) for ctx in contexts]
+        for name, terms in evaluations[0].items():
+            zero = 1e-12 * _Scales(entry, (params.total_mass, params.com_distance, params.gravity))[name]
+            for k, term in enumerate(terms):
+                if not isinstance(term, TrueTerm):
+                    values = [np.asarray(ev[name][k], dtype=float) for ev in evaluations]
+                    out.append((values[0], values[1:], zero))
+    return out
+
+
+def test_batched_exponents_equal_the_per_term_measurement():
+    """measure_exponents_many (the unit analysis' batch) gives measure_exponents' result for every term."""
+    params = wip_pin.WipParameters.default()
+    terms = _printed_term_values(params, sample_states(6, seed=1))
+    # and the cases the real terms may not reach: vanishing, sign change, non-finite, mixed units, a scalar,
+    # a term whose scaled values have another size (measured one by one), a state-varying exponent
+    base = np.array([1.0, 2.0, 3.0])
+    terms += [
+        (np.zeros(3), [base, base, base], 0.0),
+        (np.array([1e-20, 0.0, 0.0]), [base, base, base], 1e-12),
+        (base, [-2.0 * base, 3.0 * base, 5.0 * base], 0.0),
+        (base, [2.0 * base, np.array([3.0, np.nan, 9.0]), 5.0 * base], 0.0),
+        (base, [2.0 * base, np.array([3.0, np.inf, 9.0]), 5.0 * base], 0.0),
+        (base, [2.0 * base, 3.0 * base, 5.0**-2 * base], 0.0),
+        (base, [2.0 * base + 1.0, 3.0 * base, 5.0 * base], 0.0),
+        (base, [2.0 ** np.array([1.0, 1.0, 2.0]) * base, 3.0 * base, 5.0 * base], 0.0),
+        (base, [1.5 * base, 3.0 * base, 5.0 * base], 0.0),
+        (np.array(4.0), [np.array(8.0), np.array(4.0), np.array(0.16)], 0.0),
+        (np.array([0.0, 2.0]), [np.array([1.0, 4.0]), np.array([7.0, 2.0]), np.array([-1.0, 2.0])], 0.0),
+        (np.array([np.nan, 2.0]), [np.array([1.0, 4.0]), np.array([7.0, 2.0]), np.array([-1.0, 2.0])], 0.0),
+        (np.array([np.inf, 2.0]), [np.array([1.0, 4.0]), np.array([7.0, 2.0]), np.array([-1.0, 2.0])], 0.0),
+    ]
+    expected = [measure_exponents(b, s, z) for b, s, z in terms]
+    assert measure_exponents_many(terms) == expected
+    assert {"inconsistent", None} <= {e for e in expected if not isinstance(e, tuple)}
+    assert sum(isinstance(e, tuple) for e in expected) > 100
+    with pytest.raises(IndexError):  # another size: as measure_exponents, which it falls back to
+        measure_exponents_many([(base, [base[:2], base, base], 0.0)])
+
+
+def test_rescaled_truth_takes_the_basis_the_constraint_test_would():
+    """Truth(..., constant_constraints=True) (the unit analysis' rescaled robots) skips only the test of A(q)."""
+    params = wip_pin.WipParameters.default()
+    sample = sample_states(4, seed=2)
+    for units in ((2.0, 1.0, 1.0), (1.0, 3.0, 1.0), (1.0, 1.0, 5.0)):
+        robot = wip_pin.load_wip(rescale_parameters(params, *units))
+        shortcut = Truth(robot, rescale_sample(sample, *units), constant_constraints=True)
+        checked = Truth(robot, rescale_sample(sample, *units))  # raises if the constraints depended on q
+        assert np.array_equal(shortcut.S_body, checked.S_body)
+        assert np.array_equal(shortcut.v, checked.v)
+
+
+def test_unit_analysis_reuses_only_the_robot_of_the_parameters():
+    params = wip_pin.WipParameters.default()
+    wip = wip_pin.load_wip(params)
+    assert _unit_robot(wip, params) is wip
+    other = _unit_robot(wip, params.with_values(body_mass=2.0))
+    assert other is not wip and other.params == params.with_values(body_mass=2.0)
+    heavier = wip_pin.load_wip(params, gravity=9.0)
+    assert _unit_robot(heavier, params) is not heavier
+    reloaded = _unit_robot(wip_pin.load_wip(params.with_values(track_width=0.3)), params)
+    assert reloaded.params == params and reloaded.model == wip.model

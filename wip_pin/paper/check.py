@@ -19,12 +19,13 @@ import pinocchio as pin
 from ..exceptions import StateError
 from ..model import WipModel, load_wip
 from ..parameters import WipParameters
+from ..urdf import build_urdf
 from . import entries as _entries  # noqa: F401  (registers every entry, in the paper's order)
 from .context import SHARED_DEPENDENCIES, Context
 from .entry import HOLDS_TOLERANCE, REGISTRY, SECTIONS, Entry, NonFiniteTermError, TrueTerm, component_max_residual
 from .readings import ALL_READINGS, Reading, primary_reading
 from .truth import StateSample, Truth, rescale_parameters, rescale_sample, sample_states
-from .units import RESCALE_FACTORS, characteristic_scale, format_units, measure_exponents, parse_units
+from .units import RESCALE_FACTORS, characteristic_scale, format_units, measure_exponents_many, parse_units
 
 #: States per chunk: bounds memory ((N, 6, 6) arrays: about 0.3 GB of working
 #: set at 16384) while the per-call cost of numpy and of the entries' Python
@@ -327,36 +328,60 @@ def _evaluate(entry: Entry, ctx, corrected: bool, scales: _Scales) -> float:
     return worst
 
 
+def _unit_robot(wip: WipModel, params: WipParameters) -> WipModel:
+    """The robot of ``params``: ``wip`` itself when it is that robot (its URDF generated from them)."""
+    if wip.params == params and wip.urdf == build_urdf(params) and wip.gravity == params.gravity:
+        return wip
+    return load_wip(params)
+
+
 def _unit_analysis(
-    params: WipParameters, sample: StateSample, entries: list[Entry], scales
+    wip: WipModel, params: WipParameters, sample: StateSample, entries: list[Entry], scales
 ) -> dict[str, list[TermUnits]]:
     """Measured units of each printed term, from the base and three rescaled robots."""
-    contexts = [Context(Truth(load_wip(params), sample), UNIT_READING)]
+    base = Truth(_unit_robot(wip, params), sample)  # tests that the constraints are constant
+    contexts = [Context(base, UNIT_READING)]
     for axis, factor in enumerate(RESCALE_FACTORS):
         units = [1.0, 1.0, 1.0]
         units[axis] = factor
-        scaled = Truth(load_wip(rescale_parameters(params, *units)), rescale_sample(sample, *units))
+        scaled = Truth(
+            load_wip(rescale_parameters(params, *units)), rescale_sample(sample, *units), constant_constraints=True
+        )
         contexts.append(Context(scaled, UNIT_READING))
-    out: dict[str, list[TermUnits]] = {}
+    # every printed term's values on the four robots, measured in one batch
+    measurements: list[tuple[np.ndarray, list[np.ndarray], float]] = []
+    layout: dict[str, list[tuple[str, str, list[int]]]] = {}
     for entry in entries:
         evaluations = [entry.terms(ctx, False) for ctx in contexts]
-        results = []
+        component_scales = _Scales(entry, scales)
+        rows = []
         for name, terms in evaluations[0].items():
-            measured = []
+            zero = ZERO_TERM_FRACTION * component_scales[name]
+            slots = []
             for k, term in enumerate(terms):
                 if isinstance(term, TrueTerm):
                     continue
                 values = [np.asarray(ev[name][k], dtype=float) for ev in evaluations]
-                zero = ZERO_TERM_FRACTION * _Scales(entry, scales)[name]
-                exponents = measure_exponents(values[0], values[1:], zero)
+                slots.append(len(measurements))
+                measurements.append((values[0], values[1:], zero))
+            rows.append((name, format_units(parse_units(entry.units_of(name))), slots))
+        layout[entry.id] = rows
+    measured = measure_exponents_many(measurements)
+    out: dict[str, list[TermUnits]] = {}
+    for entry_id, rows in layout.items():
+        results = []
+        for name, declared, slots in rows:
+            terms_units = []
+            for slot in slots:
+                exponents = measured[slot]
                 if exponents is None:
-                    measured.append("0")
+                    terms_units.append("0")
                 elif exponents == "inconsistent":
-                    measured.append("inconsistent")
+                    terms_units.append("inconsistent")
                 else:
-                    measured.append(format_units(exponents))
-            results.append(TermUnits(name, format_units(parse_units(entry.units_of(name))), measured))
-        out[entry.id] = results
+                    terms_units.append(format_units(exponents))
+            results.append(TermUnits(name, declared, terms_units))
+        out[entry_id] = results
     return out
 
 
@@ -482,7 +507,7 @@ def run_check(
             result.alternative_max_rel_residual = worst_alternative[e.id]
     if units and evaluable and wip.params is not None:
         unit_sample = sample_states(UNIT_STATES, seed + 1)
-        measured = _unit_analysis(wip.params, unit_sample, evaluable, scales)
+        measured = _unit_analysis(wip, wip.params, unit_sample, evaluable, scales)
         for e in evaluable:
             results[e.id].units = measured[e.id]
     return CheckReport(

@@ -202,15 +202,21 @@ class Truth:
     Args:
         wip: The robot (its parameters must be expressible).
         sample: The states.
+        constant_constraints: Whether the rolling constraints of ``wip`` are
+            already known to be constant (a robot rescaled from one whose are:
+            similar robots' constraints differ by their length unit only).
+            Otherwise :class:`~wip_pin.dynamics.ReducedDynamics` tests them.
     """
 
-    def __init__(self, wip: WipModel, sample: StateSample):
+    def __init__(self, wip: WipModel, sample: StateSample, constant_constraints: bool = False):
         self.wip = wip
         self.sample = sample
         model, data = wip.model, wip.data
         n = len(sample)
-        evaluator = wip.reduced_dynamics  # checks that A, hence every S, is constant
-        self.S_body = evaluator.S
+        if constant_constraints:  # the basis ReducedDynamics would take, without its test of A(q)
+            self.S_body = compute_distribution_basis(wip, wip.configuration(), "body")
+        else:
+            self.S_body = wip.reduced_dynamics.S  # checks that A, hence every S, is constant
         self.A_pin = compute_constraint_matrix(wip, wip.configuration())
         configurations = configurations_from_paper(
             wip.layout, sample.x, sample.y, sample.theta, sample.alpha, sample.phi_left, sample.phi_right, "relative"

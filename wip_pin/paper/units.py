@@ -98,3 +98,67 @@ def measure_exponents(
             return "inconsistent"
         exponents.append(int(round(mean)))
     return tuple(exponents)  # type: ignore[return-value]
+
+
+def measure_exponents_many(
+    terms: list[tuple[np.ndarray, list[np.ndarray], float]],
+) -> list[tuple[int, int, int] | None | str]:
+    """:func:`measure_exponents` of many terms at once (the same results, a few numpy calls in all).
+
+    The unit analysis measures some 400 small terms (a few states each); one
+    call per term costs some 40 numpy calls of fixed overhead. Here every
+    term's values are concatenated and the per-term tests are segment
+    reductions. A term whose scaled values do not have its base's size is
+    measured by :func:`measure_exponents` (which then raises as it would).
+
+    Args:
+        terms: (base, scaled, zero) per term, as for :func:`measure_exponents`.
+
+    Returns:
+        One result per term, in order.
+    """
+    results: list[tuple[int, int, int] | None | str] = [None] * len(terms)
+    bases: list[np.ndarray] = []
+    scaled_values: list[list[np.ndarray]] = [[] for _ in RESCALE_FACTORS]
+    zeros: list[np.ndarray] = []
+    owners: list[np.ndarray] = []
+    for k, (base, scaled, zero) in enumerate(terms):
+        flat = np.asarray(base, dtype=float).ravel()
+        others = [np.asarray(values, dtype=float).ravel() for values in scaled]
+        if len(others) != len(RESCALE_FACTORS) or any(v.shape != flat.shape for v in others):
+            results[k] = measure_exponents(base, scaled, zero)
+            continue
+        bases.append(flat)
+        for store, values in zip(scaled_values, others, strict=True):
+            store.append(values)
+        zeros.append(np.full(flat.shape, max(zero, 1e-300)))
+        owners.append(np.full(flat.shape, k))
+    if not bases:
+        return results
+    base = np.concatenate(bases)
+    owner = np.concatenate(owners)
+    keep = np.abs(base) > np.concatenate(zeros)
+    measured = np.unique(owner[keep])  # terms with a nonvanishing value (the others stay None)
+    if measured.size == 0:
+        return results
+    owner = owner[keep]
+    starts = np.searchsorted(owner, measured)  # the kept values are grouped by term, in order
+    counts = np.diff(np.append(starts, owner.size))
+    inconsistent = np.zeros(measured.size, dtype=bool)
+    exponents = []
+    for factor, store in zip(RESCALE_FACTORS, scaled_values, strict=True):
+        with np.errstate(divide="ignore", invalid="ignore"):
+            ratio = np.concatenate(store)[keep] / base[keep]
+        bad = ~np.isfinite(ratio) | (ratio <= 0)
+        inconsistent |= np.add.reduceat(bad.astype(np.intp), starts) > 0
+        with np.errstate(divide="ignore", invalid="ignore"):
+            e = np.log(np.where(bad, 1.0, ratio)) / math.log(factor)
+        spread = np.maximum.reduceat(e, starts) - np.minimum.reduceat(e, starts)
+        mean = np.add.reduceat(e, starts) / counts
+        inconsistent |= (spread > EXPONENT_TOLERANCE) | (np.abs(mean - np.round(mean)) > EXPONENT_TOLERANCE)
+        exponents.append(np.round(mean))
+    for i, k in enumerate(measured.tolist()):
+        results[k] = (
+            "inconsistent" if inconsistent[i] else (int(exponents[0][i]), int(exponents[1][i]), int(exponents[2][i]))
+        )
+    return results
