@@ -6,13 +6,14 @@ import pytest
 from robots import relative_difference
 
 import wip_pin
+from wip_pin.coordinates import V_FORWARD, V_LATERAL, V_YAW
 from wip_pin.dynamics import compute_momentum_rates
 from wip_pin.paper import REGISTRY
 from wip_pin.paper.calculus import d_dcoordinate, d_dvelocity
 from wip_pin.paper.check import UNIT_READING, CheckError, _evaluate, _Scales, _scales, _unit_robot, run_check
 from wip_pin.paper.context import Context
 from wip_pin.paper.entry import Entry, TrueTerm
-from wip_pin.paper.readings import ALL_READINGS
+from wip_pin.paper.readings import ALL_READINGS, Reading
 from wip_pin.paper.se2 import compose, spatial_to_body
 from wip_pin.paper.truth import Truth, rescale_parameters, rescale_sample, sample_states
 from wip_pin.paper.units import RESCALE_FACTORS, format_units, measure_exponents, measure_exponents_many, parse_units
@@ -301,3 +302,25 @@ def test_unit_analysis_reuses_only_the_robot_of_the_parameters():
     assert _unit_robot(heavier, params) is not heavier
     reloaded = _unit_robot(wip_pin.load_wip(params.with_values(track_width=0.3)), params)
     assert reloaded.params == params and reloaded.model == wip.model
+
+
+@pytest.mark.parametrize("wheel_angles", ["absolute", "relative"])
+def test_constant_matrix_products_equal_their_einsum_forms(wheel_angles):
+    """The shared products with a constant matrix (matmul, for speed) are the einsum contractions, bit for bit."""
+    truth = Truth(wip_pin.load_wip(wip_pin.WipParameters.default()), sample_states(2000, seed=5))
+    c = Context(truth, Reading("full", wheel_angles, "zero"))
+    S1, _ = c.case_basis("case1")
+    assert np.array_equal(c.true_constraint_forms, np.einsum("ij,njk->nik", truth.A_pin, c.P_inv))
+    assert np.array_equal(c.true_horizontal_lifts, np.einsum("nij,jb->nib", c.P, S1))
+    assert np.array_equal(c.true_horizontal_lifts_theta_derivative, np.einsum("nij,jb->nib", c.dP, S1))
+    K, _, _ = c.metric("case2")
+    S2, _ = c.case_basis("case2")
+    Xi = np.zeros((4, 3))
+    Xi[0:3, :] = S2[[V_FORWARD, V_LATERAL, V_YAW], :]
+    Xi[3, 1] = 1.0
+    _, Gamma = c.true_connection
+    assert np.array_equal(Gamma, np.einsum("ig,ngh->nih", Xi[:, 1:3], np.linalg.inv(K[:, 1:3, 1:3])))
+    rates = np.einsum("nij,jk->nik", c.P, truth.generators)
+    for k, generator in enumerate(c.true_generators_5d):
+        expected = (*(rates[:, i, k] for i in range(4)), 0.5 * (rates[:, 4, k] + rates[:, 5, k]))
+        assert all(np.array_equal(a, b) for a, b in zip(generator, expected, strict=True))

@@ -209,7 +209,7 @@ class Context:
     @shared("wheel_angles")
     def true_constraint_forms(self) -> np.ndarray:
         """Rolling constraint one-forms (N, 3, 6) in paper coordinates: A_pin P^{-1}."""
-        return np.einsum("ij,njk->nik", self.truth.A_pin, self.P_inv)
+        return np.matmul(self.truth.A_pin, self.P_inv)  # (3, 6) x (N, 6, 6): einsum is 5x slower, same values
 
     def case_basis(self, name: str) -> tuple[np.ndarray, np.ndarray]:
         """(S, E) of a basis of D for this reading's wheel angles."""
@@ -219,7 +219,7 @@ class Context:
     def true_horizontal_lifts(self) -> np.ndarray:
         """X_beta = P S_case1 e_beta (N, 6, 3): the lifts of d/dalpha, d/dphi1, d/dphi2."""
         S1, _ = self.case_basis("case1")
-        return np.einsum("nij,jb->nib", self.P, S1)
+        return np.matmul(self.P, S1)  # (N, 6, 6) x (6, 3): einsum is 4x slower, same values
 
     @shared("wheel_angles")
     def true_ehresmann(self) -> np.ndarray:
@@ -248,7 +248,7 @@ class Context:
     def true_horizontal_lifts_theta_derivative(self) -> np.ndarray:
         """dX_beta/dtheta = dP/dtheta S_case1 e_beta (N, 6, 3): the lifts depend on q through theta only."""
         S1, _ = self.case_basis("case1")
-        return np.einsum("nij,jb->nib", self.dP, S1)
+        return np.matmul(self.dP, S1)  # (N, 6, 6) x (6, 3): einsum is 4x slower, same values
 
     def metric(self, name: str) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """(K, dK/dalpha, nu) of the metric restricted to D in a basis (see :meth:`reduced`)."""
@@ -320,6 +320,25 @@ class Context:
         return np.einsum("nab,nb->na", self.case2_metric, w)[:, 1:5]
 
     @shared("wheel_angles")
+    def true_dl_dw_free(self) -> np.ndarray:
+        """W^T M W w (N, 5) at the sample's Case II velocity w_free: dL/d(alpha_dot, xi1, xi2, xi3, xi4) there."""
+        return np.einsum("nab,nb->na", self.case2_metric, self.truth.sample.w_free)
+
+    @shared("wheel_angles")
+    def true_lagrangian_free_five(self) -> np.ndarray:
+        """Pinocchio's L at the sample's Case II velocity w_free, minus its rest value [J]."""
+        from .entries_momentum import _true_lagrangian_five
+
+        return _true_lagrangian_five(self, self.truth.sample.w_free)
+
+    @shared("wheel_angles")
+    def true_dL_dqdot_free_five(self) -> tuple[np.ndarray, ...]:
+        """Pinocchio's dL/dq_dot on the 5-D space at w_free (see entries_momentum._true_dL_dqdot_five)."""
+        from .entries_momentum import _true_dL_dqdot_five
+
+        return _true_dL_dqdot_five(self)
+
+    @shared("wheel_angles")
     def true_connection(self) -> tuple[np.ndarray, np.ndarray]:
         r"""(Acal (N, 4), Gamma (N, 4, 2)) with xi + Acal alpha_dot = Gamma p on D.
 
@@ -335,7 +354,7 @@ class Context:
         K_gg = K[:, 1:3, 1:3]
         K_ga = K[:, 1:3, 0]
         K_gg_inv = np.linalg.inv(K_gg)
-        Gamma = np.einsum("ig,ngh->nih", Xi[:, 1:3], K_gg_inv)
+        Gamma = np.matmul(Xi[:, 1:3], K_gg_inv)  # (4, 2) x (N, 2, 2): einsum is slower, same values
         Acal = np.einsum("nig,ng->ni", Gamma, K_ga) - Xi[None, :, 0]
         return Acal, Gamma
 
@@ -356,6 +375,13 @@ class Context:
         from .entries_symmetry import moved_energies
 
         return moved_energies(self, True)
+
+    @shared("wheel_angles")
+    def true_generators_5d(self):
+        """(xi_1)_Q, (xi_2)_Q from Pinocchio as 5-D paper rates (see entries_symmetry._true_generators_5d)."""
+        from .entries_symmetry import _true_generators_5d
+
+        return _true_generators_5d(self)
 
     @shared("wheel_angles")
     def true_orbit_intersection_case1(self):

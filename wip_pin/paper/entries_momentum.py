@@ -72,8 +72,8 @@ _L2_LATEX = (
     "Evaluated at velocities off the constraint.",
 )
 def _lagrangian2(c, corrected):
-    w, rates = _free_five(c)
-    return [lagrangian2(c, *rates, corrected=corrected), true(-_true_lagrangian_five(c, w))]
+    _, rates = _free_five(c)
+    return [lagrangian2(c, *rates, corrected=corrected), true(-c.true_lagrangian_free_five)]
 
 
 @entry(
@@ -135,9 +135,9 @@ def _dL_dqdot_printed(c, xd, yd, thd, ald, phd, corrected):
     )
 
 
-def _true_dL_dqdot_five(c, w):
-    """Pinocchio's dL/dq_dot on the 5-D space at w, in (x_dot, y_dot, theta_dot, alpha_dot, phi_dot)."""
-    dl_dw = np.einsum("nab,nb->na", c.case2_metric, w)  # d/d(alpha_dot, xi1, xi2, xi3, xi4)
+def _true_dL_dqdot_five(c):
+    """Pinocchio's dL/dq_dot on the 5-D space at w_free, in (x_dot, y_dot, theta_dot, alpha_dot, phi_dot)."""
+    dl_dw = c.true_dl_dw_free  # d/d(alpha_dot, xi1, xi2, xi3, xi4)
     ct, st = cos(c.theta), sin(c.theta)
     return (
         ct * dl_dw[:, 1] - st * dl_dw[:, 2],
@@ -163,9 +163,9 @@ def _true_dL_dqdot_five(c, w):
     notes="Evaluated at velocities off the constraint, against Pinocchio's M on the 5-D Case II space.",
 )
 def _covector(c, corrected):
-    w, rates = _free_five(c)
+    _, rates = _free_five(c)
     printed = _dL_dqdot_printed(c, *rates, corrected)
-    actual = _true_dL_dqdot_five(c, w)
+    actual = c.true_dL_dqdot_free_five  # shared by the readings with one wheel-angle convention
     return {q: [printed[k], true(-actual[k])] for k, q in enumerate(("x", "y", "theta", "alpha", "phi"))}
 
 

@@ -81,7 +81,7 @@ _L_REDUCED = (
 def _theorem2_l(c, corrected):
     w, _ = _free_five(c)
     ald, x1, x2, x3, x4 = w.T
-    return [sym.reduced_lagrangian(c, ald, x1, x2, x3, x4, corrected), true(-_true_lagrangian_five(c, w))]
+    return [sym.reduced_lagrangian(c, ald, x1, x2, x3, x4, corrected), true(-c.true_lagrangian_free_five)]
 
 
 def _lc2_fn(corrected):
@@ -542,7 +542,7 @@ def _dl_dxi(c, corrected):
         s * mbb * sin(c.alpha) * x2 + f * x3,
         wheel,
     )
-    actual = np.einsum("nab,nb->na", c.case2_metric, w)[:, 1:5]
+    actual = c.true_dl_dw_free[:, 1:5]  # W^T M W w at w = w_free
     return {f"xi{k + 1}": [printed[k], true(-actual[:, k])] for k in range(4)}
 
 

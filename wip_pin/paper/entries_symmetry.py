@@ -545,7 +545,7 @@ def _generators(c, corrected):
 def _true_generators_5d(c):
     """(xi_1)_Q, (xi_2)_Q from Pinocchio (case2 basis columns) as 5-D paper rates."""
     G = c.truth.generators  # (6, 2) Pinocchio velocities
-    rates = np.einsum("nij,jk->nik", c.P, G)  # (N, 6, 2) paper rates
+    rates = np.matmul(c.P, G)  # (N, 6, 2) paper rates
     return [
         (rates[:, 0, k], rates[:, 1, k], rates[:, 2, k], rates[:, 3, k], 0.5 * (rates[:, 4, k] + rates[:, 5, k]))
         for k in range(2)
@@ -570,7 +570,7 @@ def _xi_q(c, corrected):
     one = 1.0 + 0.0 * c.theta
     zero = 0.0 * one
     printed = ((c.r * cos(c.theta), c.r * sin(c.theta), zero, zero, one), (zero, zero, one, zero, zero))
-    actual = _true_generators_5d(c)
+    actual = c.true_generators_5d
     out = {}
     for i in range(2):
         for j, q in enumerate(_COORDS5):
@@ -592,7 +592,7 @@ def _xi(c, corrected):
     zero = 0.0 * one
     elements = ((c.r * cos(c.theta), c.r * sin(c.theta), zero, one), (c.y, -c.x, one, zero))
     fields = _generator_fields(c)
-    actual = _true_generators_5d(c)
+    actual = c.true_generators_5d
     out = {}
     for i in range(2):
         for j, q in enumerate(_COORDS5):
