@@ -324,3 +324,25 @@ def test_constant_matrix_products_equal_their_einsum_forms(wheel_angles):
     for k, generator in enumerate(c.true_generators_5d):
         expected = (*(rates[:, i, k] for i in range(4)), 0.5 * (rates[:, 4, k] + rates[:, 5, k]))
         assert all(np.array_equal(a, b) for a, b in zip(generator, expected, strict=True))
+
+
+def test_rank_test_agrees_with_svd_ranks():
+    """_rank's Gram test (cofactor 3 x 3 determinants) gives numpy's SVD rank, deficient stacks included."""
+    from wip_pin.paper.entries_symmetry import _det3, _rank
+
+    rng = np.random.default_rng(3)
+    full = rng.normal(size=(300, 6, 3))
+    one_short = full.copy()
+    one_short[:, :, 2] = 2.0 * full[:, :, 0] - 0.5 * full[:, :, 1]  # rank 2
+    two_short = full.copy()
+    two_short[:, :, 1] = -full[:, :, 0]
+    two_short[:, :, 2] = 3.0 * full[:, :, 0]  # rank 1
+    nearly = full.copy()
+    nearly[:, :, 2] = full[:, :, 0] + 1e-9 * full[:, :, 2]  # independent, but the Gram test defers to the SVD
+    square = rng.normal(size=(300, 3, 3))
+    stacks = np.concatenate([full, one_short, two_short, nearly, np.zeros((5, 6, 3))])
+    assert np.array_equal(_rank(stacks), np.linalg.matrix_rank(stacks))
+    assert np.array_equal(_rank(square), np.linalg.matrix_rank(square))
+    assert np.array_equal(_rank(full[:, :, 0:2]), np.full(300, 2))  # k = 2: LAPACK's determinant
+    gram = np.matmul(np.swapaxes(full, 1, 2), full)
+    assert np.allclose(_det3(gram), np.linalg.det(gram), rtol=EXACT, atol=0.0)

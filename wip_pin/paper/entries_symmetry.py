@@ -281,11 +281,23 @@ def _intersection_dimension(lifts: np.ndarray, orbit_axes: tuple[int, ...]) -> n
 RANK_GRAM_TOLERANCE = 1e-12
 
 
+def _det3(m: np.ndarray) -> np.ndarray:
+    """Determinants of a stack of 3 x 3 matrices by cofactors (LAPACK's batched LU is 10x slower here).
+
+    Rounding error ~1e-16 of the product of the magnitudes, far below the rank test's tolerance.
+    """
+    a, b, c = m[:, 0, 0], m[:, 0, 1], m[:, 0, 2]
+    d, e, f = m[:, 1, 0], m[:, 1, 1], m[:, 1, 2]
+    g, h, i = m[:, 2, 0], m[:, 2, 1], m[:, 2, 2]
+    return a * (e * i - f * h) - b * (d * i - f * g) + c * (d * h - e * g)
+
+
 def _rank(matrices: np.ndarray) -> np.ndarray:
     """Ranks of a stack of (n x k) matrices, n >= k: a Gram-determinant test, SVD where it is not full."""
-    gram = np.matmul(np.swapaxes(matrices, 1, 2), matrices)
+    gram = np.matmul(np.ascontiguousarray(np.swapaxes(matrices, 1, 2)), matrices)
     norms = np.prod(np.einsum("nii->ni", gram), axis=1)
-    full = np.linalg.det(gram) > RANK_GRAM_TOLERANCE * norms
+    det = _det3(gram) if gram.shape[1:] == (3, 3) else np.linalg.det(gram)
+    full = det > RANK_GRAM_TOLERANCE * norms
     ranks = np.full(len(matrices), matrices.shape[2])
     if not np.all(full):
         ranks[~full] = np.linalg.matrix_rank(matrices[~full])
