@@ -346,3 +346,33 @@ def test_rank_test_agrees_with_svd_ranks():
     assert np.array_equal(_rank(full[:, :, 0:2]), np.full(300, 2))  # k = 2: LAPACK's determinant
     gram = np.matmul(np.swapaxes(full, 1, 2), full)
     assert np.allclose(_det3(gram), np.linalg.det(gram), rtol=EXACT, atol=0.0)
+
+
+def test_d_q_shares_the_residuals_of_x1_x3_and_they_are_the_unshared_ones():
+    """D_q.case1's components are X1-X3.case1's (SharedComponent, residual computed once); with the memo off
+    (plain lists, every residual computed) every residual is the same, and a shared residual is per scale."""
+    from wip_pin.paper.calculus import Override
+    from wip_pin.paper.entry import SharedComponent, component_max_residual
+
+    params = wip_pin.WipParameters.default()
+    truth = Truth(wip_pin.load_wip(params), sample_states(300, seed=6))
+    scales = _scales(truth.wip)
+    entries = {e.id: e for e in REGISTRY.entries}
+    for reading in ALL_READINGS:
+        ctx = Context(truth, reading)
+        plain = Override(ctx)  # memo and velocity_memo None: nothing shared
+        for corrected in (False, True):
+            d_q = entries["D_q.case1"].terms(ctx, corrected)
+            for k in (1, 2, 3):
+                x_k = entries[f"X{k}.case1"].terms(ctx, corrected)
+                for row, terms in x_k.items():
+                    assert isinstance(terms, SharedComponent) and d_q[f"X{k}.{row}"] is terms
+                assert not isinstance(entries[f"X{k}.case1"].terms(plain, corrected)["left"], SharedComponent)
+            for entry_id in ("D_q.case1", "X1.case1", "X2.case1", "X3.case1"):
+                entry = entries[entry_id]
+                shared_value = _evaluate(entry, ctx, corrected, _Scales(entry, scales))
+                assert shared_value == _evaluate(entry, plain, corrected, _Scales(entry, scales)), entry_id
+    terms = entries["X1.case1"].terms(Context(truth, ALL_READINGS[0]), False)["left"]
+    small, large = component_max_residual(terms, 1e-9), component_max_residual(terms, 1e9)
+    assert small == component_max_residual(list(terms), 1e-9) and large == component_max_residual(list(terms), 1e9)
+    assert small != large

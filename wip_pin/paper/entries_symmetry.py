@@ -9,8 +9,9 @@ from __future__ import annotations
 import numpy as np
 
 from ..coordinates import V_FORWARD, V_LATERAL
+from . import symbols as sym
 from .calculus import COMPLEX_STEP
-from .entry import entry, true
+from .entry import SharedComponent, entry, true
 from .symbols import cos, sin  # np.cos and np.sin, once per coordinate array
 from .truth import configurations_from_paper
 
@@ -176,6 +177,25 @@ def _membership(c, field, unit):
     return out
 
 
+@sym.memo_velocities
+def _field_membership(c, corrected, which: str):
+    """:func:`_membership` of X1, X2 or X3 (case1), shared by X1-X3.case1 and D_q.case1.
+
+    Per track and wheel-angle reading (the fields read d and theta, the one-forms
+    the wheel angles); the components are :class:`SharedComponent`, so D_q.case1
+    reuses the residuals of X1-X3.case1 instead of recomputing them.
+    """
+    field, unit = {
+        "X1": (_x1_case1, c.speed_unit),
+        "X2": (_x2, c.rate_unit),
+        "X3": (_x3_case1, c.rate_unit),
+    }[which]
+    components = _membership(c, field(c, corrected), unit)
+    if getattr(c, "velocity_memo", None) is None:  # not memoized: plain lists
+        return components
+    return {row: SharedComponent(terms) for row, terms in components.items()}
+
+
 def _x1_case1(c, corrected):
     sign = 1.0 if corrected else -1.0
     one = 1.0 + 0.0 * c.theta
@@ -210,7 +230,7 @@ _MEMBER_DIMS = dict.fromkeys(_ROWS, "m s^-1")
     notes="Tested against Pinocchio's rolling constraint one-forms; X1 is scaled by a unit speed.",
 )
 def _x1(c, corrected):
-    return _membership(c, _x1_case1(c, corrected), c.speed_unit)
+    return _field_membership(c, corrected, "X1")  # _membership(c, _x1_case1(c, corrected), c.speed_unit)
 
 
 @entry(
@@ -222,7 +242,7 @@ def _x1(c, corrected):
     diagnosis="holds with absolute wheel angles (pitching with the wheels held relative to the body rolls the robot)",
 )
 def _x2_entry(c, corrected):
-    return _membership(c, _x2(c, corrected), c.rate_unit)
+    return _field_membership(c, corrected, "X2")  # _membership(c, _x2(c, corrected), c.rate_unit)
 
 
 @entry(
@@ -239,7 +259,7 @@ def _x2_entry(c, corrected):
     "magnitude is d/(2r) with the full track",
 )
 def _x3(c, corrected):
-    return _membership(c, _x3_case1(c, corrected), c.rate_unit)
+    return _field_membership(c, corrected, "X3")  # _membership(c, _x3_case1(c, corrected), c.rate_unit)
 
 
 @entry(
@@ -253,15 +273,8 @@ def _x3(c, corrected):
 )
 def _dq_case1(c, corrected):
     out = {}
-    for k, (field, unit) in enumerate(
-        (
-            (_x1_case1(c, corrected), c.speed_unit),
-            (_x2(c, corrected), c.rate_unit),
-            (_x3_case1(c, corrected), c.rate_unit),
-        ),
-        start=1,
-    ):
-        for row, terms in _membership(c, field, unit).items():
+    for k in (1, 2, 3):  # X1 with the speed unit, X2 and X3 with the rate unit, as in X1-X3.case1
+        for row, terms in _field_membership(c, corrected, f"X{k}").items():
             out[f"X{k}.{row}"] = terms
     return out
 

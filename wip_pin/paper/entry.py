@@ -61,6 +61,28 @@ def term_value(term) -> np.ndarray:
 Terms = dict[str, list]
 
 
+class SharedComponent(tuple):
+    """The terms of a component that several entries evaluate (a memoized expression's, read-only arrays).
+
+    Its residual against a scale is computed once (:func:`component_max_residual`):
+    D = span{X1, X2, X3} is X1, X2 and X3 in D, the same components term for
+    term. Only a memo may make one, from terms that no caller changes.
+    """
+
+    def __new__(cls, terms):
+        """The terms, their arrays made read-only."""
+        for term in terms:
+            value = term.value if isinstance(term, TrueTerm) else term
+            if isinstance(value, np.ndarray):
+                value.flags.writeable = False
+        return super().__new__(cls, terms)
+
+    def __init__(self, terms):
+        super().__init__()
+        #: Largest residual of these terms, by scale.
+        self.residuals: dict[float, float] = {}
+
+
 @dataclass(frozen=True)
 class Entry:
     r"""One equation of the paper, as printed and as corrected.
@@ -266,6 +288,14 @@ def component_max_residual(terms: list, scale: float) -> float:
     so the terms need a finiteness test only when the largest residual is not
     finite.
     """
+    if isinstance(terms, SharedComponent):
+        if scale not in terms.residuals:
+            terms.residuals[scale] = _max_residual(terms, scale)  # a non-finite term raises, uncached
+        return terms.residuals[scale]
+    return _max_residual(terms, scale)
+
+
+def _max_residual(terms, scale: float) -> float:
     values, total, magnitude = _sums(terms)
     np.abs(total, out=total)
     np.maximum(magnitude, scale, out=magnitude)
