@@ -376,3 +376,26 @@ def test_d_q_shares_the_residuals_of_x1_x3_and_they_are_the_unshared_ones():
     small, large = component_max_residual(terms, 1e-9), component_max_residual(terms, 1e9)
     assert small == component_max_residual(list(terms), 1e-9) and large == component_max_residual(list(terms), 1e9)
     assert small != large
+
+
+@pytest.mark.parametrize("wheel_angles", ["absolute", "relative"])
+def test_states_last_curvature_is_the_states_first_one(wheel_angles):
+    """true_curvature and curvature.formula, computed with the states last in memory, are the states-first
+    broadcasts bit for bit, and a residual does not depend on its terms' memory order."""
+    from wip_pin.paper.entry import component_max_residual
+
+    truth = Truth(wip_pin.load_wip(wip_pin.WipParameters.default()), sample_states(500, seed=7))
+    c = Context(truth, Reading("full", wheel_angles, "zero"))
+    X = c.true_horizontal_lifts
+    dX = c.true_horizontal_lifts_theta_derivative[:, 0:3, :]
+    theta_part = X[:, 2, :]
+    lie = dX[:, :, None, :] * theta_part[:, None, :, None] - dX[:, :, :, None] * theta_part[:, None, None, :]
+    assert np.array_equal(c.true_curvature, lie)
+    entry = next(e for e in REGISTRY.entries if e.id == "curvature.formula")
+    A_theta = c.true_ehresmann[:, 2, :]
+    dA = -dX
+    formula = A_theta[:, None, :, None] * dA[:, :, None, :] - A_theta[:, None, None, :] * dA[:, :, :, None]
+    for k, (name, (printed, true_term)) in enumerate(entry.terms(c, False).items()):
+        assert np.array_equal(printed.value, formula[:, k]) and np.array_equal(true_term.value, -lie[:, k]), name
+        states_first = [formula[:, k], -lie[:, k]]
+        assert component_max_residual([printed, true_term], 1e-3) == component_max_residual(states_first, 1e-3)

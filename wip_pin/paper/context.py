@@ -238,11 +238,12 @@ class Context:
         [X_beta, X_gamma]^b = dX_gamma^b/dtheta X_beta^theta - dX_beta^b/dtheta X_gamma^theta.
         """
         X = self.true_horizontal_lifts
-        dX = self.true_horizontal_lifts_theta_derivative[:, 0:3, :]  # (N, 3, 3): (b, gamma)
-        theta_part = X[:, 2, :]  # (N, 3): theta component of each lift
-        # lie[n, a, b, g] = dX[n, a, g] X^theta[n, b] - dX[n, a, b] X^theta[n, g] (one product each)
-        lie = dX[:, :, None, :] * theta_part[:, None, :, None] - dX[:, :, :, None] * theta_part[:, None, None, :]
-        return lie
+        # states last, so that the products run along the states (3x faster than along axes of 3)
+        dX = np.ascontiguousarray(np.moveaxis(self.true_horizontal_lifts_theta_derivative[:, 0:3, :], 0, -1))
+        theta_part = np.ascontiguousarray(X[:, 2, :].T)  # (3, N): theta component of each lift
+        # lie[a, b, g, n] = dX[a, g, n] X^theta[b, n] - dX[a, b, n] X^theta[g, n] (one product each)
+        lie = dX[:, None, :, :] * theta_part[None, :, None, :] - dX[:, :, None, :] * theta_part[None, None, :, :]
+        return np.moveaxis(lie, -1, 0)  # (N, 3, 3, 3), a view of the states-last array
 
     @shared("wheel_angles")
     def true_horizontal_lifts_theta_derivative(self) -> np.ndarray:

@@ -501,7 +501,8 @@ def reduced_el_motion_pieces(c):
     metric_rate = np.matmul(dK, nu[..., None])[..., 0] * c.alphadot[:, None]
     dL_dr = np.zeros_like(nu)  # M and V do not depend on the wheel angles
     dL_dr[:, 0] = 0.5 * np.einsum("ni,nij,nj->n", nu, dK, nu) - c.true_dV_dq[:, 3]
-    curvature = np.einsum("nb,nbkg,ng->nk", c.true_dL_dqdot[:, 0:3], c.true_curvature, nu)
+    B = np.ascontiguousarray(c.true_curvature)  # states first in memory, as einsum has always summed it
+    curvature = np.einsum("nb,nbkg,ng->nk", c.true_dL_dqdot[:, 0:3], B, nu)
     return metric_rate, dL_dr, curvature
 
 
@@ -567,12 +568,16 @@ for _beta, (_id, _latex) in enumerate((("eq:2:1", _EQ21), ("eq:2:2", _EQ22), ("e
 def _curvature_formula(c, corrected):
     A = c.true_ehresmann  # (N, 3, 3): rows x, y, theta
     dA_dtheta = -c.true_horizontal_lifts_theta_derivative[:, 0:3, :]  # A = -X[0:3], A depends on theta only
-    # formula[n, a, b, g] = A^theta_b dA^a_g/dtheta - A^theta_g dA^a_b/dtheta (one product each)
-    A_theta = A[:, 2, :]
-    first = A_theta[:, None, :, None] * dA_dtheta[:, :, None, :]
-    formula = first - A_theta[:, None, None, :] * dA_dtheta[:, :, :, None]
+    # states last (as true_curvature), so that the products run along the states
+    A_theta = np.ascontiguousarray(A[:, 2, :].T)  # (3, N): A^theta_beta
+    dA = np.ascontiguousarray(np.moveaxis(dA_dtheta, 0, -1))  # (3, 3, N): dA^a_gamma/dtheta
+    # formula[a, b, g, n] = A^theta_b dA^a_g/dtheta - A^theta_g dA^a_b/dtheta (one product each)
+    first = A_theta[None, :, None, :] * dA[:, None, :, :]
+    formula = first - A_theta[None, None, :, :] * dA[:, :, None, :]
     B = c.true_curvature
-    return {name: [true(formula[:, k]), true(-B[:, k])] for k, name in enumerate(("x", "y", "theta"))}
+    return {
+        name: [true(np.moveaxis(formula[k], -1, 0)), true(-B[:, k])] for k, name in enumerate(("x", "y", "theta"))
+    }
 
 
 @sym.memo

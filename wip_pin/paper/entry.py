@@ -244,14 +244,16 @@ def _sums(terms: list) -> tuple[list[np.ndarray], np.ndarray, np.ndarray]:
     """
     values = [np.asarray(term_value(t), dtype=float) for t in terms]
     shape = np.broadcast_shapes(*[np.shape(v) for v in values])
-    total = np.empty(shape)
-    magnitude = np.empty(shape)
+    # in the first term's memory order when it has the full shape (a states-last view runs along the states)
+    like = values[0] if values[0].shape == shape else None
+    total = np.empty(shape) if like is None else np.empty_like(like)
+    magnitude = np.empty(shape) if like is None else np.empty_like(like)
     np.abs(values[0], out=magnitude)
     if len(values) == 1:
         np.copyto(total, values[0])
         return values, total, magnitude
     np.add(values[0], values[1], out=total)
-    scratch = np.empty(shape)
+    scratch = np.empty(shape) if like is None else np.empty_like(like)
     np.abs(values[1], out=scratch)
     magnitude += scratch
     for v in values[2:]:
