@@ -123,7 +123,8 @@ class Context:
 
     @shared("wheel_angles")
     def _rates_matrices(self):
-        return rates_matrices(self.truth.sample.theta, self.reading.wheel_angles, self.truth.wip.layout)
+        theta = self._coordinates[2]  # read-only: its sin and cos are the formulas' (symbols.reusing)
+        return rates_matrices(theta, self.reading.wheel_angles, self.truth.wip.layout)
 
     @property
     def P(self) -> np.ndarray:
@@ -138,7 +139,7 @@ class Context:
     @shared("wheel_angles")
     def P_inv(self):
         """P^{-1} (N, 6, 6)."""
-        return rates_inverse(self.truth.sample.theta, self.reading.wheel_angles, self.truth.wip.layout)
+        return rates_inverse(self._coordinates[2], self.reading.wheel_angles, self.truth.wip.layout)
 
     @shared("wheel_angles")
     def _rates(self):

@@ -31,9 +31,10 @@ def printed_action(c, x, y, theta, phi1, phi2, group, with_phi: bool, corrected_
     """
     xb, yb, tb, pb = group[:, 0], group[:, 1], group[:, 2], group[:, 3]
     shift = pb if with_phi else 0.0
+    cos_tb, sin_tb = cos(tb), sin(tb)  # each once: tb is a fresh column view, which symbols.cos cannot reuse
     return (
-        x * cos(tb) - y * sin(tb) + xb,
-        x * sin(tb) + y * cos(tb) + yb,
+        x * cos_tb - y * sin_tb + xb,
+        x * sin_tb + y * cos_tb + yb,
         theta + tb,
         phi1 + shift,
         phi2 + shift,

@@ -37,6 +37,7 @@ from ..constraints import compute_constraint_matrix, compute_distribution_basis,
 from ..coordinates import Q_ALPHA, V_FORWARD, V_LATERAL, V_PITCH, V_YAW
 from ..model import AXLE_FRAME, WipModel, load_wip
 from ..parameters import WipParameters
+from .symbols import cos, sin
 
 #: Step of the five-point stencil for dM/dalpha [rad]: truncation ~ h^4/30 |M^(5)|
 #: ~ 3e-14, rounding ~ 1.5 eps / h ~ 3e-13, relative to |M|.
@@ -159,7 +160,7 @@ def rates_matrices(theta: np.ndarray, wheel_angles: str, layout) -> tuple[np.nda
     Same map as :func:`wip_pin.coordinates.rates_matrix`, vectorised.
     """
     n = theta.shape[0]
-    c, s = np.cos(theta), np.sin(theta)
+    c, s = cos(theta), sin(theta)  # np.cos, np.sin; computed once for a read-only theta (symbols.reusing)
     P = np.zeros((n, 6, 6))
     dP = np.zeros((n, 6, 6))
     P[:, 0, V_FORWARD], P[:, 0, V_LATERAL] = c, -s
@@ -183,7 +184,7 @@ def rates_inverse(theta: np.ndarray, wheel_angles: str, layout) -> np.ndarray:
     inverse or solve would compute to rounding at a much higher cost.
     """
     n = theta.shape[0]
-    c, s = np.cos(theta), np.sin(theta)
+    c, s = cos(theta), sin(theta)  # np.cos, np.sin; computed once for a read-only theta (symbols.reusing)
     inverse = np.zeros((n, 6, 6))
     inverse[:, V_FORWARD, 0], inverse[:, V_FORWARD, 1] = c, s
     inverse[:, V_LATERAL, 0], inverse[:, V_LATERAL, 1] = -s, c
