@@ -19,13 +19,14 @@ def add_parser(subparsers) -> None:
         help="measure the speed of the dynamics, the check, the simulation and the replay export",
         description=(
             "Measure every performance figure of wip_pin in one run and print one table: the reduced dynamics "
-            "against pin.aba on the same model (and Pinocchio's own constrained solve, the floor), the check's "
+            "against pin.aba on the same model (and two floors: Pinocchio's own constrained solve, and the "
+            "evaluator's own Pinocchio calls without the Python around them), the check's "
             "throughput in states per second, 10 s of closed-loop simulation at 1 kHz against the same run on "
             "the corrected closed-form Case II equations, the standalone replay export, and the scaling (the "
             "check's cost per state as the number of states grows; TIAGo, nv 51, rolling on its base's two "
             "wheels, against pin.aba). Times are medians over interleaved rounds, and figures are ratios against "
             "a baseline timed in the same process, so they hold on a noisy machine. Each target gets PASS or MISS. "
-            "A full run takes about 20 s on a 2-core machine; --quick is a smoke run of about 2 s (figures marked "
+            "A full run takes about 15 s on a 2-core machine; --quick is a smoke run of about 2 s (figures marked "
             "'smoke', not comparable with the targets). Exit status 0 whatever the verdicts (speed depends on "
             "the machine), 2 for bad input."
         ),
