@@ -35,7 +35,7 @@ import platform
 import tempfile
 import time
 from collections.abc import Callable
-from dataclasses import asdict, dataclass, field
+from dataclasses import asdict, dataclass, field, replace
 from pathlib import Path
 from typing import Any
 
@@ -194,6 +194,7 @@ def bench_reduced_dynamics(wip: WipModel, quick: bool = False) -> list[BenchRow]
             "forwardDynamics": lambda: pin.forwardDynamics(model, data, q, v, generalized, A, zero, 0.0),
             "pinocchio_calls": pinocchio_calls,
             "accelerations": lambda: evaluator.accelerations(q, nu, tau),
+            "python_accelerations": lambda: evaluator.python_accelerations(q, nu, tau),
             "reduced_accelerations": lambda: wip.reduced_accelerations(*scalars),
         },
         rounds=3 if quick else 15,
@@ -205,7 +206,7 @@ def bench_reduced_dynamics(wip: WipModel, quick: bool = False) -> list[BenchRow]
     rows = []
     for name, label in (
         ("reduced_accelerations", "reduced dynamics: WipModel.reduced_accelerations (validated floats)"),
-        ("accelerations", "reduced dynamics: ReducedDynamics.accelerations (q, nu, tau)"),
+        ("accelerations", f"reduced dynamics: ReducedDynamics.accelerations (q, nu, tau), {evaluator.backend}"),
     ):
         ratio = comparison.ratio(name, "aba")
         rows.append(
@@ -219,6 +220,21 @@ def bench_reduced_dynamics(wip: WipModel, quick: bool = False) -> list[BenchRow]
                 f"{ratio / calls:.2f}x its own Pinocchio calls",
             )
         )
+    if evaluator.backend == "compiled":
+        python = comparison.ratio("python_accelerations", "aba")
+        rows.append(
+            BenchRow(
+                "reduced dynamics: the same in Python (the fallback, ReducedDynamics.python_accelerations)",
+                python,
+                "x pin.aba",
+                "",
+                "-",
+                f"{_us(comparison['python_accelerations'].median)}; the compiled one is "
+                f"{comparison.ratio('accelerations', 'python_accelerations'):.2f}x this",
+            )
+        )
+    else:
+        rows[-1] = replace(rows[-1], detail=f"{rows[-1].detail}; not compiled: {evaluator.backend_reason}")
     rows.append(
         BenchRow(
             "floor: pin.forwardDynamics with the 3x6 A (Pinocchio's KKT)",

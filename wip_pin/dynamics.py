@@ -29,6 +29,7 @@ from dataclasses import dataclass
 import numpy as np
 import pinocchio as pin
 
+from .compiled import SELF_CHECK_TOLERANCE, Accelerations, bind_compiled, compiled_status
 from .constraints import (
     compute_constraint_drift,
     compute_constraint_matrix,
@@ -262,7 +263,9 @@ class ReducedDynamics:
     #: accelerations(q, nu, tau) -> nu_dot (3,) at configuration q (nq,), reduced velocity
     #: nu (3,) [rad/s, m/s, rad/s] and torques tau (2,) [N m]: [rad/s^2, m/s^2, rad/s^2].
     #: No validation (use :meth:`WipModel.reduced_accelerations` for checked floats).
-    accelerations: Callable[[np.ndarray, np.ndarray, np.ndarray], np.ndarray]
+    #: The compiled evaluator (``wip_pin._reduced_kkt``) when :mod:`wip_pin.compiled` allows it,
+    #: else :attr:`python_accelerations`; :attr:`backend` says which and :attr:`backend_reason` why.
+    accelerations: Accelerations
 
     def __init__(self, wip: WipModel, samples: int = 6, seed: int = 0):
         self.wip = wip
@@ -300,15 +303,38 @@ class ReducedDynamics:
         self._q = np.frombuffer(self._q_values)
         self._nu_values = array.array("d", bytes(8 * 3))
         self._nu = np.frombuffer(self._nu_values)
-        self._torque_values = array.array("d", bytes(8 * wip.model.nv))
-        self._generalized_torque = np.frombuffer(self._torque_values)
+        self._tau_values = array.array("d", bytes(8 * 2))
+        self._tau = np.frombuffer(self._tau_values)
+        self._generalized_torque = np.zeros(wip.model.nv)
         left, right = self._wheel_slots
         # B tau as one slice assignment when the wheels are adjacent, in order
         self._wheel_slice = slice(left, left + 2) if right == left + 1 else None
         self._zero_drift = np.zeros(A0.shape[0])
         lo, hi = wip.clear_tilt_range()
         self._clear_tilt = (lo + CLEAR_TILT_MARGIN, hi - CLEAR_TILT_MARGIN)
-        self.accelerations = self._bind_accelerations()
+        #: The evaluator written in Python (the reference of the compiled one, and its fallback).
+        self.python_accelerations = self._bind_accelerations()
+        self.accelerations, self.backend, self.backend_reason = self._choose_backend(wip)
+
+    def _choose_backend(self, wip: WipModel) -> tuple[Accelerations, str, str]:
+        """(the evaluator, ``compiled`` or ``python``, why): see :mod:`wip_pin.compiled`."""
+        compiled = bind_compiled(
+            self.model, self.data, self.S, self.A, self._wheel_slots, self._nu_slots, self.velocity
+        )
+        if compiled is None:
+            return self.python_accelerations, "python", compiled_status()[1]
+        q = wip.configuration(x=0.3, y=-0.2, theta=0.7, alpha=0.1, phi_left=0.4, phi_right=-1.1)
+        nu, tau = np.array([0.3, -0.4, 0.8]), np.array([0.05, -0.02])
+        expected = self.python_accelerations(q, nu, tau).copy()
+        velocity = self.velocity.copy()
+        got = compiled(q, nu, tau)
+        difference = max(
+            float(np.max(np.abs(got - expected)) / max(float(np.max(np.abs(expected))), 1.0)),
+            float(np.max(np.abs(self.velocity - velocity))),
+        )
+        if not difference <= SELF_CHECK_TOLERANCE:
+            return self.python_accelerations, "python", f"the compiled evaluator differs by {difference:.3g}"
+        return compiled, "compiled", compiled_status()[1]
 
     def _bind_accelerations(self) -> Callable[[np.ndarray, np.ndarray, np.ndarray], np.ndarray]:
         """The evaluator as a closure over its constants and buffers.
@@ -384,25 +410,16 @@ class ReducedDynamics:
                 tau_left=tau_left,
                 tau_right=tau_right,
             )
-        q = self._q
         self._q_values[Q_ALPHA] = alpha
         nu = self._nu_values
         nu[0] = alpha_dot
         nu[1] = forward_velocity
         nu[2] = yaw_rate
-        v = self.velocity
-        self.S.dot(self._nu, out=v)
-        left, right = self._wheel_slots
-        torque = self._torque_values
-        torque[left] = tau_left
-        torque[right] = tau_right
-        generalized = self._generalized_torque
-        model, data = self.model, self.data
-        pin.crba(model, data, q)  # the KKT solve's M and h (see the class docstring)
-        pin.nonLinearEffects(model, data, q, v)
-        a = pin.forwardDynamics(model, data, generalized, self.A, self._zero_drift, 0.0).tolist()
-        i, j, k = self._nu_slots
-        if not math.isfinite(a[i] + a[j] + a[k]):  # finite inputs so large the dynamics overflow
+        tau = self._tau_values
+        tau[0] = tau_left
+        tau[1] = tau_right
+        alpha_ddot, v_dot, theta_ddot = self.accelerations(self._q, self._nu, self._tau).tolist()
+        if not math.isfinite(alpha_ddot + v_dot + theta_ddot):  # finite inputs so large the dynamics overflow
             state = {
                 "alpha_dot": alpha_dot,
                 "forward_velocity": forward_velocity,
@@ -416,7 +433,7 @@ class ReducedDynamics:
                 state[name],
                 "a magnitude for which the dynamics stay finite (they overflow double precision here)",
             )
-        return (a[i], a[j], a[k])
+        return (alpha_ddot, v_dot, theta_ddot)
 
     def configuration_at_pitch(self, alpha: float) -> np.ndarray:
         """A configuration at the origin, heading 0, wheels 0, pitch alpha (reused buffer)."""

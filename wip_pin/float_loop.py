@@ -5,14 +5,13 @@ four stages per step). Through numpy arrays each evaluation cost 13.6 us,
 of which Pinocchio's calls (the KKT solve, the Coriolis matrix and gravity
 for the momentum quadrature) were 4.4 us; the rest was numpy on 3- to
 12-vectors, where one call costs more than its arithmetic. Here the same
-field works on a list of floats (9 us):
+field works on a list of floats:
 
 * the controller's ``torque_values`` (floats in, floats out);
-* q, v = S nu (three multiply-adds per row of the constant S) and B tau
-  written into numpy views of ``array.array`` buffers, Pinocchio's inputs;
-* the KKT solve as ``crba``, ``nonLinearEffects`` and the
-  ``forwardDynamics`` overload that reads M and h from data (2.0 us where
-  the overload with q and v, which runs ``computeAllTerms``, is 2.45 us);
+* q, nu and tau written into numpy views of ``array.array`` buffers;
+* the reduced dynamics' evaluator, ``wip.reduced_dynamics.accelerations``
+  (compiled or Python, :mod:`wip_pin.compiled`), which also leaves v = S nu
+  in its velocity buffer;
 * p_dot = G^T (C^T v + B tau) with Pinocchio's Coriolis matrix; the
   gravity term G^T g is left out where it vanishes
   (:attr:`wip_pin.invariants.MomentumEvaluator.gravity_pairing_vanishes`);
@@ -56,9 +55,9 @@ FloatField = Callable[[float, list[float]], list[float]]
 class FloatClosedLoop:
     """dy/dt of the Pinocchio system under its controller, y a list of 12 floats.
 
-    Pinocchio's inputs q, v and B tau are numpy views of ``array.array``
-    buffers, so the floats are written into them item by item, without a
-    list-to-array conversion per call.
+    Pinocchio's q and the evaluator's nu and tau are numpy views of
+    ``array.array`` buffers, so the floats are written into them item by
+    item, without a list-to-array conversion per call.
 
     Args:
         wip: The robot (its ``reduced_dynamics``: constant A and S).
@@ -71,10 +70,10 @@ class FloatClosedLoop:
         dynamics = wip.reduced_dynamics
         momentum = MomentumEvaluator(wip)
         self.model, self.data = wip.model, wip.data
-        self.A = dynamics.A
-        self.zero_drift = np.zeros(self.A.shape[0])
-        self.S_rows = [tuple(float(c) for c in row) for row in dynamics.S]
-        self.nu_index = tuple(int(i) for i in dynamics._nu_index)
+        #: The reduced dynamics' evaluator (compiled or Python, :mod:`wip_pin.compiled`); it
+        #: leaves v = S nu in :attr:`velocity`.
+        self.accelerations = dynamics.accelerations
+        self.velocity = dynamics.velocity
         self.wheel_v = tuple(int(i) for i in wip.layout.wheel_v)
         self.G_T = momentum.G_T
         self.gravity_pairing_vanishes = momentum.gravity_pairing_vanishes
@@ -82,11 +81,10 @@ class FloatClosedLoop:
         self.fill_configuration = system.fill_values
         self.q = system.q
         self.torque = torque_function(controller)
-        nv = wip.model.nv
-        self._velocity = array.array("d", bytes(8 * nv))
-        self.velocity = np.frombuffer(self._velocity)
-        self._generalized_torque = array.array("d", bytes(8 * nv))
-        self.generalized_torque = np.frombuffer(self._generalized_torque)
+        self._nu_values = array.array("d", bytes(8 * 3))
+        self._nu = np.frombuffer(self._nu_values)
+        self._tau_values = array.array("d", bytes(8 * 2))
+        self._tau = np.frombuffer(self._tau_values)
         self.evaluations = 0
 
     def __call__(self, t: float, y: list[float]) -> list[float]:
@@ -100,24 +98,24 @@ class FloatClosedLoop:
         tau_left, tau_right = self.torque(t, alpha, alpha_dot, forward_velocity, yaw_rate)
         q = self.q
         c, s = self.fill_configuration(q, x, y_position, theta, alpha, phi_left, phi_right)
-        v = [a * alpha_dot + b * forward_velocity + w * yaw_rate for a, b, w in self.S_rows]
-        self._velocity[:] = array.array("d", v)
+        nu = self._nu_values
+        nu[0] = alpha_dot
+        nu[1] = forward_velocity
+        nu[2] = yaw_rate
+        tau = self._tau_values
+        tau[0] = tau_left
+        tau[1] = tau_right
+        alpha_ddot, v_dot, theta_ddot = self.accelerations(q, self._nu, self._tau).tolist()
         velocity = self.velocity
-        left, right = self.wheel_v
-        torque = self._generalized_torque
-        torque[left] = tau_left
-        torque[right] = tau_right
+        v = velocity.tolist()
         model, data = self.model, self.data
-        pin.crba(model, data, q)  # M and h for the KKT solve (as ReducedDynamics.accelerations)
-        pin.nonLinearEffects(model, data, q, velocity)
-        a = pin.forwardDynamics(model, data, self.generalized_torque, self.A, self.zero_drift, 0.0).tolist()
-        i0, i1, i2 = self.nu_index
         # p_dot = G^T (C^T v - g + B tau) (MomentumEvaluator.rates)
         force = np.dot(velocity, pin.computeCoriolisMatrix(model, data, q, velocity))
         if not self.gravity_pairing_vanishes:
             force -= pin.computeGeneralizedGravity(model, data, q)
         p1_dot, p2_dot = np.dot(self.G_T, force).tolist()
         (b11, b12), (b21, b22) = self.G_T_B
+        left, right = self.wheel_v
         forward, lateral, wheel_left, wheel_right = v[V_FORWARD], v[V_LATERAL], v[left], v[right]
         out = [
             c * forward - s * lateral,
@@ -126,9 +124,9 @@ class FloatClosedLoop:
             v[V_PITCH],
             wheel_left,
             wheel_right,
-            a[i0],
-            a[i1],
-            a[i2],
+            alpha_ddot,
+            v_dot,
+            theta_ddot,
             tau_left * wheel_left + tau_right * wheel_right,  # compute_motor_power
             p1_dot + (b11 * tau_left + b12 * tau_right),
             p2_dot + (b21 * tau_left + b22 * tau_right),
