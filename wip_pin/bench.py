@@ -496,7 +496,9 @@ def bench_replay_export(params: WipParameters, quick: bool = False) -> list[Benc
 
 def bench_check_scaling(wip: WipModel, quick: bool = False) -> list[BenchRow]:
     """Cost of the check against the number of states: marginal cost per state at growing sizes."""
-    sizes = (256, 1024, 4096) if quick else (2048, 8192, 32768)
+    # quick: steps large enough that the marginal cost (a difference of two run times) stands above
+    # the timing noise: 256 and 1024 states, one chunk each, are only ~30 ms apart
+    sizes = (512, 2048, 8192) if quick else (2048, 8192, 32768)
     _time_check(wip, 64)
     times = [_time_check(wip, n) for n in sizes]
     rows = []
