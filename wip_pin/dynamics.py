@@ -370,6 +370,29 @@ class ReducedDynamics:
             return accelerations_apart
         return accelerations
 
+    def float_accelerations(
+        self,
+        q: np.ndarray,
+        alpha_dot: float,
+        forward_velocity: float,
+        yaw_rate: float,
+        tau_left: float,
+        tau_right: float,
+    ) -> list[float]:
+        """:attr:`accelerations` with nu and tau as Python floats: [alpha_ddot, v_dot, theta_ddot], unvalidated.
+
+        The floats go into numpy views of ``array.array`` buffers (no array
+        built per call); v = S nu is left in :attr:`velocity`.
+        """
+        nu = self._nu_values
+        nu[0] = alpha_dot
+        nu[1] = forward_velocity
+        nu[2] = yaw_rate
+        tau = self._tau_values
+        tau[0] = tau_left
+        tau[1] = tau_right
+        return self.accelerations(q, self._nu, self._tau).tolist()
+
     def body_accelerations(
         self,
         alpha: float,
@@ -411,14 +434,9 @@ class ReducedDynamics:
                 tau_right=tau_right,
             )
         self._q_values[Q_ALPHA] = alpha
-        nu = self._nu_values
-        nu[0] = alpha_dot
-        nu[1] = forward_velocity
-        nu[2] = yaw_rate
-        tau = self._tau_values
-        tau[0] = tau_left
-        tau[1] = tau_right
-        alpha_ddot, v_dot, theta_ddot = self.accelerations(self._q, self._nu, self._tau).tolist()
+        alpha_ddot, v_dot, theta_ddot = self.float_accelerations(
+            self._q, alpha_dot, forward_velocity, yaw_rate, tau_left, tau_right
+        )
         if not math.isfinite(alpha_ddot + v_dot + theta_ddot):  # finite inputs so large the dynamics overflow
             state = {
                 "alpha_dot": alpha_dot,

@@ -27,7 +27,6 @@ The integrated vector is y = (s, W, int p1_dot, int p2_dot) with s of
 
 from __future__ import annotations
 
-import array
 import math
 from collections.abc import Callable
 from typing import TYPE_CHECKING
@@ -57,7 +56,8 @@ class FloatClosedLoop:
 
     Pinocchio's q and the evaluator's nu and tau are numpy views of
     ``array.array`` buffers, so the floats are written into them item by
-    item, without a list-to-array conversion per call.
+    item, without a list-to-array conversion per call
+    (:meth:`wip_pin.dynamics.ReducedDynamics.float_accelerations`).
 
     Args:
         wip: The robot (its ``reduced_dynamics``: constant A and S).
@@ -70,9 +70,9 @@ class FloatClosedLoop:
         dynamics = wip.reduced_dynamics
         momentum = MomentumEvaluator(wip)
         self.model, self.data = wip.model, wip.data
-        #: The reduced dynamics' evaluator (compiled or Python, :mod:`wip_pin.compiled`); it
-        #: leaves v = S nu in :attr:`velocity`.
-        self.accelerations = dynamics.accelerations
+        #: The reduced dynamics' evaluator on floats (compiled or Python, :mod:`wip_pin.compiled`);
+        #: it leaves v = S nu in :attr:`velocity`.
+        self.accelerations = dynamics.float_accelerations
         self.velocity = dynamics.velocity
         self.wheel_v = tuple(int(i) for i in wip.layout.wheel_v)
         self.G_T = momentum.G_T
@@ -81,10 +81,6 @@ class FloatClosedLoop:
         self.fill_configuration = system.fill_values
         self.q = system.q
         self.torque = torque_function(controller)
-        self._nu_values = array.array("d", bytes(8 * 3))
-        self._nu = np.frombuffer(self._nu_values)
-        self._tau_values = array.array("d", bytes(8 * 2))
-        self._tau = np.frombuffer(self._tau_values)
         self.evaluations = 0
 
     def __call__(self, t: float, y: list[float]) -> list[float]:
@@ -98,14 +94,9 @@ class FloatClosedLoop:
         tau_left, tau_right = self.torque(t, alpha, alpha_dot, forward_velocity, yaw_rate)
         q = self.q
         c, s = self.fill_configuration(q, x, y_position, theta, alpha, phi_left, phi_right)
-        nu = self._nu_values
-        nu[0] = alpha_dot
-        nu[1] = forward_velocity
-        nu[2] = yaw_rate
-        tau = self._tau_values
-        tau[0] = tau_left
-        tau[1] = tau_right
-        alpha_ddot, v_dot, theta_ddot = self.accelerations(q, self._nu, self._tau).tolist()
+        alpha_ddot, v_dot, theta_ddot = self.accelerations(
+            q, alpha_dot, forward_velocity, yaw_rate, tau_left, tau_right
+        )
         velocity = self.velocity
         v = velocity.tolist()
         model, data = self.model, self.data
