@@ -95,16 +95,22 @@ def test_se2_operations_match_pinocchio(rng):
         assert np.allclose([motion.linear[0], motion.linear[1], motion.angular[2]], body[i], atol=EXACT)
 
 
-def test_truth_terms_have_the_declared_units():
-    """Pinocchio is dimensionally consistent: every truth term must scale with its declared units."""
-    params = wip_pin.WipParameters.default()
-    sample = sample_states(5, seed=8)
+def _unit_contexts(params, sample):
+    """The robot's context and one per robot rescaled along each unit axis, as the unit analysis builds them."""
     contexts = [Context(Truth(wip_pin.load_wip(params), sample), UNIT_READING)]
     for axis, factor in enumerate(RESCALE_FACTORS):
         units = [1.0, 1.0, 1.0]
         units[axis] = factor
         scaled = Truth(wip_pin.load_wip(rescale_parameters(params, *units)), rescale_sample(sample, *units))
         contexts.append(Context(scaled, UNIT_READING))
+    return contexts
+
+
+def test_truth_terms_have_the_declared_units():
+    """Pinocchio is dimensionally consistent: every truth term must scale with its declared units."""
+    params = wip_pin.WipParameters.default()
+    sample = sample_states(5, seed=8)
+    contexts = _unit_contexts(params, sample)
     checked = 0
     for entry in REGISTRY.entries:
         evaluations = [entry.terms(ctx, True if entry.has_alternative else False) for ctx in contexts]
@@ -232,12 +238,7 @@ def test_chunks_give_the_residuals_of_one_pass(monkeypatch):
 
 def _printed_term_values(params, sample):
     """(base, scaled, zero) of every printed term of every entry, as the unit analysis measures them."""
-    contexts = [Context(Truth(wip_pin.load_wip(params), sample), UNIT_READING)]
-    for axis, factor in enumerate(RESCALE_FACTORS):
-        units = [1.0, 1.0, 1.0]
-        units[axis] = factor
-        scaled = Truth(wip_pin.load_wip(rescale_parameters(params, *units)), rescale_sample(sample, *units))
-        contexts.append(Context(scaled, UNIT_READING))
+    contexts = _unit_contexts(params, sample)
     out = []
     for entry in REGISTRY.entries:
         evaluations = [entry.terms(ctx, False) for ctx in contexts]
