@@ -10,6 +10,15 @@
 // lower triangle filled, as pin.crba's binding does); nonLinearEffects(q, v); the KKT
 // forwardDynamics(B tau, A, 0, 0) from data.M and data.nle; returns a[nu_index], a new array.
 // The Python binding's argument conversions and the numpy around the three calls are what it saves.
+//
+//   truth_batch(model, data, q, v, shifted, left, right, axle, M, h, g, potential, centers,
+//               center_velocities, axle_velocity, stencil) -> None
+//   energies_batch(model, data, q, v, kinetic, potential) -> None
+//
+// The per-state Pinocchio loops of wip_pin.paper.truth.Truth (__init__ and energies_at): the same
+// C++ functions of libpinocchio_default in the same order as the Python loops call them through
+// the bindings, written into preallocated float64 C-contiguous arrays (every one checked for dtype,
+// shape, contiguity, alignment and, for the outputs, writability before any is touched).
 
 #define PY_SSIZE_T_CLEAN
 #include <Python.h>
@@ -23,6 +32,10 @@
 #include <pinocchio/algorithm/crba.hpp>
 #include <pinocchio/algorithm/rnea.hpp>
 #include <pinocchio/algorithm/contact-dynamics.hpp>
+#include <pinocchio/algorithm/kinematics.hpp>
+#include <pinocchio/algorithm/frames.hpp>
+#include <pinocchio/algorithm/energy.hpp>
+#include <pinocchio/algorithm/check-data.hpp>
 
 #include <boost/python/extract.hpp>
 #include <boost/python/object.hpp>
@@ -36,6 +49,7 @@
 static_assert(EIGEN_MAX_STATIC_ALIGN_BYTES == 16 && EIGEN_MAX_ALIGN_BYTES == 16,
               "Eigen alignment differs from the pin wheel's (16): do not build with -mavx/-march=native");
 static_assert(EIGEN_WORLD_VERSION == 3 && EIGEN_MAJOR_VERSION == 4, "Eigen 3.4.x expected");
+#include <initializer_list>
 #include <new>
 #include <string>
 
@@ -295,9 +309,241 @@ namespace
     return fn;
   }
 
+  // model / data of a call, or false with an exception set; data must be consistent with model
+  // (sizes), since the algorithms index data's vectors by model's joints.
+  bool model_data(PyObject * model_obj, PyObject * data_obj, const pinocchio::Model *& model,
+                  pinocchio::Data *& data)
+  {
+    try
+    {
+      boost::python::extract<const pinocchio::Model &> em(model_obj);
+      boost::python::extract<pinocchio::Data &> ed(data_obj);
+      if (!em.check() || !ed.check())
+      {
+        PyErr_SetString(PyExc_TypeError, "model, data: a pinocchio.Model and a pinocchio.Data");
+        return false;
+      }
+      model = &em();
+      data = &ed();
+    }
+    catch (...)
+    {
+      PyErr_SetString(PyExc_TypeError, "model, data: extraction failed");
+      return false;
+    }
+    if (!pinocchio::checkData(*model, *data))
+    {
+      PyErr_SetString(PyExc_ValueError, "data is not consistent with model");
+      return false;
+    }
+    return true;
+  }
+
+  // The data of obj if it is a float64, C-contiguous, aligned ndarray of exactly these dimensions
+  // (and writable when asked); NULL with a ValueError otherwise.
+  double * checked_array(PyObject * obj, std::initializer_list<npy_intp> dims, bool writable,
+                         const char * name)
+  {
+    std::string shape = "(";
+    for (npy_intp d : dims)
+      shape += std::to_string(d) + ",";
+    shape += ")";
+    if (!PyArray_Check(obj))
+    {
+      PyErr_Format(PyExc_ValueError, "%s: expected a float64 ndarray of shape %s", name, shape.c_str());
+      return NULL;
+    }
+    PyArrayObject * a = reinterpret_cast<PyArrayObject *>(obj);
+    bool ok = PyArray_TYPE(a) == NPY_DOUBLE && PyArray_NDIM(a) == static_cast<int>(dims.size())
+              && PyArray_IS_C_CONTIGUOUS(a) && PyArray_ISALIGNED(a) && (!writable || PyArray_ISWRITEABLE(a));
+    int k = 0;
+    for (npy_intp d : dims)
+    {
+      if (!ok)
+        break;
+      ok = PyArray_DIM(a, k++) == d;
+    }
+    if (!ok)
+    {
+      PyErr_Format(PyExc_ValueError, "%s: expected a %sC-contiguous float64 ndarray of shape %s", name,
+                   writable ? "writable " : "", shape.c_str());
+      return NULL;
+    }
+    return static_cast<double *>(PyArray_DATA(a));
+  }
+
+  // Rows of a 2-d float64 array (its first dimension), or -1 with a ValueError.
+  npy_intp leading_dimension(PyObject * obj, const char * name)
+  {
+    if (!PyArray_Check(obj) || PyArray_NDIM(reinterpret_cast<PyArrayObject *>(obj)) != 2)
+    {
+      PyErr_Format(PyExc_ValueError, "%s: expected a 2-d float64 ndarray", name);
+      return -1;
+    }
+    return PyArray_DIM(reinterpret_cast<PyArrayObject *>(obj), 0);
+  }
+
+  // A frame index of model, or false with an exception set.
+  bool frame_index(PyObject * obj, const pinocchio::Model & model, pinocchio::FrameIndex & out,
+                   const char * name)
+  {
+    const Py_ssize_t i = PyNumber_AsSsize_t(obj, PyExc_OverflowError);
+    if (i == -1 && PyErr_Occurred())
+      return false;
+    if (i < 0 || i >= static_cast<Py_ssize_t>(model.nframes))
+    {
+      PyErr_Format(PyExc_ValueError, "%s: frame index %zd not in range(%d)", name, i, model.nframes);
+      return false;
+    }
+    out = static_cast<pinocchio::FrameIndex>(i);
+    return true;
+  }
+
+  typedef Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> RowMatrixXd;
+
+  // crba as its Python binding: the upper triangle, then the strict lower one from it.
+  inline const Eigen::MatrixXd & crba_symmetric(const pinocchio::Model & model, pinocchio::Data & data,
+                                               const Eigen::Ref<const Eigen::VectorXd> & q)
+  {
+    pinocchio::crba(model, data, q, pinocchio::Convention::LOCAL);
+    data.M.triangularView<Eigen::StrictlyLower>() = data.M.transpose().triangularView<Eigen::StrictlyLower>();
+    return data.M;
+  }
+
+  PyObject * truth_batch(PyObject *, PyObject * const * args, Py_ssize_t nargs)
+  {
+    if (nargs != 16)
+    {
+      PyErr_SetString(PyExc_TypeError,
+                      "truth_batch(model, data, q, v, shifted, left, right, axle, M, h, g, potential, "
+                      "centers, center_velocities, axle_velocity, stencil) takes 16 arguments");
+      return NULL;
+    }
+    const pinocchio::Model * model_ptr;
+    pinocchio::Data * data_ptr;
+    if (!model_data(args[0], args[1], model_ptr, data_ptr))
+      return NULL;
+    const pinocchio::Model & model = *model_ptr;
+    pinocchio::Data & data = *data_ptr;
+    const npy_intp nq = model.nq, nv = model.nv;
+    const npy_intp n = leading_dimension(args[2], "q");
+    if (n < 0)
+      return NULL;
+    pinocchio::FrameIndex frames[3];
+    const double *q, *v, *shifted;
+    double *M, *h, *g, *potential, *centers, *center_velocities, *axle_velocity, *stencil;
+    if (
+      !(q = checked_array(args[2], {n, nq}, false, "q")) || !(v = checked_array(args[3], {n, nv}, false, "v"))
+      || !(shifted = checked_array(args[4], {4, n, nq}, false, "shifted"))
+      || !frame_index(args[5], model, frames[0], "left") || !frame_index(args[6], model, frames[1], "right")
+      || !frame_index(args[7], model, frames[2], "axle")
+      || !(M = checked_array(args[8], {n, nv, nv}, true, "M")) || !(h = checked_array(args[9], {n, nv}, true, "h"))
+      || !(g = checked_array(args[10], {n, nv}, true, "g"))
+      || !(potential = checked_array(args[11], {n}, true, "potential"))
+      || !(centers = checked_array(args[12], {n, 2, 3}, true, "centers"))
+      || !(center_velocities = checked_array(args[13], {n, 2, 3}, true, "center_velocities"))
+      || !(axle_velocity = checked_array(args[14], {n, 3}, true, "axle_velocity"))
+      || !(stencil = checked_array(args[15], {4, n, nv, nv}, true, "stencil")))
+      return NULL;
+    try
+    {
+      const pinocchio::ReferenceFrame world = pinocchio::LOCAL_WORLD_ALIGNED;
+      for (npy_intp i = 0; i < n; ++i)
+      {
+        // the order of the Python loop (wip_pin/paper/truth.py)
+        const Eigen::Map<const Eigen::VectorXd> q_map(q + i * nq, nq), v_map(v + i * nv, nv);
+        const Eigen::Ref<const Eigen::VectorXd> qi(q_map), vi(v_map);
+        Eigen::Map<RowMatrixXd>(M + i * nv * nv, nv, nv) = crba_symmetric(model, data, qi);
+        Eigen::Map<Eigen::VectorXd>(h + i * nv, nv) = pinocchio::nonLinearEffects(model, data, qi, vi);
+        Eigen::Map<Eigen::VectorXd>(g + i * nv, nv) = pinocchio::computeGeneralizedGravity(model, data, qi);
+        pinocchio::forwardKinematics(model, data, qi, vi);
+        potential[i] = pinocchio::computePotentialEnergy(model, data);
+        for (int k = 0; k < 2; ++k)
+          Eigen::Map<Eigen::Vector3d>(centers + (i * 2 + k) * 3) =
+            pinocchio::updateFramePlacement(model, data, frames[k]).translation();
+        for (int k = 0; k < 2; ++k)
+          Eigen::Map<Eigen::Vector3d>(center_velocities + (i * 2 + k) * 3) =
+            pinocchio::getFrameVelocity(model, data, frames[k], world).linear();
+        Eigen::Map<Eigen::Vector3d>(axle_velocity + i * 3) =
+          pinocchio::getFrameVelocity(model, data, frames[2], world).linear();
+        for (npy_intp k = 0; k < 4; ++k)
+        {
+          const Eigen::Map<const Eigen::VectorXd> s_map(shifted + (k * n + i) * nq, nq);
+          const Eigen::Ref<const Eigen::VectorXd> si(s_map);
+          Eigen::Map<RowMatrixXd>(stencil + (k * n + i) * nv * nv, nv, nv) = crba_symmetric(model, data, si);
+        }
+      }
+    }
+    catch (const std::exception & e)
+    {
+      PyErr_SetString(PyExc_ValueError, e.what());
+      return NULL;
+    }
+    catch (...)
+    {
+      PyErr_SetString(PyExc_RuntimeError, "unknown C++ exception");
+      return NULL;
+    }
+    Py_RETURN_NONE;
+  }
+
+  PyObject * energies_batch(PyObject *, PyObject * const * args, Py_ssize_t nargs)
+  {
+    if (nargs != 6)
+    {
+      PyErr_SetString(PyExc_TypeError, "energies_batch(model, data, q, v, kinetic, potential) takes 6 arguments");
+      return NULL;
+    }
+    const pinocchio::Model * model_ptr;
+    pinocchio::Data * data_ptr;
+    if (!model_data(args[0], args[1], model_ptr, data_ptr))
+      return NULL;
+    const pinocchio::Model & model = *model_ptr;
+    pinocchio::Data & data = *data_ptr;
+    const npy_intp nq = model.nq, nv = model.nv;
+    const npy_intp n = leading_dimension(args[2], "q");
+    if (n < 0)
+      return NULL;
+    const double *q, *v;
+    double *kinetic, *potential;
+    if (
+      !(q = checked_array(args[2], {n, nq}, false, "q")) || !(v = checked_array(args[3], {n, nv}, false, "v"))
+      || !(kinetic = checked_array(args[4], {n}, true, "kinetic"))
+      || !(potential = checked_array(args[5], {n}, true, "potential")))
+      return NULL;
+    try
+    {
+      for (npy_intp i = 0; i < n; ++i)
+      {
+        const Eigen::Map<const Eigen::VectorXd> q_map(q + i * nq, nq), v_map(v + i * nv, nv);
+        const Eigen::Ref<const Eigen::VectorXd> qi(q_map), vi(v_map);
+        pinocchio::forwardKinematics(model, data, qi, vi);
+        kinetic[i] = pinocchio::computeKineticEnergy(model, data);
+        potential[i] = pinocchio::computePotentialEnergy(model, data);
+      }
+    }
+    catch (const std::exception & e)
+    {
+      PyErr_SetString(PyExc_ValueError, e.what());
+      return NULL;
+    }
+    catch (...)
+    {
+      PyErr_SetString(PyExc_RuntimeError, "unknown C++ exception");
+      return NULL;
+    }
+    Py_RETURN_NONE;
+  }
+
   PyMethodDef module_methods[] = {
     {"bind", reinterpret_cast<PyCFunction>(reinterpret_cast<void (*)(void)>(bind)), METH_FASTCALL,
      "bind(model, data, S, A, wheel_slots, nu_index, velocity) -> accelerations(q, nu, tau)"},
+    {"truth_batch", reinterpret_cast<PyCFunction>(reinterpret_cast<void (*)(void)>(truth_batch)),
+     METH_FASTCALL,
+     "truth_batch(model, data, q, v, shifted, left, right, axle, M, h, g, potential, centers, "
+     "center_velocities, axle_velocity, stencil) -> None"},
+    {"energies_batch", reinterpret_cast<PyCFunction>(reinterpret_cast<void (*)(void)>(energies_batch)),
+     METH_FASTCALL, "energies_batch(model, data, q, v, kinetic, potential) -> None"},
     {NULL, NULL, 0, NULL}};
 
   PyModuleDef module_def = {PyModuleDef_HEAD_INIT, "_reduced_kkt", NULL, -1, module_methods};

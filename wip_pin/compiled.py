@@ -20,6 +20,13 @@ otherwise:
   to rounding (:data:`SELF_CHECK_TOLERANCE`).
 
 :func:`compiled_status` says which, and why.
+
+The same module holds the per-state Pinocchio loops of the paper check's
+truth (:class:`wip_pin.paper.truth.Truth`: ``truth_batch`` for its
+constructor, ``energies_batch`` for ``energies_at``), the same C++ functions
+in the same order as the Python loops, hence the same floats; they are used
+under the same conditions (:func:`truth_batches`), and ``Truth`` compares
+their first state with its Python loop before taking their results.
 """
 
 from __future__ import annotations
@@ -84,4 +91,25 @@ def bind_compiled(
     return _MODULE.bind(model, data, S, A, wheel_slots, nu_index, velocity)
 
 
-__all__ = ["FORCE_PYTHON_VARIABLE", "SELF_CHECK_TOLERANCE", "bind_compiled", "compiled_status"]
+#: ``truth_batch(model, data, q, v, shifted, left, right, axle, M, h, g, potential, centers,
+#: center_velocities, axle_velocity, stencil)`` (see wip_pin/_reduced_kkt.cpp).
+TruthBatch = Callable[..., None]
+#: ``energies_batch(model, data, q, v, kinetic, potential)``.
+EnergiesBatch = Callable[..., None]
+
+
+def truth_batches() -> tuple[TruthBatch, EnergiesBatch] | None:
+    """The compiled loops of the paper check's truth, or None where they are not to be used.
+
+    None too for a module built before they existed (an install not rebuilt).
+    """
+    if _MODULE is None:
+        return None
+    truth = getattr(_MODULE, "truth_batch", None)
+    energies = getattr(_MODULE, "energies_batch", None)
+    if truth is None or energies is None:
+        return None
+    return truth, energies
+
+
+__all__ = ["FORCE_PYTHON_VARIABLE", "SELF_CHECK_TOLERANCE", "bind_compiled", "compiled_status", "truth_batches"]

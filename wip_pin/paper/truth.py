@@ -33,6 +33,7 @@ from dataclasses import dataclass, replace
 import numpy as np
 import pinocchio as pin
 
+from ..compiled import compiled_status, truth_batches
 from ..constraints import compute_constraint_matrix, compute_distribution_basis, selection_matrix
 from ..coordinates import Q_ALPHA, V_FORWARD, V_LATERAL, V_PITCH, V_YAW
 from ..model import AXLE_FRAME, WipModel, load_wip
@@ -233,40 +234,42 @@ class Truth:
         self.axle_velocity = np.empty((n, 3))
         left, right = wip.wheel_frames.left, wip.wheel_frames.right
         axle_frame = model.getFrameId(AXLE_FRAME)
-        world = pin.LOCAL_WORLD_ALIGNED
         step = PITCH_STENCIL_STEP
         weights = ((-2.0, 1.0), (-1.0, -8.0), (1.0, 8.0), (2.0, -1.0))
-        shifted = []
-        for offset, _ in weights:
-            qs = configurations.copy()
-            qs[:, Q_ALPHA] += offset * step
-            shifted.append(qs)
+        shifted = np.empty((len(weights), n, configurations.shape[1]))
+        for k, (offset, _) in enumerate(weights):
+            shifted[k] = configurations
+            shifted[k][:, Q_ALPHA] += offset * step
         stencil = np.empty((len(weights), n, 6, 6))
-        crba, nle, gravity = pin.crba, pin.nonLinearEffects, pin.computeGeneralizedGravity
-        kinematics, potential = pin.forwardKinematics, pin.computePotentialEnergy
-        frame_placement, frame_velocity = pin.updateFramePlacement, pin.getFrameVelocity
-        # plain names and lists of rows: the loop body is Pinocchio calls and stores only
-        M, h, gravity_torque, energy = self.M, self.h, self.gravity_torque, self.potential
-        centers, center_velocities, axle_velocity = self.wheel_centers, self.wheel_center_velocities, self.axle_velocity
-        q_rows, v_rows = list(configurations), list(self.v)
-        shifted_rows = [list(qs) for qs in shifted]
-        stencil_rows = list(stencil)
-        for i in range(n):
-            qi, vi = q_rows[i], v_rows[i]
-            M[i] = crba(model, data, qi)
-            h[i] = nle(model, data, qi, vi)
-            gravity_torque[i] = gravity(model, data, qi)
-            kinematics(model, data, qi, vi)
-            energy[i] = potential(model, data)  # at the placements of this forward kinematics
-            center = centers[i]
-            center[0] = frame_placement(model, data, left).translation
-            center[1] = frame_placement(model, data, right).translation
-            center_velocity = center_velocities[i]
-            center_velocity[0] = frame_velocity(model, data, left, world).linear
-            center_velocity[1] = frame_velocity(model, data, right, world).linear
-            axle_velocity[i] = frame_velocity(model, data, axle_frame, world).linear
-            for rows, out in zip(shifted_rows, stencil_rows, strict=True):
-                out[i] = crba(model, data, rows[i])
+        frames = (left, right, axle_frame)
+        outputs = (
+            self.M,
+            self.h,
+            self.gravity_torque,
+            self.potential,
+            self.wheel_centers,
+            self.wheel_center_velocities,
+            self.axle_velocity,
+            stencil,
+        )
+        batches = truth_batches()
+        #: Which loop computed the Pinocchio quantities ("compiled" or "python") and why.
+        self.backend, self.backend_reason = "python", compiled_status()[1]
+        if batches is None and compiled_status()[0]:
+            self.backend_reason = "the compiled module has no truth_batch (built before it: rebuild)"
+        if batches is not None:
+            # the first state through the bindings too, to compare; before the batch, so that
+            # Pinocchio's data ends as the Python loop leaves it
+            first = tuple(np.empty_like(out[:1]) for out in outputs[:-1]) + (np.empty_like(stencil[:, :1]),)
+            python_truth_loop(model, data, self.q[:1], self.v[:1], shifted[:, :1], frames, first)
+            batches[0](model, data, self.q, self.v, shifted, *frames, *outputs)
+            got = tuple(out[:1] for out in outputs[:-1]) + (stencil[:, :1],)
+            if _same(first, got):
+                self.backend = "compiled"
+            else:
+                self.backend_reason = _DIFFERS
+        if self.backend == "python":
+            python_truth_loop(model, data, self.q, self.v, shifted, frames, outputs)
         # five-point stencil, summed in the order of the weights
         acc = np.zeros((n, 6, 6))
         for (_, weight), M_shifted in zip(weights, stencil, strict=True):
@@ -306,16 +309,17 @@ class Truth:
             model, data = self.wip.model, self.wip.data
             n = len(configurations)
             kinetic, potential = np.empty(n), np.empty(n)
-            kinematics, kinetic_energy, potential_energy = (
-                pin.forwardKinematics,
-                pin.computeKineticEnergy,
-                pin.computePotentialEnergy,
-            )
-            # one forward kinematics per state; both energies read its placements and velocities
-            for i, (q, v) in enumerate(zip(list(configurations), list(velocities), strict=True)):
-                kinematics(model, data, q, v)
-                kinetic[i] = kinetic_energy(model, data)
-                potential[i] = potential_energy(model, data)
+            batches = truth_batches()
+            compiled = False
+            if batches is not None:
+                q = np.ascontiguousarray(configurations, dtype=np.float64)
+                v = np.ascontiguousarray(velocities, dtype=np.float64)
+                first = (np.empty(min(n, 1)), np.empty(min(n, 1)))
+                python_energies_loop(model, data, q[:1], v[:1], first)  # to compare, as in __init__
+                batches[1](model, data, q, v, kinetic, potential)
+                compiled = _same(first, (kinetic[:1], potential[:1]))
+            if not compiled:
+                python_energies_loop(model, data, configurations, velocities, (kinetic, potential))
             self._energies[key] = (kinetic, potential - self.potential_upright)
         return self._energies[key]
 
@@ -367,6 +371,67 @@ class Truth:
                 selection_matrix(self.wip, name, wheel_angles),
             )
         return self.shared[key]
+
+
+def python_truth_loop(model, data, configurations, velocities, shifted, frames, outputs) -> None:
+    """The per-state Pinocchio calls of :class:`Truth` through the bindings, into ``outputs``.
+
+    ``outputs`` = (M, h, gravity_torque, potential, wheel_centers,
+    wheel_center_velocities, axle_velocity, stencil), shaped as in
+    ``Truth``; the compiled ``truth_batch`` (wip_pin/_reduced_kkt.cpp) makes
+    the same calls in the same order.
+    """
+    left, right, axle_frame = frames
+    M, h, gravity_torque, energy, centers, center_velocities, axle_velocity, stencil = outputs
+    n = len(configurations)
+    world = pin.LOCAL_WORLD_ALIGNED
+    crba, nle, gravity = pin.crba, pin.nonLinearEffects, pin.computeGeneralizedGravity
+    kinematics, potential = pin.forwardKinematics, pin.computePotentialEnergy
+    frame_placement, frame_velocity = pin.updateFramePlacement, pin.getFrameVelocity
+    # plain names and lists of rows: the loop body is Pinocchio calls and stores only
+    q_rows, v_rows = list(configurations), list(velocities)
+    shifted_rows = [list(qs) for qs in shifted]
+    stencil_rows = list(stencil)
+    for i in range(n):
+        qi, vi = q_rows[i], v_rows[i]
+        M[i] = crba(model, data, qi)
+        h[i] = nle(model, data, qi, vi)
+        gravity_torque[i] = gravity(model, data, qi)
+        kinematics(model, data, qi, vi)
+        energy[i] = potential(model, data)  # at the placements of this forward kinematics
+        center = centers[i]
+        center[0] = frame_placement(model, data, left).translation
+        center[1] = frame_placement(model, data, right).translation
+        center_velocity = center_velocities[i]
+        center_velocity[0] = frame_velocity(model, data, left, world).linear
+        center_velocity[1] = frame_velocity(model, data, right, world).linear
+        axle_velocity[i] = frame_velocity(model, data, axle_frame, world).linear
+        for rows, out in zip(shifted_rows, stencil_rows, strict=True):
+            out[i] = crba(model, data, rows[i])
+
+
+def python_energies_loop(model, data, configurations, velocities, outputs) -> None:
+    """Kinetic and potential energy per state through the bindings, into ``outputs`` = (kinetic, potential)."""
+    kinetic, potential = outputs
+    kinematics, kinetic_energy, potential_energy = (
+        pin.forwardKinematics,
+        pin.computeKineticEnergy,
+        pin.computePotentialEnergy,
+    )
+    # one forward kinematics per state; both energies read its placements and velocities
+    for i, (q, v) in enumerate(zip(list(configurations), list(velocities), strict=True)):
+        kinematics(model, data, q, v)
+        kinetic[i] = kinetic_energy(model, data)
+        potential[i] = potential_energy(model, data)
+
+
+def _same(python: tuple[np.ndarray, ...], compiled: tuple[np.ndarray, ...]) -> bool:
+    """Whether the compiled loop's outputs equal the Python loop's, to the bit."""
+    return all(np.array_equal(p, c, equal_nan=True) for p, c in zip(python, compiled, strict=True))
+
+
+#: Why a compiled loop was not taken although available.
+_DIFFERS = "compiled truth loop differs from the Python loop at the first state"
 
 
 def configurations_from_paper(layout, x, y, theta, alpha, phi1, phi2, wheel_angles: str) -> np.ndarray:
