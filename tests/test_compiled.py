@@ -26,6 +26,12 @@ ROUNDING = 1e-12
 PROJECTION_AGREEMENT = 1e-10
 
 
+def _skip_if_python_was_asked_for():
+    """With WIP_PIN_PYTHON_KKT=1 the Python paths were asked for: the compiled ones are not there to test."""
+    if os.environ.get(FORCE_PYTHON_VARIABLE) == "1":
+        pytest.skip(f"{FORCE_PYTHON_VARIABLE}=1 asks for the Python evaluator")
+
+
 def _nu(wip, v):
     return v[list(wip.reduced_dynamics._nu_index)]
 
@@ -41,6 +47,7 @@ def test_the_compiled_evaluator_is_built_and_used(wip):
 
 
 def test_compiled_equals_the_python_evaluator(wip, rng):
+    _skip_if_python_was_asked_for()
     dynamics = wip.reduced_dynamics
     if dynamics.backend != "compiled":
         pytest.fail(f"not compiled: {dynamics.backend_reason}")
@@ -60,6 +67,7 @@ def test_compiled_equals_the_python_evaluator(wip, rng):
 
 
 def test_compiled_takes_views_lists_and_refuses_wrong_sizes(default_wip, rng):
+    _skip_if_python_was_asked_for()
     dynamics = default_wip.reduced_dynamics
     q, v, tau = random_state(default_wip, rng)
     nu = _nu(default_wip, v)
@@ -162,8 +170,7 @@ def _batches():
 def test_truth_batch_equals_the_python_loop_to_the_bit(wip, rng):
     from wip_pin.paper.truth import python_truth_loop
 
-    if os.environ.get(FORCE_PYTHON_VARIABLE) == "1":
-        pytest.skip(f"{FORCE_PYTHON_VARIABLE}=1")
+    _skip_if_python_was_asked_for()
     truth_batch, _ = _batches()
     q, v, shifted, frames = _truth_inputs(wip, rng, 150)
     n = q.shape[0]
@@ -179,8 +186,7 @@ def test_truth_batch_equals_the_python_loop_to_the_bit(wip, rng):
 def test_energies_batch_equals_the_python_loop_to_the_bit(wip, rng):
     from wip_pin.paper.truth import python_energies_loop
 
-    if os.environ.get(FORCE_PYTHON_VARIABLE) == "1":
-        pytest.skip(f"{FORCE_PYTHON_VARIABLE}=1")
+    _skip_if_python_was_asked_for()
     _, energies_batch = _batches()
     q, v, _, _ = _truth_inputs(wip, rng, 150)
     n = q.shape[0]
@@ -239,8 +245,7 @@ def test_a_compiled_truth_loop_that_disagrees_is_not_used(default_wip, monkeypat
 
 
 def test_the_compiled_truth_loops_refuse_bad_arrays(default_wip, rng):
-    if os.environ.get(FORCE_PYTHON_VARIABLE) == "1":
-        pytest.skip(f"{FORCE_PYTHON_VARIABLE}=1")
+    _skip_if_python_was_asked_for()
     truth_batch, energies_batch = _batches()
     model, data = default_wip.model, default_wip.data
     q, v, shifted, frames = _truth_inputs(default_wip, rng, 4)
