@@ -494,13 +494,20 @@ def bench_replay_export(params: WipParameters, quick: bool = False) -> list[Benc
 # -- scaling -----------------------------------------------------------------------
 
 
+#: Runs of the check per size in the scaling figure; the least is kept.
+SCALING_REPEATS = 2
+
+
 def bench_check_scaling(wip: WipModel, quick: bool = False) -> list[BenchRow]:
     """Cost of the check against the number of states: marginal cost per state at growing sizes."""
     # quick: steps large enough that the marginal cost (a difference of two run times) stands above
     # the timing noise: 256 and 1024 states, one chunk each, are only ~30 ms apart
     sizes = (512, 2048, 8192) if quick else (2048, 8192, 32768)
     _time_check(wip, 64)
-    times = [_time_check(wip, n) for n in sizes]
+    # the least of two runs per size: a marginal cost is a difference of run times, and one pause in
+    # the smaller run (a garbage collection, another process) can swamp it: a full test-suite run once
+    # read a negative one
+    times = [min(_time_check(wip, n) for _ in range(SCALING_REPEATS)) for n in sizes]
     rows = []
     marginal = []
     for k in range(1, len(sizes)):
