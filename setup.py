@@ -60,7 +60,7 @@ def extensions() -> list[Extension]:
                 ("BOOST_FUSION_INVOKE_MAX_ARITY", "12"),
                 ("NDEBUG", None),
             ],
-            extra_compile_args=["-std=c++17", "-O2", "-fvisibility=hidden", "-Wno-deprecated-declarations"],
+            extra_compile_args=["-std=c++17", "-O2", "-g0", "-fvisibility=hidden", "-Wno-deprecated-declarations"],
             # at run time the libraries are those the import of pinocchio already loaded (same
             # soname); failing that, the environment's site-packages/cmeel.prefix/lib
             runtime_library_dirs=["$ORIGIN/../cmeel.prefix/lib"],

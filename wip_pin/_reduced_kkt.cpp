@@ -201,6 +201,36 @@ namespace
     return true;
   }
 
+  // model / data of a call, or false with an exception set; data must be consistent with model
+  // (sizes), since the algorithms index data's vectors by model's joints.
+  bool model_data(PyObject * model_obj, PyObject * data_obj, const pinocchio::Model *& model,
+                  pinocchio::Data *& data)
+  {
+    try
+    {
+      boost::python::extract<const pinocchio::Model &> em(model_obj);
+      boost::python::extract<pinocchio::Data &> ed(data_obj);
+      if (!em.check() || !ed.check())
+      {
+        PyErr_SetString(PyExc_TypeError, "model, data: a pinocchio.Model and a pinocchio.Data");
+        return false;
+      }
+      model = &em();
+      data = &ed();
+    }
+    catch (...)
+    {
+      PyErr_SetString(PyExc_TypeError, "model, data: extraction failed");
+      return false;
+    }
+    if (!pinocchio::checkData(*model, *data))
+    {
+      PyErr_SetString(PyExc_ValueError, "data is not consistent with model");
+      return false;
+    }
+    return true;
+  }
+
   PyObject * bind(PyObject *, PyObject * const * args, Py_ssize_t nargs)
   {
     if (nargs != 7)
@@ -210,23 +240,8 @@ namespace
     }
     const pinocchio::Model * model;
     pinocchio::Data * data;
-    try
-    {
-      boost::python::extract<const pinocchio::Model &> em(args[0]);
-      boost::python::extract<pinocchio::Data &> ed(args[1]);
-      if (!em.check() || !ed.check())
-      {
-        PyErr_SetString(PyExc_TypeError, "model, data: a pinocchio.Model and a pinocchio.Data");
-        return NULL;
-      }
-      model = &em();
-      data = &ed();
-    }
-    catch (...)
-    {
-      PyErr_SetString(PyExc_TypeError, "model, data: extraction failed");
+    if (!model_data(args[0], args[1], model, data))
       return NULL;
-    }
     State * st = PyObject_New(State, &StateType);
     if (!st)
       return NULL;
@@ -309,35 +324,6 @@ namespace
     return fn;
   }
 
-  // model / data of a call, or false with an exception set; data must be consistent with model
-  // (sizes), since the algorithms index data's vectors by model's joints.
-  bool model_data(PyObject * model_obj, PyObject * data_obj, const pinocchio::Model *& model,
-                  pinocchio::Data *& data)
-  {
-    try
-    {
-      boost::python::extract<const pinocchio::Model &> em(model_obj);
-      boost::python::extract<pinocchio::Data &> ed(data_obj);
-      if (!em.check() || !ed.check())
-      {
-        PyErr_SetString(PyExc_TypeError, "model, data: a pinocchio.Model and a pinocchio.Data");
-        return false;
-      }
-      model = &em();
-      data = &ed();
-    }
-    catch (...)
-    {
-      PyErr_SetString(PyExc_TypeError, "model, data: extraction failed");
-      return false;
-    }
-    if (!pinocchio::checkData(*model, *data))
-    {
-      PyErr_SetString(PyExc_ValueError, "data is not consistent with model");
-      return false;
-    }
-    return true;
-  }
 
   // The data of obj if it is a float64, C-contiguous, aligned ndarray of exactly these dimensions
   // (and writable when asked); NULL with a ValueError otherwise.
