@@ -108,18 +108,6 @@ def test_a_compiled_evaluator_that_disagrees_is_not_used(default_wip, monkeypatc
     assert dynamics.accelerations is dynamics.python_accelerations
 
 
-def test_the_python_evaluator_can_be_forced():
-    code = (
-        "import wip_pin\n"
-        "d = wip_pin.load_wip(wip_pin.WipParameters.default()).reduced_dynamics\n"
-        "print(d.backend, '|', d.backend_reason)\n"
-        "print(d.accelerations is d.python_accelerations)\n"
-    )
-    env = {**os.environ, FORCE_PYTHON_VARIABLE: "1"}
-    out = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True, check=True).stdout
-    assert out.splitlines() == [f"python | {FORCE_PYTHON_VARIABLE}=1", "True"]
-
-
 # --- the compiled loops of the paper check's truth (truth_batch, energies_batch) ---------------
 
 #: Stencil offsets of wip_pin.paper.truth.Truth (its weights' first entries) [steps].
@@ -311,15 +299,20 @@ def test_the_compiled_truth_loops_refuse_bad_arrays(default_wip, rng):
         energies_batch(model, data, q, v, kinetic)
 
 
-def test_the_python_truth_loops_can_be_forced():
+def test_the_python_paths_can_be_forced():
+    """WIP_PIN_PYTHON_KKT=1 (read at import): the Python evaluator and the Python truth loops, saying why."""
     code = (
         "import wip_pin\n"
         "from wip_pin.compiled import truth_batches\n"
         "from wip_pin.paper.truth import Truth, sample_states\n"
-        "t = Truth(wip_pin.load_wip(wip_pin.WipParameters.default()), sample_states(8, seed=1))\n"
+        "wip = wip_pin.load_wip(wip_pin.WipParameters.default())\n"
+        "d = wip.reduced_dynamics\n"
+        "print(d.backend, '|', d.backend_reason)\n"
+        "print(d.accelerations is d.python_accelerations)\n"
+        "t = Truth(wip, sample_states(8, seed=1))\n"
         "print(t.backend, '|', t.backend_reason)\n"
         "print(truth_batches() is None)\n"
     )
     env = {**os.environ, FORCE_PYTHON_VARIABLE: "1"}
     out = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True, check=True).stdout
-    assert out.splitlines() == [f"python | {FORCE_PYTHON_VARIABLE}=1", "True"]
+    assert out.splitlines() == [f"python | {FORCE_PYTHON_VARIABLE}=1", "True"] * 2
