@@ -43,8 +43,6 @@ from .model import WipModel
 if TYPE_CHECKING:
     from .simulate import PinocchioReducedSystem
 
-#: Index of alpha in the integrated state (see :data:`wip_pin.simulate.STATE_NAMES`).
-STATE_ALPHA = 3
 #: Length of the system's state (x, y, theta, alpha, phi_left, phi_right, alpha_dot, v, theta_dot).
 SYSTEM_STATES = 9
 
@@ -64,11 +62,13 @@ class FloatClosedLoop:
         system: Its :class:`wip_pin.simulate.PinocchioReducedSystem`, whose
             ``fill_values`` writes q (the same q as the general path).
         controller: The torque law.
+        momentum: The robot's momentum evaluator (its generators and gravity pairing).
     """
 
-    def __init__(self, wip: WipModel, system: PinocchioReducedSystem, controller: Controller):
+    def __init__(
+        self, wip: WipModel, system: PinocchioReducedSystem, controller: Controller, momentum: MomentumEvaluator
+    ):
         dynamics = wip.reduced_dynamics
-        momentum = MomentumEvaluator(wip)
         self.model, self.data = wip.model, wip.data
         #: The reduced dynamics' evaluator on floats (compiled or Python, :mod:`wip_pin.compiled`);
         #: it leaves v = S nu in :attr:`velocity`.

@@ -278,13 +278,12 @@ class PinocchioReducedSystem:
         Leaves the configuration of ``state`` in :attr:`q` and its velocity
         S nu in ``self.dynamics.velocity`` (reused buffers).
         """
-        q = self.fill_configuration(self.q, state)
+        c, s = self.fill_values(self.q, *state[:S_ALPHA_DOT].tolist())
         dynamics = self.dynamics
-        nu_dot = dynamics.accelerations(q, state[S_ALPHA_DOT:], tau)
+        nu_dot = dynamics.accelerations(self.q, state[S_ALPHA_DOT:], tau)
         v = dynamics.velocity.tolist()
         forward, lateral, yaw, pitch = v[V_FORWARD], v[V_LATERAL], v[V_YAW], v[V_PITCH]
         left, right = self._wheel_v
-        c, s = self.heading_cos_sin()
         out = np.empty(9)
         out[:S_ALPHA_DOT] = (c * forward - s * lateral, s * forward + c * lateral, yaw, pitch, v[left], v[right])
         out[S_ALPHA_DOT:] = nu_dot
@@ -303,11 +302,6 @@ class PinocchioReducedSystem:
             else:
                 q[:, index] = states[:, column]
         return q
-
-    def heading_cos_sin(self) -> tuple[float, float]:
-        """(cos theta, sin theta) of the last configuration filled [-]."""
-        values = self._values
-        return values[2], values[3]
 
     def pitch(self, state: np.ndarray) -> float:
         """Alpha [rad]."""
@@ -392,7 +386,7 @@ class ClosedLoop:
         #: (:mod:`wip_pin.float_loop`): RK4's hot loop, and what this call
         #: evaluates; None for other systems.
         self.float_field = (
-            FloatClosedLoop(wip, system, controller)
+            FloatClosedLoop(wip, system, controller, self.momentum)
             if isinstance(system, PinocchioReducedSystem) and system.wip is wip
             else None
         )
@@ -458,7 +452,7 @@ def integrate_rk4(
     report_every = max(1, (n - 1) // 200)
     float_field = getattr(f, "float_field", None)
     if float_field is not None and clear_pitch is not None:
-        return _integrate_rk4_floats(f, float_field, clearance, clear_pitch, s0, times, progress)
+        return _integrate_rk4_floats(f, float_field, clearance, clear_pitch, s0, times, progress, report_every)
     states = np.empty((n, s0.shape[0]))
     states[0] = s0
     for k in range(n - 1):
@@ -487,11 +481,11 @@ def _integrate_rk4_floats(
     s0: np.ndarray,
     times: np.ndarray,
     progress: Callable[[float], None] | None,
+    report_every: int,
 ) -> tuple[np.ndarray, np.ndarray, GroundContact | None]:
     """:func:`integrate_rk4` on lists of floats; a ground contact is bisected with the array field ``f``."""
     grid = times.tolist()
     n = len(grid)
-    report_every = max(1, (n - 1) // 200)
     lo, hi = clear_pitch
     s = s0.tolist()
     rows = [s]
