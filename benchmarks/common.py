@@ -1,7 +1,7 @@
-"""Common entry point of the benchmark scripts: run some groups of wip_pin.bench, print one table.
+"""Common entry point of the benchmark scripts: run some groups of wip_pin.bench.suite, print one table.
 
 Each script in this folder is a thin wrapper: ``main(["reduced"])`` runs that
-group of :data:`wip_pin.bench.GROUPS` with ``--quick`` / ``--json FILE`` and
+group of :data:`wip_pin.bench.suite.GROUPS` with ``--quick`` / ``--json FILE`` and
 prints the same table as ``wip-pin bench --only GROUP``.
 """
 
@@ -11,7 +11,7 @@ import argparse
 import json
 import sys
 
-from wip_pin.bench import run_benchmarks
+from wip_pin.bench.suite import run_benchmarks
 
 
 def main(groups: list[str], description: str, argv: list[str] | None = None) -> int:

@@ -8,7 +8,7 @@ Run: ``python benchmarks/replay_export.py [--repeat N]``. Prints the CPU, then
 one row per case: frames, file size, and the export's wall time (best and
 median of N runs; the first run, which also imports and warms caches, is
 reported apart). The trajectory and the measurement are
-``wip_pin.bench.circle_trajectory`` and ``measure_export``, which
+``wip_pin.bench.suite.circle_trajectory`` and ``measure_export``, which
 ``wip-pin bench`` also runs (its replay rows are the first case here).
 """
 
@@ -21,10 +21,10 @@ import tempfile
 from pathlib import Path
 
 import wip_pin
-from wip_pin.bench import REPLAY_SIZE_TARGET as TARGET_MEGABYTES
-from wip_pin.bench import REPLAY_TIME_TARGET as TARGET_SECONDS
-from wip_pin.bench import circle_trajectory, measure_export
-from wip_pin.timing import cpu_model
+from wip_pin.bench.suite import REPLAY_SIZE_TARGET as TARGET_MEGABYTES
+from wip_pin.bench.suite import REPLAY_TIME_TARGET as TARGET_SECONDS
+from wip_pin.bench.suite import circle_trajectory, measure_export
+from wip_pin.bench.timing import cpu_model
 from wip_pin.viewer import SceneOptions
 
 

@@ -10,7 +10,7 @@ from __future__ import annotations
 import numpy as np
 
 import wip_pin
-from wip_pin.parameters import box_inertia
+from wip_pin.robot.parameters import box_inertia
 
 #: Range of pitch angles drawn in random states [rad] (the check's range).
 ALPHA_RANGE = 1.2

@@ -182,7 +182,7 @@ def _trajectory(wip):
 
 
 def test_every_api_writer_goes_through_atomic_output(tmp_path, monkeypatch, default_wip):
-    from wip_pin.plotting import write_plot
+    from wip_pin.simulation.plotting import write_plot
     from wip_pin.viewer import export_html
 
     trajectory = _trajectory(default_wip)

@@ -18,10 +18,8 @@ import pytest
 from robots import relative_difference
 
 import wip_pin
-from wip_pin.bench import GROUPS
-from wip_pin.cli import main
-from wip_pin.constraints import compute_constraint_matrix
-from wip_pin.rolling import (
+from wip_pin.bench.suite import GROUPS
+from wip_pin.bench.tiago_rolling import (
     RollingDynamics,
     RollingWheel,
     compute_projected_accelerations,
@@ -29,7 +27,9 @@ from wip_pin.rolling import (
     compute_rolling_drift,
     load_tiago_rolling,
 )
-from wip_pin.timing import compare_interleaved, cpu_model
+from wip_pin.bench.timing import compare_interleaved, cpu_model
+from wip_pin.cli import main
+from wip_pin.engine.constraints import compute_constraint_matrix
 
 #: KKT solve against the explicit projection on TIAGo (nv 51): both direct
 #: solves of well-conditioned systems, they agree to ~1e-14 relative.
@@ -166,7 +166,7 @@ def test_tiago_wheels_roll_on_the_ground(tiago):
 
 
 def test_generic_rolling_rows_match_the_core_constraints(wip, rng):
-    """On the WIP, the generic wheel-frame construction spans the same rows as wip_pin.constraints."""
+    """On the WIP, the generic wheel-frame construction spans the same rows as wip_pin.engine.constraints."""
     structure = wip.structure
     wheels = [
         RollingWheel(wip.wheel_frames.left, structure.left.axis_in_joint, wip.wheel_radius),

@@ -9,10 +9,10 @@ from matplotlib import image
 
 import wip_pin
 from wip_pin.cli import main
-from wip_pin.plotting import FIGURE_DPI, FIGURE_SIZE
 from wip_pin.progress import ProgressBar
-from wip_pin.scenarios import get_scenario, run_scenario
-from wip_pin.trajectory import load_trajectory
+from wip_pin.simulation.plotting import FIGURE_DPI, FIGURE_SIZE
+from wip_pin.simulation.scenarios import get_scenario, run_scenario
+from wip_pin.simulation.trajectory import load_trajectory
 
 #: Panels of the figure: 4 rows by 2 columns; the last one holds the text summary.
 PANEL_GRID = (4, 2)

@@ -6,7 +6,7 @@ import pytest
 from robots import random_state
 
 import wip_pin
-from wip_pin.constraints import compute_contact_rows
+from wip_pin.engine.constraints import compute_contact_rows
 
 #: Agreement of Jacobians computed two ways, to rounding [-] (entries are O(1)).
 JACOBIAN_TOLERANCE = 1e-12
@@ -108,7 +108,7 @@ def test_basis_spans_the_kernel(wip, rng, basis, wheel_angles):
         S = wip_pin.compute_distribution_basis(wip, q, basis, wheel_angles)
         assert np.max(np.abs(A @ S)) < JACOBIAN_TOLERANCE * np.max(np.abs(S))
         assert np.linalg.matrix_rank(S) == 3
-        E = wip_pin.constraints.selection_matrix(wip, basis, wheel_angles)
+        E = wip_pin.engine.constraints.selection_matrix(wip, basis, wheel_angles)
         np.testing.assert_allclose(E @ S, np.eye(3), atol=JACOBIAN_TOLERANCE)
 
 

@@ -8,7 +8,9 @@ import scipy.linalg
 from robots import ROBOTS, relative_difference
 
 import wip_pin
-from wip_pin.control import (
+from wip_pin.engine.coordinates import V_FORWARD, V_PITCH, V_YAW
+from wip_pin.engine.dynamics import body_state
+from wip_pin.simulation.control import (
     TORQUE_LIMIT_HOLD_TILT,
     LqrController,
     LqrWeights,
@@ -19,9 +21,7 @@ from wip_pin.control import (
     design_lqr,
     linearise_upright,
 )
-from wip_pin.coordinates import V_FORWARD, V_PITCH, V_YAW
-from wip_pin.dynamics import body_state
-from wip_pin.scenarios import (
+from wip_pin.simulation.scenarios import (
     EIGHT_RADIUS,
     ROBUSTNESS_FACTOR,
     ROBUSTNESS_FIELDS,
@@ -200,7 +200,7 @@ def test_a_weak_motor_fails_the_recovery(default_wip):
 
 
 def test_a_free_run_is_measured_but_not_judged(default_wip):
-    from wip_pin.scenarios import free_scenario
+    from wip_pin.simulation.scenarios import free_scenario
 
     scenario = free_scenario(0.1, 2.0, "lqr", 0.2, 0.0)
     trajectory, result = run_scenario(default_wip, scenario)

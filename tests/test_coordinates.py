@@ -5,7 +5,7 @@ import pinocchio as pin
 import pytest
 
 import wip_pin
-from wip_pin.coordinates import rates_matrix
+from wip_pin.engine.coordinates import rates_matrix
 
 
 @pytest.mark.parametrize("wheel_angles", wip_pin.WHEEL_ANGLE_CONVENTIONS)

@@ -7,9 +7,9 @@ from robots import segway_parameters
 
 import wip_pin
 from wip_pin.cli import main
-from wip_pin.crosscheck import CorrectedCase2System, compare_with_case2
 from wip_pin.paper.corrected_systems import Case2Constants
-from wip_pin.scenarios import get_scenario, run_scenario
+from wip_pin.simulation.scenarios import get_scenario, run_scenario
+from wip_pin.simulation.second_model import CorrectedCase2System, compare_with_case2
 
 #: Adaptive runs at rtol 1e-10, atol 1e-12 (DOP853, sampled every 10 ms): two
 #: integrations of different state variables agree to ~1e-9 in position and

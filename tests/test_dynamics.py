@@ -6,7 +6,7 @@ import pytest
 from robots import random_state, relative_difference
 
 import wip_pin
-from wip_pin.dynamics import body_state
+from wip_pin.engine.dynamics import body_state
 
 #: Projection vs KKT agreement [-]: both are direct solves of well-conditioned
 #: systems (cond(M) < 1e6 for our robots), so they agree to ~1e-13; the
@@ -148,7 +148,7 @@ def test_bases_give_the_same_motion(wip, rng, basis):
 
 def test_momenta_are_derivatives_of_the_kinetic_energy(wip, rng):
     """p_i = d/ds T(q, v + s (xi_i)_Q) at s = 0, by central differences of Pinocchio's T."""
-    from wip_pin.dynamics import compute_group_generators
+    from wip_pin.engine.dynamics import compute_group_generators
 
     step = 1e-4  # T is quadratic in s: central differences are exact up to rounding
     for _ in range(30):
@@ -164,7 +164,7 @@ def test_momenta_are_derivatives_of_the_kinetic_energy(wip, rng):
 
 def test_generators_are_the_papers_vector_fields(wip, rng):
     """(xi_1)_Q: both wheels +1 rad/s, forward r; (xi_2)_Q: yaw 1 rad/s, wheels -+d/(2r)."""
-    from wip_pin.dynamics import compute_group_generators
+    from wip_pin.engine.dynamics import compute_group_generators
 
     q, _, _ = random_state(wip, rng)
     xi = compute_group_generators(wip, q)
@@ -215,7 +215,7 @@ def test_momentum_rates_match_differences_along_the_motion(wip, rng):
             return wip_pin.compute_nonholonomic_momenta(wip, qs, v + s * a)
 
         fd = (momenta(step) - momenta(-step)) / (2 * step)
-        rates = wip_pin.dynamics.compute_momentum_rates(wip, q, v, tau)
+        rates = wip_pin.engine.dynamics.compute_momentum_rates(wip, q, v, tau)
         np.testing.assert_allclose(rates, fd, rtol=1e-6, atol=1e-7 * (1 + np.abs(fd).max()))
 
 
@@ -226,7 +226,7 @@ def test_momentum_rates_match_differences_along_the_motion(wip, rng):
         (lambda w, q: wip_pin.compute_kkt_dynamics(w, q, np.zeros(5), np.zeros(2)), "'v'"),
         (lambda w, q: wip_pin.compute_constrained_dynamics(w, q, np.zeros(6), np.zeros(3)), "'tau'"),
         (lambda w, q: wip_pin.compute_nonholonomic_momenta(w, q, np.full(6, np.nan)), "finite"),
-        (lambda w, q: wip_pin.dynamics.compute_momentum_rates(w, q, np.zeros(6), np.array(["a", "b"])), "'tau'"),
+        (lambda w, q: wip_pin.engine.dynamics.compute_momentum_rates(w, q, np.zeros(6), np.array(["a", "b"])), "'tau'"),
     ],
 )
 def test_wrong_vectors_are_state_errors_not_pinocchio_errors(default_wip, call, message):

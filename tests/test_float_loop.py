@@ -1,6 +1,6 @@
 """The simulator's fast paths against the general ones they replace in the hot loop.
 
-The float field (:mod:`wip_pin.float_loop`), the KKT solve from crba and
+The float field (:mod:`wip_pin.simulation.float_loop`), the KKT solve from crba and
 nonLinearEffects, the vectorised configurations and torques, and the
 gravity term the momentum rates leave out: each is compared with the
 slower computation it stands for, on random states.
@@ -12,7 +12,8 @@ import pytest
 from robots import random_state, relative_difference
 
 import wip_pin
-from wip_pin.control import (
+from wip_pin.engine.dynamics import compute_kkt_dynamics, compute_momentum_rates
+from wip_pin.simulation.control import (
     SpeedProfile,
     ZeroTorque,
     compute_torque_limit,
@@ -20,10 +21,9 @@ from wip_pin.control import (
     sample_torques,
     torque_function,
 )
-from wip_pin.dynamics import compute_kkt_dynamics, compute_momentum_rates
-from wip_pin.float_loop import rk4_step_floats
-from wip_pin.invariants import MomentumEvaluator
-from wip_pin.simulate import (
+from wip_pin.simulation.float_loop import rk4_step_floats
+from wip_pin.simulation.invariants import MomentumEvaluator
+from wip_pin.simulation.simulate import (
     STATE_NAMES,
     ClosedLoop,
     InitialState,
@@ -188,7 +188,7 @@ def test_gravity_is_left_out_only_where_its_pairing_vanishes(default_wip, rng):
 
 def test_the_evaluator_for_non_adjacent_wheel_slots_agrees(wip, rng):
     """The closure that writes B tau slot by slot (wheel joints apart in v) equals the one that writes a view."""
-    from wip_pin.dynamics import ReducedDynamics
+    from wip_pin.engine.dynamics import ReducedDynamics
 
     dynamics = ReducedDynamics(wip)
     assert dynamics._wheel_slice is not None  # the WIP's wheels are adjacent: the view path is the default

@@ -36,8 +36,8 @@ from wip_pin.paper.check import ReadingResult
 from wip_pin.paper.entry import HOLDS_TOLERANCE, Entry
 from wip_pin.paper.readings import ALL_READINGS
 from wip_pin.paper.report import report_to_json
-from wip_pin.simulate import InitialState, SimulationError, SimulationOptions, simulate
-from wip_pin.trajectory import load_trajectory
+from wip_pin.simulation.simulate import InitialState, SimulationError, SimulationOptions, simulate
+from wip_pin.simulation.trajectory import load_trajectory
 
 #: The issue's long run [s], and the step used for it [s] (a fall lasts
 #: under a second; the step only sets the sample density).

@@ -24,8 +24,8 @@ from robots import random_state, relative_difference
 
 import wip_pin
 from wip_pin.cli import main
-from wip_pin.simulate import InitialState, SimulationOptions
-from wip_pin.trajectory import load_trajectory, save_trajectory
+from wip_pin.simulation.simulate import InitialState, SimulationOptions
+from wip_pin.simulation.trajectory import load_trajectory, save_trajectory
 
 #: Projection against Pinocchio's KKT solve [-]: two direct solves of a
 #: system with cond(M) < 1e5 agree to ~1e-13 (measured); as in test_dynamics.

@@ -5,10 +5,10 @@ import pytest
 from robots import random_state, relative_difference, segway_parameters
 
 import wip_pin
-from wip_pin.dynamics import compute_momentum_rates
+from wip_pin.engine.dynamics import compute_momentum_rates
 from wip_pin.paper import HOLDS_TOLERANCE, run_check
 from wip_pin.paper.corrected_systems import Case2Constants, case1_accelerations, case2_rates, case2_velocities
-from wip_pin.parameters import box_inertia, disc_inertia
+from wip_pin.robot.parameters import box_inertia, disc_inertia
 
 #: Agreement of the closed-form corrected systems with Pinocchio's KKT solve [-]:
 #: direct solves of well-conditioned systems, rounding-level (~1e-13).

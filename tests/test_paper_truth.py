@@ -6,8 +6,8 @@ import pytest
 from robots import relative_difference
 
 import wip_pin
-from wip_pin.coordinates import V_FORWARD, V_LATERAL, V_YAW
-from wip_pin.dynamics import compute_momentum_rates
+from wip_pin.engine.coordinates import V_FORWARD, V_LATERAL, V_YAW
+from wip_pin.engine.dynamics import compute_momentum_rates
 from wip_pin.paper import REGISTRY
 from wip_pin.paper.calculus import d_dcoordinate, d_dvelocity
 from wip_pin.paper.check import UNIT_READING, CheckError, _evaluate, _Scales, _scales, _unit_robot, run_check

@@ -6,7 +6,7 @@ import pytest
 from robots import segway_parameters
 
 import wip_pin
-from wip_pin.parameters import box_inertia, disc_inertia
+from wip_pin.robot.parameters import box_inertia, disc_inertia
 
 
 def test_default_is_the_documented_robot():

@@ -26,7 +26,7 @@ from hypothesis import strategies as st
 from test_nonsymmetric_robots import with_com_offset, with_products_of_inertia, with_unequal_wheels
 
 import wip_pin
-from wip_pin.parameters import box_inertia, disc_inertia
+from wip_pin.robot.parameters import box_inertia, disc_inertia
 
 #: Examples per property: the four properties take ~10 s at this count here (each passed 3000
 #: examples when the tolerances were set).

@@ -8,12 +8,12 @@ import pytest
 from robots import ROBOTS, random_state, relative_difference
 
 import wip_pin
-from wip_pin.control import LqrController, SpeedProfile, ZeroTorque, compute_torque_limit, design_lqr
-from wip_pin.coordinates import rates_from_velocity
-from wip_pin.dynamics import compute_momentum_rates, compute_nonholonomic_momenta
-from wip_pin.invariants import MomentumEvaluator, compute_run_invariants
-from wip_pin.parameters import disc_inertia
-from wip_pin.simulate import (
+from wip_pin.engine.coordinates import rates_from_velocity
+from wip_pin.engine.dynamics import compute_momentum_rates, compute_nonholonomic_momenta
+from wip_pin.robot.parameters import disc_inertia
+from wip_pin.simulation.control import LqrController, SpeedProfile, ZeroTorque, compute_torque_limit, design_lqr
+from wip_pin.simulation.invariants import MomentumEvaluator, compute_run_invariants
+from wip_pin.simulation.simulate import (
     STATE_NAMES,
     InitialState,
     PinocchioReducedSystem,
@@ -22,7 +22,7 @@ from wip_pin.simulate import (
     build_time_grid,
     simulate,
 )
-from wip_pin.trajectory import load_trajectory, save_trajectory
+from wip_pin.simulation.trajectory import load_trajectory, save_trajectory
 
 #: Rounding-level agreement of two evaluations of the same formula [-]
 #: (different order of floating-point operations).
@@ -130,7 +130,7 @@ def test_configuration_matches_wip_configuration(wip, rng):
 
 
 def test_reconstruction_matches_pinocchio_rates(wip, rng):
-    """(x, y, theta, alpha, phi)_dot of the state = P(q) v from wip_pin.coordinates, a second derivation."""
+    """(x, y, theta, alpha, phi)_dot of the state = P(q) v from wip_pin.engine.coordinates, a second derivation."""
     system = PinocchioReducedSystem(wip)
     for _ in range(50):
         state, q, v, tau = random_simulation_state(wip, rng)
@@ -224,7 +224,7 @@ def test_invariants_of_a_saturating_closed_loop(wip):
     rebuilt = compute_run_invariants(wip, trajectory)
     assert rebuilt.quadrature == "simpson"
     assert rebuilt.energy_balance_relative < ENERGY_BALANCE_TOLERANCE_SIMPSON
-    wrong = wip_pin.trajectory.Trajectory(
+    wrong = wip_pin.simulation.trajectory.Trajectory(
         **{
             **{name: getattr(trajectory, name) for name in ("time", "q", "q_paper", "nu", "energy", "momenta")},
             "tau": WRONG_TORQUE_FACTOR * trajectory.tau,

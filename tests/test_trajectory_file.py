@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 import wip_pin
-from wip_pin.trajectory import Trajectory, load_trajectory, save_trajectory
+from wip_pin.simulation.trajectory import Trajectory, load_trajectory, save_trajectory
 
 
 def small_trajectory(n=5):

@@ -8,7 +8,7 @@ import pytest
 from robots import ROBOTS
 
 import wip_pin
-from wip_pin.model import build_root_model
+from wip_pin.engine.model import build_root_model
 
 ROOT = Path(__file__).resolve().parents[1]
 COMMITTED_URDF = ROOT / "urdf" / "wip.urdf"

@@ -28,7 +28,7 @@ from browser import launch_chromium, open_page, screenshot
 from test_viewer_cli import EXIT_TIMEOUT, ReplayCommand, check_loopback_only, is_gone, url_port, wait_until
 from test_viewer_trajectories import rolling_pose, rolling_trajectory
 
-from wip_pin.trajectory import save_trajectory
+from wip_pin.simulation.trajectory import save_trajectory
 from wip_pin.viewer import build_visual_model, export_html
 
 pytestmark = pytest.mark.browser

@@ -23,7 +23,7 @@ from test_viewer_trajectories import rolling_trajectory
 
 import wip_pin
 from wip_pin.cli import main
-from wip_pin.trajectory import save_trajectory
+from wip_pin.simulation.trajectory import save_trajectory
 from wip_pin.viewer.live import PlaybackReport
 from wip_pin.viewer.server_process import PARENT_POLL_PERIOD
 

@@ -20,7 +20,7 @@ from robots import segway_parameters
 from test_viewer_trajectories import rolling_pose, rolling_trajectory
 
 import wip_pin
-from wip_pin.constraints import compute_contact_kinematics
+from wip_pin.engine.constraints import compute_contact_kinematics
 from wip_pin.viewer import SceneOptions, build_html, export_html
 from wip_pin.viewer.framing import (
     CAMERA_FIELD_OF_VIEW,

@@ -25,9 +25,9 @@ import numpy as np
 from robots import segway_parameters
 
 import wip_pin
-from wip_pin.constraints import compute_contact_velocities, compute_distribution_basis
-from wip_pin.dynamics import compute_energy, compute_nonholonomic_momenta
-from wip_pin.trajectory import Trajectory, load_trajectory, save_trajectory
+from wip_pin.engine.constraints import compute_contact_velocities, compute_distribution_basis
+from wip_pin.engine.dynamics import compute_energy, compute_nonholonomic_momenta
+from wip_pin.simulation.trajectory import Trajectory, load_trajectory, save_trajectory
 
 #: Largest contact-point speed of a hand-written rolling motion [m/s]: the
 #: wheel angles are exact, so only rounding remains.

@@ -7,7 +7,7 @@ Public API (see the README for conventions)::
     wip.reduced_accelerations(alpha, alpha_dot, v, yaw_rate, tau_l, tau_r)
 """
 
-from .constraints import (
+from wip_pin.engine.constraints import (
     BASES,
     compute_constraint_drift,
     compute_constraint_matrix,
@@ -15,16 +15,7 @@ from .constraints import (
     compute_contact_velocities,
     compute_distribution_basis,
 )
-from .control import (
-    LqrController,
-    LqrWeights,
-    SpeedProfile,
-    ZeroTorque,
-    compute_torque_limit,
-    design_lqr,
-    linearise_upright,
-)
-from .coordinates import (
+from wip_pin.engine.coordinates import (
     WHEEL_ANGLE_CONVENTIONS,
     absolute_wheel_angle,
     build_configuration,
@@ -33,8 +24,7 @@ from .coordinates import (
     relative_wheel_angle,
     velocity_from_rates,
 )
-from .crosscheck import CorrectedCase2System, compare_with_case2
-from .dynamics import (
+from wip_pin.engine.dynamics import (
     ConstrainedDynamics,
     compute_constrained_dynamics,
     compute_energy,
@@ -45,7 +35,8 @@ from .dynamics import (
     compute_potential_energy,
     compute_reduced_mass_matrix,
 )
-from .exceptions import (
+from wip_pin.engine.model import WipModel, load_wip
+from wip_pin.exceptions import (
     ChoiceError,
     ConstraintError,
     NotExpressibleError,
@@ -57,14 +48,30 @@ from .exceptions import (
     UrdfError,
     WipError,
 )
-from .invariants import RunInvariants, compute_run_invariants
-from .model import WipModel, load_wip
-from .parameters import WipParameters, load_parameters, save_parameters
-from .scenarios import SCENARIOS, Scenario, ScenarioResult, evaluate_scenario, get_scenario, run_scenario
-from .simulate import InitialState, SimulationError, SimulationOptions, simulate
-from .trajectory import Trajectory, load_trajectory, save_trajectory
-from .urdf import build_urdf
-from .urdf_reader import WipStructure, inspect_urdf, read_parameters
+from wip_pin.robot.parameters import WipParameters, load_parameters, save_parameters
+from wip_pin.robot.urdf_reader import WipStructure, inspect_urdf, read_parameters
+from wip_pin.robot.urdf_writer import build_urdf
+from wip_pin.simulation.control import (
+    LqrController,
+    LqrWeights,
+    SpeedProfile,
+    ZeroTorque,
+    compute_torque_limit,
+    design_lqr,
+    linearise_upright,
+)
+from wip_pin.simulation.invariants import RunInvariants, compute_run_invariants
+from wip_pin.simulation.scenarios import (
+    SCENARIOS,
+    Scenario,
+    ScenarioResult,
+    evaluate_scenario,
+    get_scenario,
+    run_scenario,
+)
+from wip_pin.simulation.second_model import CorrectedCase2System, compare_with_case2
+from wip_pin.simulation.simulate import InitialState, SimulationError, SimulationOptions, simulate
+from wip_pin.simulation.trajectory import Trajectory, load_trajectory, save_trajectory
 
 __version__ = "0.1.0"
 

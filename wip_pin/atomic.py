@@ -21,7 +21,7 @@ from collections.abc import Iterator
 from pathlib import Path
 from typing import BinaryIO
 
-from .exceptions import OutputError
+from wip_pin.exceptions import OutputError
 
 #: Prefix of the short-lived names used between link and rename.
 TEMP_PREFIX = ".wip_pin-tmp-"

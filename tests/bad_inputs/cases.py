@@ -28,9 +28,9 @@ import numpy as np
 
 import wip_pin
 from wip_pin.paper import run_check
-from wip_pin.scenarios import free_scenario, get_scenario
-from wip_pin.simulate import InitialState, SimulationOptions
-from wip_pin.trajectory import load_trajectory, save_trajectory
+from wip_pin.simulation.scenarios import free_scenario, get_scenario
+from wip_pin.simulation.simulate import InitialState, SimulationOptions
+from wip_pin.simulation.trajectory import load_trajectory, save_trajectory
 from wip_pin.viewer.robot_check import load_trajectory_robot
 
 CORPUS = Path(__file__).parent
@@ -663,7 +663,7 @@ BAD_INPUTS: list[BadInput] = [
     BadInput(
         "trajectory_foreign_npz",
         ("replay", "TRAJ/foreign.npz", "--html", "OUT/replay.html"),
-        ("foreign.npz", "not a wip_pin trajectory", "wip_pin.trajectory"),
+        ("foreign.npz", "not a wip_pin trajectory", "wip_pin.simulation.trajectory"),
         wip_pin.TrajectoryFileError,
         _trajectory("foreign.npz"),
     ),

@@ -14,7 +14,7 @@ import signal
 import sys
 from collections.abc import Sequence
 
-from ..exceptions import WipError
+from wip_pin.exceptions import WipError
 
 #: Subcommand modules, in the order ``--help`` lists them.
 SUBCOMMANDS = ("check", "params", "urdf", "dynamics", "simulate", "replay", "bench")
@@ -32,7 +32,7 @@ class OneLineErrorParser(argparse.ArgumentParser):
 
 def get_argument_parser() -> argparse.ArgumentParser:
     """The parser of ``wip-pin`` with every available subcommand."""
-    from .. import __version__
+    from wip_pin import __version__
 
     parser = OneLineErrorParser(
         prog="wip-pin",

@@ -7,12 +7,12 @@ import json
 import sys
 from pathlib import Path
 
-from ..exceptions import ChoiceError, OutputError
-from .common import write_text_output
+from wip_pin.cli.common import write_text_output
+from wip_pin.exceptions import ChoiceError, OutputError
 
 
 def add_parser(subparsers) -> None:
-    from ..bench import GROUPS
+    from wip_pin.bench.suite import GROUPS
 
     parser = subparsers.add_parser(
         "bench",
@@ -43,7 +43,7 @@ def add_parser(subparsers) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from ..bench import GROUPS, run_benchmarks
+    from wip_pin.bench.suite import GROUPS, run_benchmarks
 
     for name in args.only or []:
         if name not in GROUPS:

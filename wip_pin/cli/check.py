@@ -5,9 +5,9 @@ from __future__ import annotations
 import argparse
 import sys
 
-from ..exceptions import ChoiceError
-from ..progress import ProgressBar
-from .common import add_robot_options, check_output_targets, load_robot, write_text_output
+from wip_pin.cli.common import add_robot_options, check_output_targets, load_robot, write_text_output
+from wip_pin.exceptions import ChoiceError
+from wip_pin.progress import ProgressBar
 
 
 def add_parser(subparsers) -> None:
@@ -38,9 +38,9 @@ def add_parser(subparsers) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from ..paper import REGISTRY, CheckError, run_check
-    from ..paper.check import check_sizes
-    from ..paper.report import report_to_json, report_to_markdown, report_to_table
+    from wip_pin.paper import REGISTRY, CheckError, run_check
+    from wip_pin.paper.check import check_sizes
+    from wip_pin.paper.report import report_to_json, report_to_markdown, report_to_table
 
     check_sizes(args.states, args.seed)
     check_output_targets(args, {"--json": args.json, "--markdown": args.markdown})  # before the long run

@@ -7,10 +7,10 @@ import os
 import sys
 from pathlib import Path
 
-from ..atomic import write_text_atomic
-from ..exceptions import OutputError, ParameterFileError, StateError, UrdfError
-from ..model import WipModel, load_wip
-from ..parameters import WipParameters, load_parameters
+from wip_pin.atomic import write_text_atomic
+from wip_pin.engine.model import WipModel, load_wip
+from wip_pin.exceptions import OutputError, ParameterFileError, StateError, UrdfError
+from wip_pin.robot.parameters import WipParameters, load_parameters
 
 
 def add_robot_options(parser: argparse.ArgumentParser) -> None:

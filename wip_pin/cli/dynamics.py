@@ -7,14 +7,14 @@ import json
 
 import numpy as np
 
-from ..dynamics import (
+from wip_pin.cli.common import add_robot_options, load_robot
+from wip_pin.engine.dynamics import (
     body_state,
     compute_constrained_dynamics,
     compute_energy,
     compute_nonholonomic_momenta,
 )
-from ..exceptions import StateError
-from .common import add_robot_options, load_robot
+from wip_pin.exceptions import StateError
 
 
 def add_parser(subparsers) -> None:

@@ -5,9 +5,9 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-from ..parameters import WipParameters, load_parameters
-from ..urdf_reader import read_parameters
-from .common import write_text_output
+from wip_pin.cli.common import write_text_output
+from wip_pin.robot.parameters import WipParameters, load_parameters
+from wip_pin.robot.urdf_reader import read_parameters
 
 
 def add_parser(subparsers) -> None:

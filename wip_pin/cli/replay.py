@@ -9,15 +9,15 @@ import time
 import warnings
 import webbrowser
 
-from ..exceptions import StateError
-from ..trajectory import load_trajectory
-from ..viewer.export import DEFAULT_EXPORT_FPS, check_speed, export_html
-from ..viewer.live import DEFAULT_LIVE_FPS, LiveViewer
-from ..viewer.robot_check import load_trajectory_robot
-from ..viewer.sampling import check_frame_rate
-from ..viewer.scene import SceneOptions
-from ..viewer.server import LOOPBACK_HOST, RemoteViewerWarning, check_host
-from .common import add_robot_options, check_output_path, load_robot
+from wip_pin.cli.common import add_robot_options, check_output_path, load_robot
+from wip_pin.exceptions import StateError
+from wip_pin.simulation.trajectory import load_trajectory
+from wip_pin.viewer.export import DEFAULT_EXPORT_FPS, check_speed, export_html
+from wip_pin.viewer.live import DEFAULT_LIVE_FPS, LiveViewer
+from wip_pin.viewer.robot_check import load_trajectory_robot
+from wip_pin.viewer.sampling import check_frame_rate
+from wip_pin.viewer.scene import SceneOptions
+from wip_pin.viewer.server import LOOPBACK_HOST, RemoteViewerWarning, check_host
 
 #: Default time to wait for a browser before playing anyway [s].
 DEFAULT_WAIT = 30.0

@@ -7,14 +7,14 @@ import json
 import sys
 from typing import Any
 
-from ..control import check_torque_limit, compute_torque_limit
-from ..exceptions import StateError
-from ..invariants import RunInvariants
-from ..progress import ProgressBar
-from ..scenarios import SCENARIOS, Scenario, ScenarioResult, free_scenario, get_scenario, run_scenario
-from ..simulate import DEFAULT_ATOL, DEFAULT_DT, DEFAULT_RTOL, INTEGRATORS, SimulationOptions
-from ..trajectory import Trajectory, save_trajectory
-from .common import add_robot_options, check_output_path, check_output_targets, load_robot
+from wip_pin.cli.common import add_robot_options, check_output_path, check_output_targets, load_robot
+from wip_pin.exceptions import StateError
+from wip_pin.progress import ProgressBar
+from wip_pin.simulation.control import check_torque_limit, compute_torque_limit
+from wip_pin.simulation.invariants import RunInvariants
+from wip_pin.simulation.scenarios import SCENARIOS, Scenario, ScenarioResult, free_scenario, get_scenario, run_scenario
+from wip_pin.simulation.simulate import DEFAULT_ATOL, DEFAULT_DT, DEFAULT_RTOL, INTEGRATORS, SimulationOptions
+from wip_pin.simulation.trajectory import Trajectory, save_trajectory
 
 #: Defaults of a free run (no --scenario).
 DEFAULT_ALPHA0 = 0.1  # [rad]
@@ -141,12 +141,12 @@ def write_outputs(args: argparse.Namespace, trajectory: Trajectory) -> None:
         save_trajectory(trajectory, check_output_path(args, args.out))
         print(f"wrote {args.out}", file=sys.stderr)
     if args.plot:
-        from ..plotting import write_plot
+        from wip_pin.simulation.plotting import write_plot
 
         write_plot(trajectory, check_output_path(args, args.plot))
         print(f"wrote {args.plot}", file=sys.stderr)
     if args.html:
-        from ..viewer import export_html
+        from wip_pin.viewer import export_html
 
         export_html(trajectory, check_output_path(args, args.html))
         print(f"wrote {args.html}", file=sys.stderr)
@@ -257,7 +257,7 @@ def run(args: argparse.Namespace) -> int:
     elif wip.params is None:
         facts["case2_crosscheck_skipped"] = "the robot is not expressible as WipParameters"
     else:
-        from ..crosscheck import compare_with_case2
+        from wip_pin.simulation.second_model import compare_with_case2
 
         with ProgressBar("second model", scenario.duration, "s", enabled=args.progress) as bar:
             facts["case2_crosscheck"] = compare_with_case2(

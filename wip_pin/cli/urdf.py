@@ -6,9 +6,9 @@ import argparse
 import sys
 from pathlib import Path
 
-from ..urdf import build_urdf
-from ..urdf_reader import read_urdf_text
-from .common import load_robot_parameters, write_text_output
+from wip_pin.cli.common import load_robot_parameters, write_text_output
+from wip_pin.robot.urdf_reader import read_urdf_text
+from wip_pin.robot.urdf_writer import build_urdf
 
 
 def add_parser(subparsers) -> None:

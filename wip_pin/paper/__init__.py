@@ -4,9 +4,9 @@ Gajbhiye, Banavar & Delgado, "Symmetries in the wheeled inverted pendulum
 mechanism". See :func:`run_check` and the README's errata section.
 """
 
-from .check import CheckError, CheckReport, EntryResult, run_check
-from .entry import HOLDS_TOLERANCE, REGISTRY, Entry
-from .readings import ALL_READINGS, Reading, primary_reading
+from wip_pin.paper.check import CheckError, CheckReport, EntryResult, run_check
+from wip_pin.paper.entry import HOLDS_TOLERANCE, REGISTRY, Entry
+from wip_pin.paper.readings import ALL_READINGS, Reading, primary_reading
 
 PAPER_TITLE = 'S. Gajbhiye, R. N. Banavar, S. Delgado, "Symmetries in the wheeled inverted pendulum mechanism"'
 

@@ -20,7 +20,7 @@ from collections.abc import Callable
 
 import numpy as np
 
-from .symbols import reusing
+from wip_pin.paper.symbols import reusing
 
 #: Complex step [same unit as the variable]: far below rounding of any term.
 COMPLEX_STEP = 1e-30

@@ -16,16 +16,24 @@ from dataclasses import dataclass, field
 import numpy as np
 import pinocchio as pin
 
-from ..exceptions import StateError
-from ..model import WipModel, load_wip
-from ..parameters import WipParameters
-from ..urdf import build_urdf
-from . import entries as _entries  # noqa: F401  (registers every entry, in the paper's order)
-from .context import SHARED_DEPENDENCIES, Context
-from .entry import HOLDS_TOLERANCE, REGISTRY, SECTIONS, Entry, NonFiniteTermError, TrueTerm, component_max_residual
-from .readings import ALL_READINGS, Reading, primary_reading
-from .truth import StateSample, Truth, rescale_parameters, rescale_sample, sample_states
-from .units import RESCALE_FACTORS, characteristic_scale, format_units, measure_exponents_many, parse_units
+from wip_pin.engine.model import WipModel, load_wip
+from wip_pin.exceptions import StateError
+from wip_pin.paper import entries as _entries  # noqa: F401  (registers every entry, in the paper's order)
+from wip_pin.paper.context import SHARED_DEPENDENCIES, Context
+from wip_pin.paper.entry import (
+    HOLDS_TOLERANCE,
+    REGISTRY,
+    SECTIONS,
+    Entry,
+    NonFiniteTermError,
+    TrueTerm,
+    component_max_residual,
+)
+from wip_pin.paper.readings import ALL_READINGS, Reading, primary_reading
+from wip_pin.paper.truth import StateSample, Truth, rescale_parameters, rescale_sample, sample_states
+from wip_pin.paper.units import RESCALE_FACTORS, characteristic_scale, format_units, measure_exponents_many, parse_units
+from wip_pin.robot.parameters import WipParameters
+from wip_pin.robot.urdf_writer import build_urdf
 
 #: States per chunk: bounds memory ((N, 6, 6) arrays: about 0.3 GB of working
 #: set at 16384) while the per-call cost of numpy and of the entries' Python

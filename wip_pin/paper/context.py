@@ -24,10 +24,10 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..coordinates import V_FORWARD, V_LATERAL, V_PITCH, V_YAW
-from .readings import Reading
-from .symbols import read_only
-from .truth import Truth, rates_inverse, rates_matrices
+from wip_pin.engine.coordinates import V_FORWARD, V_LATERAL, V_PITCH, V_YAW
+from wip_pin.paper.readings import Reading
+from wip_pin.paper.symbols import read_only
+from wip_pin.paper.truth import Truth, rates_inverse, rates_matrices
 
 #: Reading fields each shared property depends on (filled by :func:`shared`), so
 #: that the check knows which readings an entry reading that property depends on.
@@ -329,14 +329,14 @@ class Context:
     @shared("wheel_angles")
     def true_lagrangian_free_five(self) -> np.ndarray:
         """Pinocchio's L at the sample's Case II velocity w_free, minus its rest value [J]."""
-        from .entries_momentum import _true_lagrangian_five
+        from wip_pin.paper.entries_momentum import _true_lagrangian_five
 
         return _true_lagrangian_five(self, self.truth.sample.w_free)
 
     @shared("wheel_angles")
     def true_dL_dqdot_free_five(self) -> tuple[np.ndarray, ...]:
         """Pinocchio's dL/dq_dot on the 5-D space at w_free (see entries_momentum._true_dL_dqdot_five)."""
-        from .entries_momentum import _true_dL_dqdot_five
+        from wip_pin.paper.entries_momentum import _true_dL_dqdot_five
 
         return _true_dL_dqdot_five(self)
 
@@ -367,28 +367,28 @@ class Context:
         The moved state is one physical state whichever wheel-angle convention it
         was computed in, so both conventions share it.
         """
-        from .entries_symmetry import moved_energies
+        from wip_pin.paper.entries_symmetry import moved_energies
 
         return moved_energies(self, False)
 
     @shared()
     def moved_by_g2(self):
         """Energies and constrained velocity after the printed SE(2) x S^1 action (Case II)."""
-        from .entries_symmetry import moved_energies
+        from wip_pin.paper.entries_symmetry import moved_energies
 
         return moved_energies(self, True)
 
     @shared("wheel_angles")
     def true_generators_5d(self):
         """(xi_1)_Q, (xi_2)_Q from Pinocchio as 5-D paper rates (see entries_symmetry._true_generators_5d)."""
-        from .entries_symmetry import _true_generators_5d
+        from wip_pin.paper.entries_symmetry import _true_generators_5d
 
         return _true_generators_5d(self)
 
     @shared("wheel_angles")
     def true_orbit_intersection_case1(self):
         """dim(D n span{d/dx, d/dy, d/dtheta}) (N,) from Pinocchio's D."""
-        from .entries_symmetry import _intersection_dimension
+        from wip_pin.paper.entries_symmetry import _intersection_dimension
 
         return _intersection_dimension(self.true_horizontal_lifts, (0, 1, 2)).astype(float)
 
@@ -401,27 +401,27 @@ class Context:
     @shared("wheel_angles")
     def true_shape_terms(self):
         """Pinocchio's l_c(alpha, alpha_dot, p) pieces for the shape equations (see entries_reduced)."""
-        from .entries_reduced import true_shape_pieces
+        from wip_pin.paper.entries_reduced import true_shape_pieces
 
         return true_shape_pieces(self)
 
     @shared("wheel_angles")
     def true_reduced_el_motion_pieces(self):
         """The torque-independent pieces of eq:2:1-3 (see entries_section2.reduced_el_motion_pieces)."""
-        from .entries_section2 import reduced_el_motion_pieces
+        from wip_pin.paper.entries_section2 import reduced_el_motion_pieces
 
         return reduced_el_motion_pieces(self)
 
     @shared("wheel_angles", "torque")
     def true_reduced_el_pieces(self):
         """Pinocchio's pieces of eq:2:1-3 (see entries_section2.reduced_el_pieces)."""
-        from .entries_section2 import reduced_el_pieces
+        from wip_pin.paper.entries_section2 import reduced_el_pieces
 
         return reduced_el_pieces(self)
 
     @shared("wheel_angles")
     def true_moment_pairings(self):
         """<dl/dxi, [xi, e_k(r)]> (N, 2) (see entries_appendix)."""
-        from .entries_appendix import moment_pairings
+        from wip_pin.paper.entries_appendix import moment_pairings
 
         return moment_pairings(self)

@@ -33,7 +33,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..parameters import WipParameters
+from wip_pin.robot.parameters import WipParameters
 
 
 @dataclass(frozen=True)

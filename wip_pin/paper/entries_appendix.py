@@ -4,11 +4,11 @@ from __future__ import annotations
 
 import numpy as np
 
-from .entries_reduced import _eqn3, _xi_state
-from .entries_reduced import bracket as se2_bracket
-from .entry import entry, true
-from .se2 import compose, spatial_to_body
-from .symbols import cos, sin  # np.cos and np.sin, once per coordinate array
+from wip_pin.paper.entries_reduced import _eqn3, _xi_state
+from wip_pin.paper.entries_reduced import bracket as se2_bracket
+from wip_pin.paper.entry import entry, true
+from wip_pin.paper.se2 import compose, spatial_to_body
+from wip_pin.paper.symbols import cos, sin  # np.cos and np.sin, once per coordinate array
 
 AP = "Appendix"
 
@@ -127,7 +127,7 @@ def _shape_general(c, corrected):
     "SE(2) (checked against Pinocchio's SE3), the action as printed in section 3. The identity part holds trivially.",
 )
 def _action(c, corrected):
-    from .entries_symmetry import printed_action
+    from wip_pin.paper.entries_symmetry import printed_action
 
     group = c.truth.sample.group
     g = group[:, 0:3]

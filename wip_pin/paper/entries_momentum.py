@@ -4,8 +4,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from . import symbols as sym
-from .entry import entry, true
+from wip_pin.paper import symbols as sym
+from wip_pin.paper.entry import entry, true
 
 cos, sin = sym.cos, sym.sin  # np.cos and np.sin, once per coordinate array
 C2 = "3 Case II: SE(2) x S^1"

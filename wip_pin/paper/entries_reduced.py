@@ -11,16 +11,16 @@ from typing import Any
 import numpy as np
 import pinocchio as pin
 
-from . import symbols as sym
-from .calculus import d_dvelocity
-from .entries_momentum import (
+from wip_pin.paper import symbols as sym
+from wip_pin.paper.calculus import d_dvelocity
+from wip_pin.paper.entries_momentum import (
     _F_CORRECTED,
     _free_five,
     _true_lagrangian_five,
     forward_momentum_terms,
     yaw_momentum_terms,
 )
-from .entry import entry, true
+from wip_pin.paper.entry import entry, true
 
 cos, sin = sym.cos, sym.sin  # np.cos and np.sin, once per coordinate array
 R2 = "3 Case II: reduced dynamics"
@@ -559,7 +559,7 @@ def _dl_dxi(c, corrected):
     notes="Evaluated with the printed Acal, differentiated exactly.",
 )
 def _dA(c, corrected):
-    from .calculus import d_dcoordinate
+    from wip_pin.paper.calculus import d_dcoordinate
 
     out = {}
     for k in range(4):

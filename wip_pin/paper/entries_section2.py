@@ -8,9 +8,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from . import symbols as sym
-from .calculus import d_dcoordinate
-from .entry import entry, true
+from wip_pin.paper import symbols as sym
+from wip_pin.paper.calculus import d_dcoordinate
+from wip_pin.paper.entry import entry, true
 
 cos, sin = sym.cos, sym.sin  # np.cos and np.sin, once per coordinate array
 S2 = "2 System description"
@@ -575,9 +575,7 @@ def _curvature_formula(c, corrected):
     first = A_theta[None, :, None, :] * dA[:, None, :, :]
     formula = first - A_theta[None, None, :, :] * dA[:, :, None, :]
     B = c.true_curvature
-    return {
-        name: [true(np.moveaxis(formula[k], -1, 0)), true(-B[:, k])] for k, name in enumerate(("x", "y", "theta"))
-    }
+    return {name: [true(np.moveaxis(formula[k], -1, 0)), true(-B[:, k])] for k, name in enumerate(("x", "y", "theta"))}
 
 
 @sym.memo

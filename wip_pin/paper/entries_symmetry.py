@@ -8,12 +8,12 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..coordinates import V_FORWARD, V_LATERAL
-from . import symbols as sym
-from .calculus import COMPLEX_STEP
-from .entry import SharedComponent, entry, true
-from .symbols import cos, sin  # np.cos and np.sin, once per coordinate array
-from .truth import configurations_from_paper
+from wip_pin.engine.coordinates import V_FORWARD, V_LATERAL
+from wip_pin.paper import symbols as sym
+from wip_pin.paper.calculus import COMPLEX_STEP
+from wip_pin.paper.entry import SharedComponent, entry, true
+from wip_pin.paper.symbols import cos, sin  # np.cos and np.sin, once per coordinate array
+from wip_pin.paper.truth import configurations_from_paper
 
 C1 = "3 Case I: SE(2)"
 C2 = "3 Case II: SE(2) x S^1"
@@ -46,7 +46,7 @@ def _moved_state(c, with_phi: bool, *velocity_sets):
 
     One moved configuration and one P^-1 at the moved heading serve every velocity set.
     """
-    from .truth import rates_inverse
+    from wip_pin.paper.truth import rates_inverse
 
     group = c.truth.sample.group
     moved = printed_action(c, c.x, c.y, c.theta, c.phi1, c.phi2, group, with_phi)
@@ -343,7 +343,7 @@ def _sq_case1(c, corrected):
     diagnosis="with the printed A the x, y rates are twice too large (missing 1/2)",
 )
 def _reconstruction_case1(c, corrected):
-    from .entries_section2 import _printed_connection
+    from wip_pin.paper.entries_section2 import _printed_connection
 
     A = _printed_connection(c, corrected)
     rates = (c.alphadot, c.phi1dot, c.phi2dot)

@@ -162,7 +162,7 @@ def f_yaw(c, corrected: bool = False):
 @memo
 def f_yaw_prime(c, corrected: bool = False):
     """f'(alpha) = d f / d alpha [kg m^2], exact (complex step of :func:`f_yaw`)."""
-    from .calculus import d_dcoordinate
+    from wip_pin.paper.calculus import d_dcoordinate
 
     return d_dcoordinate(lambda x: f_yaw(x, corrected), c, "alpha")
 

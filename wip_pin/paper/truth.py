@@ -5,9 +5,9 @@ mass matrix M(q) (``crba``), the bias h(q, v) (``nonLinearEffects``), the
 potential energy and, by a five-point stencil of ``crba`` in the pitch, dM/dalpha
 (M depends on q only through alpha for a symmetric WIP; the stencil's error
 is ~1e-13 relative). The constraints come from the core
-(:mod:`wip_pin.constraints`): in Pinocchio's velocity coordinates A is
+(:mod:`wip_pin.engine.constraints`): in Pinocchio's velocity coordinates A is
 constant, so each basis S of D is constant and S_dot = 0 (checked by
-:class:`wip_pin.dynamics.ReducedDynamics`). Everything else is linear algebra
+:class:`wip_pin.engine.dynamics.ReducedDynamics`). Everything else is linear algebra
 on these, vectorised over the states:
 
 * accelerations from the projection S^T M S nu_dot = S^T (Q - h), for the
@@ -33,12 +33,11 @@ from dataclasses import dataclass, replace
 import numpy as np
 import pinocchio as pin
 
-from ..compiled import compiled_status, truth_batches
-from ..constraints import compute_constraint_matrix, compute_distribution_basis, selection_matrix
-from ..coordinates import Q_ALPHA, V_FORWARD, V_LATERAL, V_PITCH, V_YAW
-from ..model import AXLE_FRAME, WipModel, load_wip
-from ..parameters import WipParameters
-from .symbols import cos, sin
+from wip_pin.engine.constraints import compute_constraint_matrix, compute_distribution_basis, selection_matrix
+from wip_pin.engine.coordinates import Q_ALPHA, V_FORWARD, V_LATERAL, V_PITCH, V_YAW
+from wip_pin.engine.model import AXLE_FRAME, WipModel, load_wip
+from wip_pin.paper.symbols import cos, sin
+from wip_pin.robot.parameters import WipParameters
 
 #: Step of the five-point stencil for dM/dalpha [rad]: truncation ~ h^4/30 |M^(5)|
 #: ~ 3e-14, rounding ~ 1.5 eps / h ~ 3e-13, relative to |M|.
@@ -158,7 +157,7 @@ def rescale_parameters(params: WipParameters, mass: float, length: float, time: 
 def rates_matrices(theta: np.ndarray, wheel_angles: str, layout) -> tuple[np.ndarray, np.ndarray]:
     """P(q) (N, 6, 6) with paper rates q_dot = P v, and dP/dtheta (N, 6, 6).
 
-    Same map as :func:`wip_pin.coordinates.rates_matrix`, vectorised.
+    Same map as :func:`wip_pin.engine.coordinates.rates_matrix`, vectorised.
     """
     n = theta.shape[0]
     c, s = cos(theta), sin(theta)  # np.cos, np.sin; computed once for a read-only theta (symbols.reusing)
@@ -207,7 +206,7 @@ class Truth:
         constant_constraints: Whether the rolling constraints of ``wip`` are
             already known to be constant (a robot rescaled from one whose are:
             similar robots' constraints differ by their length unit only).
-            Otherwise :class:`~wip_pin.dynamics.ReducedDynamics` tests them.
+            Otherwise :class:`~wip_pin.engine.dynamics.ReducedDynamics` tests them.
     """
 
     def __init__(self, wip: WipModel, sample: StateSample, constant_constraints: bool = False):
@@ -252,24 +251,7 @@ class Truth:
             self.axle_velocity,
             stencil,
         )
-        batches = truth_batches()
-        #: Which loop computed the Pinocchio quantities ("compiled" or "python") and why.
-        self.backend, self.backend_reason = "python", compiled_status()[1]
-        if batches is None and compiled_status()[0]:
-            self.backend_reason = "the compiled module has no truth_batch (built before it: rebuild)"
-        if batches is not None:
-            # the first state through the bindings too, to compare; before the batch, so that
-            # Pinocchio's data ends as the Python loop leaves it
-            first = tuple(np.empty_like(out[:1]) for out in outputs[:-1]) + (np.empty_like(stencil[:, :1]),)
-            python_truth_loop(model, data, self.q[:1], self.v[:1], shifted[:, :1], frames, first)
-            batches[0](model, data, self.q, self.v, shifted, *frames, *outputs)
-            got = tuple(out[:1] for out in outputs[:-1]) + (stencil[:, :1],)
-            if _same(first, got):
-                self.backend = "compiled"
-            else:
-                self.backend_reason = _DIFFERS
-        if self.backend == "python":
-            python_truth_loop(model, data, self.q, self.v, shifted, frames, outputs)
+        python_truth_loop(model, data, self.q, self.v, shifted, frames, outputs)
         # five-point stencil, summed in the order of the weights
         acc = np.zeros((n, 6, 6))
         for (_, weight), M_shifted in zip(weights, stencil, strict=True):
@@ -309,17 +291,7 @@ class Truth:
             model, data = self.wip.model, self.wip.data
             n = len(configurations)
             kinetic, potential = np.empty(n), np.empty(n)
-            batches = truth_batches()
-            compiled = False
-            if batches is not None:
-                q = np.ascontiguousarray(configurations, dtype=np.float64)
-                v = np.ascontiguousarray(velocities, dtype=np.float64)
-                first = (np.empty(min(n, 1)), np.empty(min(n, 1)))
-                python_energies_loop(model, data, q[:1], v[:1], first)  # to compare, as in __init__
-                batches[1](model, data, q, v, kinetic, potential)
-                compiled = _same(first, (kinetic[:1], potential[:1]))
-            if not compiled:
-                python_energies_loop(model, data, configurations, velocities, (kinetic, potential))
+            python_energies_loop(model, data, configurations, velocities, (kinetic, potential))
             self._energies[key] = (kinetic, potential - self.potential_upright)
         return self._energies[key]
 
@@ -378,8 +350,7 @@ def python_truth_loop(model, data, configurations, velocities, shifted, frames, 
 
     ``outputs`` = (M, h, gravity_torque, potential, wheel_centers,
     wheel_center_velocities, axle_velocity, stencil), shaped as in
-    ``Truth``; the compiled ``truth_batch`` (wip_pin/_reduced_kkt.cpp) makes
-    the same calls in the same order.
+    ``Truth``.
     """
     left, right, axle_frame = frames
     M, h, gravity_torque, energy, centers, center_velocities, axle_velocity, stencil = outputs
@@ -423,15 +394,6 @@ def python_energies_loop(model, data, configurations, velocities, outputs) -> No
         kinematics(model, data, q, v)
         kinetic[i] = kinetic_energy(model, data)
         potential[i] = potential_energy(model, data)
-
-
-def _same(python: tuple[np.ndarray, ...], compiled: tuple[np.ndarray, ...]) -> bool:
-    """Whether the compiled loop's outputs equal the Python loop's, to the bit."""
-    return all(np.array_equal(p, c, equal_nan=True) for p, c in zip(python, compiled, strict=True))
-
-
-#: Why a compiled loop was not taken although available.
-_DIFFERS = "compiled truth loop differs from the Python loop at the first state"
 
 
 def configurations_from_paper(layout, x, y, theta, alpha, phi1, phi2, wheel_angles: str) -> np.ndarray:

@@ -1,0 +1,4 @@
+"""The multibody engine: coordinates, the Pinocchio model, rolling constraints and reduced dynamics.
+
+Nothing here imports the paper, the simulation or the viewer.
+"""

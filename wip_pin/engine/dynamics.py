@@ -1,0 +1,465 @@
+r"""Constrained and reduced dynamics of the rolling WIP, from Pinocchio's M and h.
+
+Full equations (Lagrange-d'Alembert, Pinocchio's velocity coordinates):
+
+    M(q) a + h(q, v) = B tau + A(q)^T lambda,        A(q) v = 0,
+
+with M the joint-space mass matrix (``pin.crba``), h the Coriolis,
+centrifugal and gravity terms (``pin.nonLinearEffects``), B the actuation
+matrix of the two wheel motors, A the rolling constraints
+(:mod:`wip_pin.engine.constraints`) and lambda the constraint forces: lambda[0],
+lambda[1] the longitudinal friction forces at the left and right contact
+[N] (along the rolling direction), lambda[2] the total lateral force [N].
+
+Projection on D (v = S nu, a = S nu_dot + S_dot nu):
+
+    S^T M S nu_dot = S^T (B tau - h - M S_dot nu).
+
+The second, independent path is Pinocchio's own KKT solve
+(``pin.forwardDynamics`` with J = A and the drift A_dot v).
+"""
+
+from __future__ import annotations
+
+import array
+import math
+from collections.abc import Callable
+from dataclasses import dataclass
+
+import numpy as np
+import pinocchio as pin
+
+from wip_pin.engine.constraints import (
+    compute_constraint_drift,
+    compute_constraint_matrix,
+    compute_distribution_basis,
+    selection_matrix,
+)
+from wip_pin.engine.coordinates import Q_ALPHA
+from wip_pin.engine.model import WipModel
+from wip_pin.exceptions import ConstraintError, StateError
+
+#: Largest constraint residual |A v| / (|v| + 1) accepted for a velocity said
+#: to lie in D [-]. Velocities built as S nu satisfy A v = 0 to rounding
+#: (1e-15); 1e-8 still accepts velocities integrated with tight tolerances.
+IN_DISTRIBUTION_TOLERANCE = 1e-8
+
+
+@dataclass(frozen=True)
+class ConstrainedDynamics:
+    """Solution of the constrained dynamics at one state.
+
+    Attributes:
+        a: Joint acceleration in Pinocchio's coordinates (nv,).
+        multipliers: Constraint forces lambda (3,) [N], M a + h = B tau + A^T lambda.
+        nu: Independent velocities in ``basis`` (3,).
+        nu_dot: Their time derivatives (3,).
+        basis: Name of the basis of D used.
+    """
+
+    a: np.ndarray
+    multipliers: np.ndarray
+    nu: np.ndarray
+    nu_dot: np.ndarray
+    basis: str
+
+
+def check_vectors(wip: WipModel, **vectors) -> None:
+    """Raise :class:`StateError` unless each named vector has the size it must have.
+
+    Names: ``q`` (nq), ``v`` (nv), ``tau`` (2 motor torques). Pinocchio's own
+    message for a wrong size is a multi-line C++ error; this names the argument.
+    """
+    sizes = {"q": wip.model.nq, "v": wip.model.nv, "tau": 2}
+    for name, value in vectors.items():
+        array = np.asarray(value)
+        if array.shape != (sizes[name],):
+            raise StateError(name, f"an array of shape {array.shape}", f"a vector of {sizes[name]} numbers")
+        if not np.issubdtype(array.dtype, np.number) or not np.all(np.isfinite(array)):
+            raise StateError(
+                name,
+                np.round(array.astype(float, copy=False), 6).tolist()
+                if np.issubdtype(array.dtype, np.number)
+                else str(array),
+                "finite numbers",
+            )
+
+
+def check_in_distribution(wip: WipModel, q: np.ndarray, v: np.ndarray, A: np.ndarray | None = None) -> None:
+    """Raise :class:`StateError` unless v satisfies the rolling constraints A(q) v = 0."""
+    A = compute_constraint_matrix(wip, q) if A is None else A
+    residual = float(np.linalg.norm(A @ v))
+    if not math.isfinite(residual) or residual > IN_DISTRIBUTION_TOLERANCE * (float(np.linalg.norm(v)) + 1.0):
+        raise StateError(
+            "v", np.round(v, 6).tolist(), f"a velocity that rolls without slipping (|A v| = {residual:.3g})"
+        )
+
+
+def compute_constrained_dynamics(
+    wip: WipModel,
+    q: np.ndarray,
+    v: np.ndarray,
+    tau: np.ndarray,
+    basis: str = "body",
+    wheel_angles: str = "absolute",
+) -> ConstrainedDynamics:
+    """Accelerations and constraint forces by projection on D.
+
+    Args:
+        wip: The loaded model.
+        q: Configuration (nq,).
+        v: Velocity in D (nv,).
+        tau: Motor torques (tau_left, tau_right) [N m] (2,).
+        basis: Basis of D for nu (``body``, ``case1``, ``case2``).
+        wheel_angles: Wheel-rate convention of ``case1``/``case2``.
+
+    Raises:
+        StateError: When v does not satisfy the rolling constraints.
+    """
+    check_vectors(wip, q=q, v=v, tau=tau)
+    model, data = wip.model, wip.data
+    v = np.asarray(v, dtype=float)
+    A = compute_constraint_matrix(wip, q)
+    check_in_distribution(wip, q, v, A)
+    E = selection_matrix(wip, basis, wheel_angles)
+    stacked = np.vstack([A, E])
+    S = np.linalg.solve(stacked, np.vstack([np.zeros((3, 3)), np.eye(3)]))
+    nu = E @ v
+    drift = compute_constraint_drift(wip, q, v)
+    S_dot_nu = np.linalg.solve(stacked, np.concatenate([-drift, np.zeros(3)]))
+    M = pin.crba(model, data, q)
+    h = pin.nonLinearEffects(model, data, q, v)
+    generalized_tau = wip.actuation_matrix() @ np.asarray(tau, dtype=float)
+    reduced_mass = S.T @ M @ S
+    nu_dot = np.linalg.solve(reduced_mass, S.T @ (generalized_tau - h - M @ S_dot_nu))
+    a = S @ nu_dot + S_dot_nu
+    multipliers = np.linalg.solve(A @ A.T, A @ (M @ a + h - generalized_tau))
+    return ConstrainedDynamics(a, multipliers, nu, nu_dot, basis)
+
+
+def compute_kkt_dynamics(wip: WipModel, q: np.ndarray, v: np.ndarray, tau: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Accelerations and constraint forces from Pinocchio's KKT solve.
+
+    ``pin.forwardDynamics(model, data, q, v, B tau, A, A_dot v, 0)``: an
+    independent second path (Cholesky of M and of the Delassus matrix),
+    undamped because A has full row rank.
+
+    Returns:
+        (a (nv,), lambda (3,)) with the sign convention of
+        :class:`ConstrainedDynamics`.
+    """
+    check_vectors(wip, q=q, v=v, tau=tau)
+    model, data = wip.model, wip.data
+    v = np.asarray(v, dtype=float)
+    A = compute_constraint_matrix(wip, q)
+    drift = compute_constraint_drift(wip, q, v)
+    generalized_tau = wip.actuation_matrix() @ np.asarray(tau, dtype=float)
+    a = pin.forwardDynamics(model, data, q, v, generalized_tau, A, drift, 0.0)
+    return np.array(a), np.array(data.lambda_c)
+
+
+def compute_reduced_mass_matrix(
+    wip: WipModel, q: np.ndarray, basis: str = "body", wheel_angles: str = "absolute"
+) -> np.ndarray:
+    """S^T M S (3 x 3), the kinetic-energy metric restricted to D in the named basis."""
+    S = compute_distribution_basis(wip, q, basis, wheel_angles)
+    M = pin.crba(wip.model, wip.data, q)
+    return S.T @ M @ S
+
+
+def compute_kinetic_energy(wip: WipModel, q: np.ndarray, v: np.ndarray) -> float:
+    """Kinetic energy 1/2 v^T M v [J] (Pinocchio)."""
+    check_vectors(wip, q=q, v=v)
+    return float(pin.computeKineticEnergy(wip.model, wip.data, q, v))
+
+
+def compute_potential_energy(wip: WipModel, q: np.ndarray) -> float:
+    """Gravitational potential energy [J] (Pinocchio; zero at the ground plane)."""
+    check_vectors(wip, q=q)
+    return float(pin.computePotentialEnergy(wip.model, wip.data, q))
+
+
+def compute_energy(wip: WipModel, q: np.ndarray, v: np.ndarray) -> float:
+    """Mechanical energy T + V [J]."""
+    return compute_kinetic_energy(wip, q, v) + compute_potential_energy(wip, q)
+
+
+def compute_motor_power(wip: WipModel, v: np.ndarray, tau: np.ndarray) -> float:
+    """Power delivered by the motors [W]: sum of tau_i times wheel rate relative to the body."""
+    left, right = wip.layout.wheel_v
+    return float(tau[0] * v[left] + tau[1] * v[right])
+
+
+def compute_group_generators(wip: WipModel, q: np.ndarray) -> np.ndarray:
+    r"""(xi_1)_Q and (xi_2)_Q (nv x 2): the paper's Case II sections of S_q.
+
+    (xi_1)_Q = r cos(theta) d/dx + r sin(theta) d/dy + d/dphi (both wheels
+    turn together, pitch and heading fixed) and (xi_2)_Q = d/dtheta with
+    phi fixed (the wheels counter-rotate as rolling demands), both as
+    velocities in D: the ``case2`` basis columns of phi_dot and theta_dot.
+    """
+    S = compute_distribution_basis(wip, q, "case2", "absolute")
+    return S[:, 1:3]
+
+
+def compute_nonholonomic_momenta(wip: WipModel, q: np.ndarray, v: np.ndarray) -> np.ndarray:
+    r"""(p1, p2) = <dL/dq_dot, (xi_i)_Q> of the paper's Case II, from Pinocchio's M.
+
+    dL/dq_dot is M v (the potential does not depend on velocities), paired
+    with the generators of :func:`compute_group_generators`. p1 [kg m^2/s]
+    is the forward (rolling) momentum, p2 [kg m^2/s] the yaw momentum.
+    """
+    check_vectors(wip, q=q, v=v)
+    M = pin.crba(wip.model, wip.data, q)
+    return compute_group_generators(wip, q).T @ (M @ np.asarray(v, dtype=float))
+
+
+#: Largest change of A(q) between configurations, or of the drift, accepted
+#: for the constraints to count as constant in Pinocchio's velocity
+#: coordinates [-]: they are, exactly, up to the rounding of the frame
+#: Jacobians.
+CONSTANT_CONSTRAINT_TOLERANCE = 1e-12
+
+
+#: Margin kept from the ends of :meth:`WipModel.clear_tilt_range` by the fast
+#: validation of :meth:`ReducedDynamics.body_accelerations` [rad]: closer to
+#: an end, the exact :meth:`WipModel.ground_clearance` decides (the range's
+#: ends and the clearance's zeros agree to rounding, ~1e-15 rad).
+CLEAR_TILT_MARGIN = 1e-9
+
+
+class ReducedDynamics:
+    r"""Fast evaluator of nu_dot = f(q, nu, tau) in the body basis (alpha_dot, v, theta_dot).
+
+    For loops (simulation, sweeps). In Pinocchio's velocity coordinates the
+    rolling constraints of a WIP do not depend on q, so A and S are constant
+    and the drift A_dot v vanishes: the constrained dynamics is Pinocchio's
+    KKT solve with J = A and zero drift (Cholesky of M, then of the Delassus
+    matrix A M^-1 A^T), and nu_dot = E a picks (alpha_ddot, v_dot,
+    theta_ddot) out of the joint acceleration a = S nu_dot. The solve reads
+    only M and h = nle(q, S nu): they come from ``pin.crba`` and
+    ``pin.nonLinearEffects``, then ``pin.forwardDynamics(model, data, B tau,
+    A, 0, 0)`` (the overload that takes them from data); the overload with q
+    and v runs ``computeAllTerms`` (Jacobians, centre of mass, energies as
+    well) and costs 1.8 pin.aba where this costs 1.5 (tests compare both).
+    The projection S^T M S nu_dot = S^T (B tau - h) written in Python costs
+    3.5 (two Pinocchio calls, the 3 x 3 products and solve; see
+    ``docs/performance.md``). The constancy is not assumed: the constructor
+    checks A(q) and the drift at sample states and refuses the model
+    otherwise; tests compare this evaluator with the projection
+    :func:`compute_constrained_dynamics`.
+
+    Args:
+        wip: The loaded model.
+        samples: Number of random configurations used for the check.
+        seed: Seed of those configurations.
+
+    Raises:
+        ConstraintError: When A(q) is not constant (use
+            :func:`compute_constrained_dynamics`).
+    """
+
+    #: accelerations(q, nu, tau) -> nu_dot (3,) at configuration q (nq,), reduced velocity
+    #: nu (3,) [rad/s, m/s, rad/s] and torques tau (2,) [N m]: [rad/s^2, m/s^2, rad/s^2].
+    #: No validation (use :meth:`WipModel.reduced_accelerations` for checked floats).
+    accelerations: Callable[[np.ndarray, np.ndarray, np.ndarray], np.ndarray]
+
+    def __init__(self, wip: WipModel, samples: int = 6, seed: int = 0):
+        self.wip = wip
+        self.model, self.data = wip.model, wip.data
+        q0 = wip.configuration()
+        A0 = compute_constraint_matrix(wip, q0)
+        rng = np.random.default_rng(seed)
+        for _ in range(samples):
+            q = wip.configuration(
+                *rng.uniform(-3.0, 3.0, 2), *rng.uniform(-math.pi, math.pi, 2), *rng.uniform(-3, 3, 2)
+            )
+            v = rng.normal(size=wip.model.nv)
+            changed = np.max(np.abs(compute_constraint_matrix(wip, q) - A0))
+            drift = np.max(np.abs(compute_constraint_drift(wip, q, v)))
+            if changed > CONSTANT_CONSTRAINT_TOLERANCE or drift > CONSTANT_CONSTRAINT_TOLERANCE * (
+                1 + np.abs(v).max() ** 2
+            ):
+                raise ConstraintError(
+                    "the rolling constraints of this model depend on q: use compute_constrained_dynamics"
+                )
+        self.A = np.ascontiguousarray(A0)
+        self.S = compute_distribution_basis(wip, q0, "body")
+        self.S_T = np.ascontiguousarray(self.S.T)
+        self.S_T_B = self.S_T @ wip.actuation_matrix()
+        # nu = E v with E a selection matrix: the indices it picks
+        E = selection_matrix(wip, "body")
+        self._nu_index = np.array([int(np.flatnonzero(row)[0]) for row in E])
+        self._nu_slots = tuple(int(i) for i in self._nu_index)
+        self._wheel_slots = tuple(int(i) for i in wip.layout.wheel_v)
+        #: Pinocchio velocity S nu of the last evaluation (a reused buffer: copy it to keep it).
+        self.velocity = np.zeros(wip.model.nv)
+        # reused buffers of the hot path (Pinocchio copies its inputs' values); those written
+        # float by float are numpy views of array.array buffers, whose items take floats directly
+        self._q_values = array.array("d", q0.tolist())
+        self._q = np.frombuffer(self._q_values)
+        self._nu_values = array.array("d", bytes(8 * 3))
+        self._nu = np.frombuffer(self._nu_values)
+        self._tau_values = array.array("d", bytes(8 * 2))
+        self._tau = np.frombuffer(self._tau_values)
+        self._generalized_torque = np.zeros(wip.model.nv)
+        left, right = self._wheel_slots
+        # B tau as one slice assignment when the wheels are adjacent, in order
+        self._wheel_slice = slice(left, left + 2) if right == left + 1 else None
+        self._zero_drift = np.zeros(A0.shape[0])
+        lo, hi = wip.clear_tilt_range()
+        self._clear_tilt = (lo + CLEAR_TILT_MARGIN, hi - CLEAR_TILT_MARGIN)
+        self.accelerations = self._bind_accelerations()
+
+    def _bind_accelerations(self) -> Callable[[np.ndarray, np.ndarray, np.ndarray], np.ndarray]:
+        """The evaluator as a closure over its constants and buffers.
+
+        A plain function with local names: the attribute look-ups and the
+        bound-method call of a method cost 0.1-0.2 us, 5 % of a call.
+        """
+        model, data, S_dot, v = self.model, self.data, self.S.dot, self.velocity
+        A, zero_drift, nu_index = self.A, self._zero_drift, self._nu_index
+        generalized, wheel_slice, (left, right) = self._generalized_torque, self._wheel_slice, self._wheel_slots
+        # B tau: a view of the two wheel slots when they are adjacent, in order
+        wheel_torques = generalized[wheel_slice if wheel_slice is not None else slice(left, left + 2)]
+        crba, nonlinear_effects, forward_dynamics = pin.crba, pin.nonLinearEffects, pin.forwardDynamics
+
+        def accelerations(q: np.ndarray, nu: np.ndarray, tau: np.ndarray) -> np.ndarray:
+            """nu_dot (3,) at configuration q, reduced velocity nu (3,), torques tau (2,)."""
+            S_dot(nu, out=v)  # the method form: 0.14 us less than np.dot
+            wheel_torques[...] = tau  # into a view: 0.1 us less than a slice assignment
+            crba(model, data, q)  # the KKT solve's M and h (see the class docstring)
+            nonlinear_effects(model, data, q, v)
+            return forward_dynamics(model, data, generalized, A, zero_drift, 0.0)[nu_index]
+
+        def accelerations_apart(q: np.ndarray, nu: np.ndarray, tau: np.ndarray) -> np.ndarray:
+            """The same for wheel joints that are not adjacent in v."""
+            S_dot(nu, out=v)
+            generalized[left] = tau[0]
+            generalized[right] = tau[1]
+            crba(model, data, q)
+            nonlinear_effects(model, data, q, v)
+            return forward_dynamics(model, data, generalized, A, zero_drift, 0.0)[nu_index]
+
+        if wheel_slice is None:
+            return accelerations_apart
+        return accelerations
+
+    def float_accelerations(
+        self,
+        q: np.ndarray,
+        alpha_dot: float,
+        forward_velocity: float,
+        yaw_rate: float,
+        tau_left: float,
+        tau_right: float,
+    ) -> list[float]:
+        """:attr:`accelerations` with nu and tau as Python floats: [alpha_ddot, v_dot, theta_ddot], unvalidated.
+
+        The floats go into numpy views of ``array.array`` buffers (no array
+        built per call); v = S nu is left in :attr:`velocity`.
+        """
+        nu = self._nu_values
+        nu[0] = alpha_dot
+        nu[1] = forward_velocity
+        nu[2] = yaw_rate
+        tau = self._tau_values
+        tau[0] = tau_left
+        tau[1] = tau_right
+        return self.accelerations(q, self._nu, self._tau).tolist()
+
+    def body_accelerations(
+        self,
+        alpha: float,
+        alpha_dot: float,
+        forward_velocity: float,
+        yaw_rate: float,
+        tau_left: float,
+        tau_right: float,
+    ) -> tuple[float, float, float]:
+        """(alpha_ddot, v_dot, theta_ddot) at the origin, heading 0, wheels 0, validated.
+
+        The checks of :meth:`WipModel.check_state` (real, finite numbers; a
+        tilt at which the body clears the ground), with a fast path for the
+        common case: six Python floats with a finite sum and a pitch inside
+        :meth:`WipModel.clear_tilt_range`; anything else goes through
+        ``check_state`` itself.
+
+        Raises:
+            StateError: On a non-finite or non-numeric input, or a tilt that
+                puts the body through the ground.
+        """
+        lo, hi = self._clear_tilt
+        if not (
+            type(alpha) is float
+            and type(alpha_dot) is float
+            and type(forward_velocity) is float
+            and type(yaw_rate) is float
+            and type(tau_left) is float
+            and type(tau_right) is float
+            and math.isfinite(alpha + alpha_dot + forward_velocity + yaw_rate + tau_left + tau_right)
+            and lo < alpha < hi
+        ):
+            self.wip.check_state(
+                alpha=alpha,
+                alpha_dot=alpha_dot,
+                forward_velocity=forward_velocity,
+                yaw_rate=yaw_rate,
+                tau_left=tau_left,
+                tau_right=tau_right,
+            )
+        self._q_values[Q_ALPHA] = alpha
+        alpha_ddot, v_dot, theta_ddot = self.float_accelerations(
+            self._q, alpha_dot, forward_velocity, yaw_rate, tau_left, tau_right
+        )
+        if not math.isfinite(alpha_ddot + v_dot + theta_ddot):  # finite inputs so large the dynamics overflow
+            state = {
+                "alpha_dot": alpha_dot,
+                "forward_velocity": forward_velocity,
+                "yaw_rate": yaw_rate,
+                "tau_left": tau_left,
+                "tau_right": tau_right,
+            }
+            name = max(state, key=lambda key: abs(state[key]))
+            raise StateError(
+                name,
+                state[name],
+                "a magnitude for which the dynamics stay finite (they overflow double precision here)",
+            )
+        return (alpha_ddot, v_dot, theta_ddot)
+
+    def configuration_at_pitch(self, alpha: float) -> np.ndarray:
+        """A configuration at the origin, heading 0, wheels 0, pitch alpha (reused buffer)."""
+        self._q[Q_ALPHA] = alpha
+        return self._q
+
+
+def body_state(
+    wip: WipModel, alpha: float, alpha_dot: float, forward_velocity: float, yaw_rate: float
+) -> tuple[np.ndarray, np.ndarray]:
+    """(q, v) at the origin, heading 0, wheels at 0, with the given reduced state."""
+    q = wip.configuration(alpha=alpha)
+    S = compute_distribution_basis(wip, q, "body")
+    return q, S @ np.array([alpha_dot, forward_velocity, yaw_rate], dtype=float)
+
+
+def compute_momentum_rates(wip: WipModel, q: np.ndarray, v: np.ndarray, tau: np.ndarray) -> np.ndarray:
+    r"""(p1_dot, p2_dot) along the true constrained motion through (q, v), from Pinocchio.
+
+    With p_i = xi_i^T M v and generators xi_i constant in Pinocchio's velocity
+    coordinates (the constraints are), p_i_dot = xi_i^T (M_dot v + M a).
+    Pinocchio's Coriolis matrix C satisfies M_dot = C + C^T, and the motion
+    satisfies M a = B tau + A^T lambda - C v - g with xi_i^T A^T = 0, so
+
+        p_i_dot = xi_i^T (C^T v - g + B tau).
+
+    Raises:
+        ConstraintError: If the generators are not constant along the motion
+            (they are for every robot load_wip accepts).
+    """
+    check_vectors(wip, q=q, v=v, tau=tau)
+    v = np.asarray(v, dtype=float)
+    generators = compute_group_generators(wip, q)
+    C = pin.computeCoriolisMatrix(wip.model, wip.data, q, v)
+    g = pin.computeGeneralizedGravity(wip.model, wip.data, q)
+    return generators.T @ (C.T @ v - g + wip.actuation_matrix() @ np.asarray(tau, dtype=float))

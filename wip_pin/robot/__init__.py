@@ -1,0 +1,1 @@
+"""The robot description: physical parameters, the URDF written from them and the URDF read back."""

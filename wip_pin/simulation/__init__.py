@@ -1,0 +1,1 @@
+"""Simulation: closed loop, integrators, controllers, scenarios, the second model, trajectories and plots."""

@@ -1,0 +1,530 @@
+r"""Controllers for the WIP: keep alpha = 0 while tracking a forward speed and a yaw rate.
+
+The paper's closing goal, "preserving a vertically upright position (alpha
+= 0) and a constant forward momentum p1 and yaw momentum p2", is met here by
+a linear-quadratic regulator on the reduced model linearised at upright:
+
+* state x = (alpha, alpha_dot, v, theta_dot) [rad, rad/s, m/s, rad/s] and
+  input u = (tau_left, tau_right) [N m];
+* A, B by central finite differences of the Pinocchio reduced dynamics
+  (:attr:`WipModel.reduced_dynamics`) at alpha = 0, tau = 0;
+* weights by Bryson's rule (the largest acceptable excursion of each state
+  and of the torque, :class:`LqrWeights`), gains K from the continuous
+  algebraic Riccati equation (``scipy.linalg.solve_continuous_are``);
+* control law tau = sat(-K (x - x_ref)) with x_ref = (0, 0, v_ref(t),
+  theta_dot_ref(t)) and each motor clipped to its torque limit.
+
+No integral action is needed for zero steady-state error: for any constant
+(v, theta_dot), alpha = 0 with zero torque is an equilibrium of the rolling
+WIP (no friction, and the pitch equation has no v theta_dot or theta_dot^2
+term at alpha = 0), so a closed-loop equilibrium has tau = -K (x - x_ref) =
+0 with alpha = 0, which forces v = v_ref and theta_dot = theta_dot_ref
+whenever the (v, theta_dot) block of K is invertible. That holds whatever
+the errors in the controller's model, which only change K.
+
+A controller is any object with a ``name``, ``torque(t, alpha, nu)`` and
+``describe()`` (see :class:`Controller`). It is evaluated in continuous time
+at every integrator stage (state feedback with no sampling or delay).
+"""
+
+from __future__ import annotations
+
+import bisect
+import math
+from collections.abc import Callable
+from dataclasses import dataclass
+from typing import Any, Protocol
+
+import numpy as np
+import pinocchio as pin
+import scipy.linalg
+
+from wip_pin.engine.coordinates import V_PITCH
+from wip_pin.engine.model import WipModel
+from wip_pin.exceptions import StateError
+
+#: Tilt at which a robot's torque limit is defined [rad]: both motors at
+#: their limit together just balance gravity on the body held still at this
+#: tilt (each motor gives half). 0.5 rad makes the default desktop robot's
+#: limit 0.71 N m per motor (a hobby geared DC motor) and the Segway-scale
+#: robot's 58 N m (a hub motor), and leaves a margin of 1.6 over the gravity
+#: torque at the 0.3 rad of the recovery scenario.
+TORQUE_LIMIT_HOLD_TILT = 0.5
+
+#: Central finite-difference step of the linearisation, in each state
+#: [rad, rad/s, m/s, rad/s] and torque [N m] coordinate: truncation error ~
+#: step^2 |f'''| ~ 1e-8, rounding ~ 1e-16 |f| / step ~ 1e-9, relative.
+LINEARISATION_STEP = 1e-5
+
+#: Names of the LQR state, in order.
+LQR_STATE = ("alpha", "alpha_dot", "forward_velocity", "yaw_rate")
+#: Names of the inputs, in order.
+LQR_INPUT = ("tau_left", "tau_right")
+
+
+class Controller(Protocol):
+    """What the simulator needs of a controller."""
+
+    name: str
+
+    def torque(self, t: float, alpha: float, nu: np.ndarray) -> np.ndarray:
+        """Motor torques (tau_left, tau_right) [N m] at time t [s], pitch alpha [rad], nu (3,)."""
+        ...
+
+    def describe(self) -> dict[str, Any]:
+        """JSON-serialisable facts for the trajectory's metadata."""
+        ...
+
+
+class ZeroTorque:
+    """No control: both motors give zero torque (``--controller none``)."""
+
+    name = "none"
+
+    def torque(self, t: float, alpha: float, nu: np.ndarray) -> np.ndarray:
+        """(0, 0) [N m], a fresh array."""
+        return np.zeros(2)
+
+    def torque_values(
+        self, t: float, alpha: float, alpha_dot: float, forward_velocity: float, yaw_rate: float
+    ) -> tuple[float, float]:
+        """(0.0, 0.0) [N m]: :meth:`torque` on Python floats (see :func:`torque_function`)."""
+        return (0.0, 0.0)
+
+    def torques(self, times: np.ndarray, alpha: np.ndarray, nu: np.ndarray) -> np.ndarray:
+        """Zeros (N, 2) [N m] (see :func:`sample_torques`)."""
+        return np.zeros((len(times), 2))
+
+    def describe(self) -> dict[str, Any]:
+        """Metadata: the controller's name."""
+        return {"name": self.name}
+
+
+TorqueValues = Callable[[float, float, float, float, float], tuple[float, float]]
+
+
+def torque_function(controller: Controller) -> TorqueValues:
+    """The controller as (t, alpha, alpha_dot, v, theta_dot) -> (tau_left, tau_right) on Python floats [N m].
+
+    The controller's own ``torque_values`` when it has one (the built-in
+    controllers: the same arithmetic as their ``torque``, without building
+    arrays in the simulator's hot loop); otherwise ``torque`` on a fresh nu
+    array, so any :class:`Controller` works.
+    """
+    fast = getattr(controller, "torque_values", None)
+    if callable(fast):
+        return fast
+
+    def values(
+        t: float, alpha: float, alpha_dot: float, forward_velocity: float, yaw_rate: float
+    ) -> tuple[float, float]:
+        left, right = np.asarray(
+            controller.torque(t, alpha, np.array([alpha_dot, forward_velocity, yaw_rate])), dtype=float
+        )
+        return float(left), float(right)
+
+    return values
+
+
+def sample_torques(controller: Controller, times: np.ndarray, alpha: np.ndarray, nu: np.ndarray) -> np.ndarray:
+    """The controller's torques at every sample (N, 2) [N m].
+
+    Its vectorised ``torques`` when it has one (:class:`LqrController`,
+    :class:`ZeroTorque`), else :func:`torque_function` sample by sample.
+    """
+    vectorised = getattr(controller, "torques", None)
+    if callable(vectorised):
+        return np.asarray(vectorised(times, alpha, nu), dtype=float).reshape(len(times), 2)
+    torque = torque_function(controller)
+    rows = [
+        torque(t, a, *row)
+        for t, a, row in zip(
+            np.asarray(times).tolist(), np.asarray(alpha).tolist(), np.asarray(nu).tolist(), strict=True
+        )
+    ]
+    return np.array(rows, dtype=float).reshape(len(times), 2)
+
+
+@dataclass(frozen=True)
+class SpeedProfile:
+    """A reference forward speed and yaw rate, piecewise linear in time, held after the last knot.
+
+    Attributes:
+        times: Knot times [s], strictly increasing, starting at 0.
+        forward_velocity: v_ref at each knot [m/s].
+        yaw_rate: theta_dot_ref at each knot [rad/s].
+    """
+
+    times: tuple[float, ...]
+    forward_velocity: tuple[float, ...]
+    yaw_rate: tuple[float, ...]
+
+    def __post_init__(self) -> None:
+        n = len(self.times)
+        if n == 0 or len(self.forward_velocity) != n or len(self.yaw_rate) != n:
+            raise StateError("reference", (n, len(self.forward_velocity), len(self.yaw_rate)), "equal knot counts >= 1")
+        for name in ("times", "forward_velocity", "yaw_rate"):
+            values = getattr(self, name)
+            if not all(math.isfinite(float(x)) for x in values):
+                raise StateError(f"reference.{name}", values, "finite numbers")
+        if self.times[0] != 0.0 or any(b <= a for a, b in zip(self.times, self.times[1:], strict=False)):
+            raise StateError("reference.times", self.times, "strictly increasing times starting at 0 [s]")
+        object.__setattr__(self, "_t", np.asarray(self.times, dtype=float))
+        object.__setattr__(self, "_v", np.asarray(self.forward_velocity, dtype=float))
+        object.__setattr__(self, "_w", np.asarray(self.yaw_rate, dtype=float))
+
+    @classmethod
+    def constant(cls, forward_velocity: float = 0.0, yaw_rate: float = 0.0) -> SpeedProfile:
+        """A constant command (v_ref [m/s], theta_dot_ref [rad/s])."""
+        return cls((0.0,), (float(forward_velocity),), (float(yaw_rate),))
+
+    def at(self, t: float) -> tuple[float, float]:
+        """(v_ref [m/s], theta_dot_ref [rad/s]) at time t [s].
+
+        The arithmetic of ``np.interp`` (held before the first knot and after
+        the last, slope (f[j+1] - f[j]) / (t[j+1] - t[j]) times (t - t[j])
+        plus f[j] in between) on Python floats: the same values, without two
+        numpy calls in the controller's hot loop (tests compare both).
+        """
+        times = self.times
+        if t <= times[0] or len(times) == 1:
+            return (float(self.forward_velocity[0]), float(self.yaw_rate[0]))
+        if t >= times[-1]:
+            return (float(self.forward_velocity[-1]), float(self.yaw_rate[-1]))
+        if t != t:  # NaN, as np.interp
+            return (math.nan, math.nan)
+        j = bisect.bisect_right(times, t) - 1
+        t0, span = times[j], times[j + 1] - times[j]
+        v, w = self.forward_velocity, self.yaw_rate
+        return (
+            float((v[j + 1] - v[j]) / span * (t - t0) + v[j]),
+            float((w[j + 1] - w[j]) / span * (t - t0) + w[j]),
+        )
+
+    def sample(self, times: np.ndarray) -> np.ndarray:
+        """(N, 2) references at the given times [s]."""
+        return np.column_stack(
+            [np.interp(times, self._t, self._v), np.interp(times, self._t, self._w)]  # type: ignore[attr-defined]
+        )
+
+    def to_dict(self) -> dict[str, list[float]]:
+        """The knots as lists (for the trajectory metadata)."""
+        return {
+            "times": list(self.times),
+            "forward_velocity": list(self.forward_velocity),
+            "yaw_rate": list(self.yaw_rate),
+        }
+
+
+def compute_hold_torque(wip: WipModel, alpha: float = TORQUE_LIMIT_HOLD_TILT) -> float:
+    """Total motor torque that balances gravity on the body held still at pitch alpha [N m].
+
+    The pitch component of Pinocchio's generalized gravity at that tilt (the
+    wheel motors act on the body with the reaction -tau_left - tau_right), so
+    it works for any URDF robot, not only those of :class:`WipParameters`.
+    """
+    q = wip.configuration(alpha=alpha)
+    gravity = pin.computeGeneralizedGravity(wip.model, wip.data, q)
+    return abs(float(gravity[V_PITCH]))
+
+
+def compute_torque_limit(wip: WipModel) -> float:
+    """The documented per-motor torque limit of a robot [N m] (see :data:`TORQUE_LIMIT_HOLD_TILT`)."""
+    return 0.5 * compute_hold_torque(wip, TORQUE_LIMIT_HOLD_TILT)
+
+
+def check_torque_limit(value: float) -> float:
+    """Return the limit as a float, or raise :class:`StateError` unless it is finite and > 0 [N m]."""
+    if isinstance(value, bool) or not isinstance(value, (int, float, np.floating)):
+        raise StateError("torque_limit", value, "a number > 0 [N m]")
+    if not (math.isfinite(float(value)) and float(value) > 0.0):
+        raise StateError("torque_limit", value, "a finite number > 0 [N m]")
+    return float(value)
+
+
+#: f(alpha, nu, tau) -> nu_dot: the reduced dynamics in the body basis.
+ReducedAccelerations = Callable[[float, np.ndarray, np.ndarray], np.ndarray]
+
+
+def pinocchio_reduced_accelerations(wip: WipModel) -> ReducedAccelerations:
+    """The Pinocchio reduced dynamics of ``wip`` as f(alpha, nu, tau) -> nu_dot.
+
+    The model's fast evaluator (:attr:`WipModel.reduced_dynamics`, the same
+    projection as :meth:`WipModel.reduced_accelerations`) at the origin,
+    heading 0, wheels 0. Unlike ``reduced_accelerations`` it does not refuse
+    a tilt at which the body would touch the ground: a controller's model
+    with wrong parameters may be a robot whose body box does not clear the
+    ground even upright, and its dynamics are still what the design needs.
+    """
+    evaluator = wip.reduced_dynamics
+
+    def accelerations(alpha: float, nu: np.ndarray, tau: np.ndarray) -> np.ndarray:
+        q = evaluator.configuration_at_pitch(alpha)
+        return np.array(evaluator.accelerations(q, np.asarray(nu, dtype=float), np.asarray(tau, dtype=float)))
+
+    return accelerations
+
+
+@dataclass(frozen=True)
+class LinearModel:
+    """x_dot = A (x - x0) + B u near the upright state x0 = (0, 0, v0, theta_dot0).
+
+    Attributes:
+        A: (4, 4) state matrix, state :data:`LQR_STATE`.
+        B: (4, 2) input matrix, input :data:`LQR_INPUT` [N m].
+        forward_velocity: v0 of the linearisation point [m/s].
+        yaw_rate: theta_dot0 of the linearisation point [rad/s].
+    """
+
+    A: np.ndarray
+    B: np.ndarray
+    forward_velocity: float = 0.0
+    yaw_rate: float = 0.0
+
+
+def compute_linearisation(
+    accelerations: ReducedAccelerations,
+    forward_velocity: float = 0.0,
+    yaw_rate: float = 0.0,
+    step: float = LINEARISATION_STEP,
+) -> LinearModel:
+    """Linearise x_dot = (alpha_dot, f(alpha, nu, tau)) at upright by central differences.
+
+    Args:
+        accelerations: f(alpha, nu, tau) -> nu_dot (body basis), e.g.
+            :func:`pinocchio_reduced_accelerations`.
+        forward_velocity: v0 [m/s] of the linearisation point.
+        yaw_rate: theta_dot0 [rad/s] of the linearisation point.
+        step: Finite-difference step in every coordinate.
+
+    Returns:
+        The :class:`LinearModel`.
+    """
+    x0 = np.array([0.0, 0.0, forward_velocity, yaw_rate])
+    u0 = np.zeros(2)
+
+    def field(x: np.ndarray, u: np.ndarray) -> np.ndarray:
+        nu_dot = accelerations(float(x[0]), x[1:4], u)
+        return np.concatenate([[x[1]], nu_dot])
+
+    A = np.empty((4, 4))
+    B = np.empty((4, 2))
+    for j in range(4):
+        dx = np.zeros(4)
+        dx[j] = step
+        A[:, j] = (field(x0 + dx, u0) - field(x0 - dx, u0)) / (2.0 * step)
+    for j in range(2):
+        du = np.zeros(2)
+        du[j] = step
+        B[:, j] = (field(x0, u0 + du) - field(x0, u0 - du)) / (2.0 * step)
+    if not (np.all(np.isfinite(A)) and np.all(np.isfinite(B))):
+        raise StateError("linear_model", "A, B", "finite reduced dynamics at upright")
+    return LinearModel(A, B, float(forward_velocity), float(yaw_rate))
+
+
+def linearise_upright(wip: WipModel, forward_velocity: float = 0.0, yaw_rate: float = 0.0) -> LinearModel:
+    """The Pinocchio reduced dynamics of ``wip`` linearised at upright (see :func:`compute_linearisation`)."""
+    return compute_linearisation(pinocchio_reduced_accelerations(wip), forward_velocity, yaw_rate)
+
+
+@dataclass(frozen=True)
+class LqrWeights:
+    """Bryson's rule: the largest acceptable excursion of each state and of each torque.
+
+    Q = diag(1 / x_max^2), R = diag(1 / (torque_fraction * limit)^2). The
+    defaults (a 0.1 rad tilt is worth the full torque, speed errors of 0.2
+    m/s and yaw-rate errors of 1 rad/s as much) give closed-loop poles
+    between -2.8 and -190 1/s on the default robot and between -2 and -110
+    1/s on the Segway-scale one: fast enough to recover from 0.3 rad within
+    the torque limit, slow enough for RK4 at dt = 2 ms (|lambda| dt < 0.4).
+
+    Attributes:
+        alpha: Pitch [rad].
+        alpha_dot: Pitch rate [rad/s].
+        forward_velocity: Forward speed error [m/s].
+        yaw_rate: Yaw-rate error [rad/s].
+        torque_fraction: Acceptable torque as a fraction of the limit [-].
+    """
+
+    alpha: float = 0.1
+    alpha_dot: float = 2.0
+    forward_velocity: float = 0.2
+    yaw_rate: float = 1.0
+    torque_fraction: float = 1.0
+
+    def matrices(self, torque_limit: float) -> tuple[np.ndarray, np.ndarray]:
+        """(Q (4, 4), R (2, 2)) for a per-motor limit [N m]."""
+        for name in ("alpha", "alpha_dot", "forward_velocity", "yaw_rate", "torque_fraction"):
+            value = getattr(self, name)
+            if not (math.isfinite(value) and value > 0.0):
+                raise StateError(f"weights.{name}", value, "a finite number > 0")
+        excursions = np.array([self.alpha, self.alpha_dot, self.forward_velocity, self.yaw_rate])
+        Q = np.diag(1.0 / excursions**2)
+        R = np.eye(2) / (self.torque_fraction * torque_limit) ** 2
+        return Q, R
+
+
+class LqrController:
+    """tau = sat(-K (x - x_ref(t))), x = (alpha, alpha_dot, v, theta_dot), each motor clipped to the limit.
+
+    Args:
+        gains: K (2, 4) [N m per state unit].
+        torque_limit: Per-motor limit [N m], > 0.
+        reference: Commanded (v, theta_dot) against time.
+        linear_model: The linearisation K was designed on (for the metadata).
+        model_source: Where the controller's model came from (for the metadata).
+    """
+
+    name = "lqr"
+
+    def __init__(
+        self,
+        gains: np.ndarray,
+        torque_limit: float,
+        reference: SpeedProfile | None = None,
+        linear_model: LinearModel | None = None,
+        model_source: str = "",
+    ):
+        gains = np.asarray(gains, dtype=float)
+        if gains.shape != (2, 4) or not np.all(np.isfinite(gains)):
+            raise StateError("gains", gains.shape, "a finite (2, 4) matrix")
+        self.gains = gains
+        self.torque_limit = check_torque_limit(torque_limit)
+        self.reference = reference if reference is not None else SpeedProfile.constant()
+        self.linear_model = linear_model
+        self.model_source = model_source
+        self._k = [float(x) for x in gains.ravel()]
+
+    def with_reference(self, reference: SpeedProfile) -> LqrController:
+        """The same gains and limit with another reference."""
+        return LqrController(self.gains, self.torque_limit, reference, self.linear_model, self.model_source)
+
+    def unsaturated_torque(self, t: float, alpha: float, nu: np.ndarray) -> tuple[float, float]:
+        """-K (x - x_ref) before clipping [N m]."""
+        return self.torque_values(t, alpha, float(nu[0]), float(nu[1]), float(nu[2]), math.inf)
+
+    def torque_values(
+        self,
+        t: float,
+        alpha: float,
+        alpha_dot: float,
+        forward_velocity: float,
+        yaw_rate: float,
+        limit: float | None = None,
+    ) -> tuple[float, float]:
+        """-K (x - x_ref) clipped to +-limit (default the controller's) [N m], on Python floats.
+
+        The arithmetic of :meth:`torque`, without arrays (the simulator's hot loop).
+        """
+        v_ref, w_ref = self.reference.at(t)
+        k0, k1, k2, k3, k4, k5, k6, k7 = self._k
+        e2, e3 = forward_velocity - v_ref, yaw_rate - w_ref
+        left = -(k0 * alpha + k1 * alpha_dot + k2 * e2 + k3 * e3)
+        right = -(k4 * alpha + k5 * alpha_dot + k6 * e2 + k7 * e3)
+        if limit is None:
+            limit = self.torque_limit
+        return (min(max(left, -limit), limit), min(max(right, -limit), limit))
+
+    def torques(self, times: np.ndarray, alpha: np.ndarray, nu: np.ndarray) -> np.ndarray:
+        """:meth:`torque` at every sample (N,), (N,), (N, 3) -> (N, 2) [N m], vectorised.
+
+        The same operations in the same order on arrays (the reference by
+        ``np.interp``, which :meth:`SpeedProfile.at` reproduces), so every
+        value equals :meth:`torque`'s (tests compare them).
+        """
+        reference = self.reference.sample(np.asarray(times, dtype=float))
+        k0, k1, k2, k3, k4, k5, k6, k7 = self._k
+        alpha_dot = nu[:, 0]
+        e2, e3 = nu[:, 1] - reference[:, 0], nu[:, 2] - reference[:, 1]
+        left = -(k0 * alpha + k1 * alpha_dot + k2 * e2 + k3 * e3)
+        right = -(k4 * alpha + k5 * alpha_dot + k6 * e2 + k7 * e3)
+        limit = self.torque_limit
+        return np.minimum(np.maximum(np.column_stack([left, right]), -limit), limit)
+
+    def torque(self, t: float, alpha: float, nu: np.ndarray) -> np.ndarray:
+        """Clipped (tau_left, tau_right) [N m]."""
+        return np.array(self.torque_values(t, alpha, float(nu[0]), float(nu[1]), float(nu[2])))
+
+    def closed_loop_poles(self) -> np.ndarray:
+        """Eigenvalues of A - B K of the design model [1/s] (empty without one)."""
+        if self.linear_model is None:
+            return np.empty(0, dtype=complex)
+        return np.linalg.eigvals(self.linear_model.A - self.linear_model.B @ self.gains)
+
+    def describe(self) -> dict[str, Any]:
+        """Metadata: gains, limit, reference, closed-loop poles, model source."""
+        poles = self.closed_loop_poles()
+        return {
+            "name": self.name,
+            "gains": self.gains.tolist(),
+            "state": list(LQR_STATE),
+            "torque_limit": self.torque_limit,
+            "reference": self.reference.to_dict(),
+            "closed_loop_poles_real": poles.real.tolist(),
+            "closed_loop_poles_imag": poles.imag.tolist(),
+            "model_source": self.model_source,
+        }
+
+
+def compute_lqr_gains(linear_model: LinearModel, Q: np.ndarray, R: np.ndarray) -> np.ndarray:
+    """K = R^-1 B^T P with P the stabilising solution of the continuous ARE (2, 4).
+
+    Raises:
+        StateError: When the Riccati solution is not finite (the linear model
+            is not stabilisable).
+    """
+    A, B = linear_model.A, linear_model.B
+    try:
+        P = scipy.linalg.solve_continuous_are(A, B, Q, R)
+    except (np.linalg.LinAlgError, ValueError) as exc:
+        raise StateError("linear_model", "A, B", f"a stabilisable linearisation ({exc})") from None
+    K = np.linalg.solve(R, B.T @ P)
+    if not np.all(np.isfinite(K)):
+        raise StateError("linear_model", "A, B", "a stabilisable linearisation (non-finite gains)")
+    return K
+
+
+def design_lqr(
+    model_wip: WipModel,
+    torque_limit: float,
+    reference: SpeedProfile | None = None,
+    weights: LqrWeights | None = None,
+) -> LqrController:
+    """An LQR designed on ``model_wip`` (which may differ from the robot it will run on).
+
+    Args:
+        model_wip: The controller's model of the robot.
+        torque_limit: Per-motor limit [N m] (saturation and Bryson scale).
+        reference: Commanded (v, theta_dot); default: stand still.
+        weights: Bryson weights; default :class:`LqrWeights`.
+
+    Returns:
+        The :class:`LqrController`.
+    """
+    torque_limit = check_torque_limit(torque_limit)
+    linear_model = linearise_upright(model_wip)
+    Q, R = (weights or LqrWeights()).matrices(torque_limit)
+    K = compute_lqr_gains(linear_model, Q, R)
+    return LqrController(K, torque_limit, reference, linear_model, model_wip.source)
+
+
+__all__ = [
+    "LINEARISATION_STEP",
+    "LQR_INPUT",
+    "LQR_STATE",
+    "TORQUE_LIMIT_HOLD_TILT",
+    "Controller",
+    "LinearModel",
+    "LqrController",
+    "LqrWeights",
+    "SpeedProfile",
+    "ZeroTorque",
+    "check_torque_limit",
+    "compute_hold_torque",
+    "compute_linearisation",
+    "compute_lqr_gains",
+    "compute_torque_limit",
+    "design_lqr",
+    "linearise_upright",
+    "pinocchio_reduced_accelerations",
+]

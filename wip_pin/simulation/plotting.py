@@ -1,0 +1,182 @@
+"""Plots of a run: alpha, v, theta_dot, torques, energy, p1/p2 against time, and the path on the ground.
+
+Drawn with matplotlib's object API on the Agg canvas (no pyplot, no
+display, no global state) and written atomically as PNG. References and
+torque limits are drawn when the trajectory's metadata has them (runs of
+:func:`wip_pin.simulation.simulate.simulate` with an LQR do).
+"""
+
+from __future__ import annotations
+
+import textwrap
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from wip_pin.atomic import atomic_output
+from wip_pin.simulation.trajectory import Trajectory
+
+#: Size of the figure [in] and its resolution [dots per inch].
+FIGURE_SIZE = (12.0, 13.0)
+FIGURE_DPI = 100
+
+#: Smallest vertical span of a time plot, in its unit (rad, m/s, rad/s):
+#: below it the axis would magnify rounding noise (1e-16) into a curve.
+MIN_SPAN = 0.02
+#: Smallest vertical span of the energy plot, relative to |E| [-].
+MIN_ENERGY_SPAN = 1e-3
+#: Smallest vertical span of the momentum plot, relative to the run's
+#: momentum scale (``invariants["momentum_scale"]``) [-].
+MIN_MOMENTUM_SPAN = 1e-3
+#: Characters per line of the summary panel.
+SUMMARY_WIDTH = 58
+
+
+def _floor_span(ax, values: np.ndarray, span: float) -> None:
+    """Widen the y-axis to at least ``span`` around the data when the data are flatter than that."""
+    low, high = float(np.min(values)), float(np.max(values))
+    if high - low < span:
+        centre = 0.5 * (low + high)
+        ax.set_ylim(centre - 0.5 * span, centre + 0.5 * span)
+
+
+def _reference(trajectory: Trajectory) -> np.ndarray | None:
+    """(N, 2) commanded (v, theta_dot) at the samples, from the metadata, or None."""
+    controller = trajectory.metadata.get("controller", {})
+    knots = controller.get("reference") if isinstance(controller, dict) else None
+    if not knots:
+        return None
+    t = np.asarray(knots["times"], dtype=float)
+    return np.column_stack(
+        [
+            np.interp(trajectory.time, t, np.asarray(knots["forward_velocity"], dtype=float)),
+            np.interp(trajectory.time, t, np.asarray(knots["yaw_rate"], dtype=float)),
+        ]
+    )
+
+
+def _summary_lines(trajectory: Trajectory) -> list[str]:
+    meta = trajectory.metadata
+    lines = [f"scenario: {meta.get('scenario', '-')}", f"outcome: {meta.get('outcome', '-')}"]
+    integrator = meta.get("integrator", {})
+    if isinstance(integrator, dict) and integrator:
+        lines.append(f"integrator: {integrator.get('integrator')}  dt = {integrator.get('dt')} s")
+    controller = meta.get("controller", {})
+    if isinstance(controller, dict):
+        lines.append(f"controller: {controller.get('name', '-')}")
+    invariants: dict[str, Any] = meta.get("invariants", {}) or {}
+    if invariants:
+        lines.append(f"energy balance (rel.): {invariants['energy_balance_relative']:.2e}")
+        lines.append(f"contact speed: {invariants['constraint_residual']:.2e} m/s")
+        lines.append(f"momentum residual (rel.): {invariants['momentum_relative']:.2e}")
+    result: dict[str, Any] = meta.get("scenario_result", {}) or {}
+    if result:
+        settle = result.get("settling_time")
+        lines.append("settling time: " + ("never" if settle is None else f"{settle:.3g} s"))
+        lines.append(f"peak torque: {result['peak_torque']:.3g} / {result['torque_limit']:.3g} N m")
+        if result.get("judged"):
+            lines.append("verdict: " + ("PASS" if result.get("passed") else "FAIL"))
+    for event in meta.get("events", []):
+        lines.append(str(event.get("message", event.get("kind", ""))))
+    return lines
+
+
+def build_figure(trajectory: Trajectory):
+    """The matplotlib Figure of a run (eight panels)."""
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from matplotlib.figure import Figure
+
+    figure = Figure(figsize=FIGURE_SIZE, dpi=FIGURE_DPI, layout="constrained")
+    FigureCanvasAgg(figure)
+    axes = figure.subplots(4, 2)
+    t = trajectory.time
+    reference = _reference(trajectory)
+    title = trajectory.metadata.get("scenario_description") or trajectory.metadata.get("scenario") or "WIP run"
+    figure.suptitle(str(title))
+
+    ax = axes[0, 0]
+    ax.plot(t, trajectory.q_paper[:, 3], color="tab:blue", label="alpha")
+    _floor_span(ax, trajectory.q_paper[:, 3], MIN_SPAN)
+    ax.set_ylabel("alpha [rad]")
+    ax.set_title("pitch (> 0: COM forward)")
+
+    for ax, column, name, unit, title in (
+        (axes[0, 1], 1, "v", "m/s", "forward speed"),
+        (axes[1, 0], 2, "theta_dot", "rad/s", "yaw rate"),
+    ):
+        ax.plot(t, trajectory.nu[:, column], color="tab:blue", label=name)
+        if reference is not None:
+            ax.plot(t, reference[:, column - 1], color="black", linestyle="--", linewidth=1.0, label=f"{name}_ref")
+        _floor_span(ax, trajectory.nu[:, column], MIN_SPAN)
+        ax.set_ylabel(f"{name} [{unit}]")
+        ax.set_title(title)
+        ax.legend(loc="best", fontsize="small")
+
+    ax = axes[1, 1]
+    ax.plot(t, trajectory.tau[:, 0], color="tab:orange", label="left")
+    ax.plot(t, trajectory.tau[:, 1], color="tab:green", linestyle="-.", label="right")
+    controller = trajectory.metadata.get("controller") or {}
+    limit = trajectory.metadata.get(
+        "torque_limit", controller.get("torque_limit") if isinstance(controller, dict) else None
+    )
+    if isinstance(limit, (int, float)):
+        for sign in (1.0, -1.0):
+            ax.axhline(sign * limit, color="tab:red", linestyle=":", linewidth=1.0)
+    ax.set_ylabel("tau [N m]")
+    ax.set_title("motor torques (dotted: limit)")
+    ax.legend(loc="best", fontsize="small")
+
+    ax = axes[2, 0]
+    ax.plot(t, trajectory.energy, color="tab:purple")
+    _floor_span(ax, trajectory.energy, MIN_ENERGY_SPAN * max(float(np.max(np.abs(trajectory.energy))), 1.0))
+    ax.set_ylabel("E [J]")
+    ax.set_title("mechanical energy")
+    ax.ticklabel_format(useOffset=False, axis="y")
+
+    ax = axes[2, 1]
+    ax.plot(t, trajectory.momenta[:, 0], color="tab:brown", label="p1 (forward)")
+    ax.plot(t, trajectory.momenta[:, 1], color="tab:cyan", label="p2 (yaw)")
+    invariants = trajectory.metadata.get("invariants") or {}
+    scale = invariants.get("momentum_scale") if isinstance(invariants, dict) else None
+    if isinstance(scale, (int, float)) and scale > 0:
+        _floor_span(ax, trajectory.momenta, MIN_MOMENTUM_SPAN * scale)
+    ax.set_ylabel("p [kg m^2/s]")
+    ax.set_title("nonholonomic momenta")
+    ax.legend(loc="best", fontsize="small")
+
+    ax = axes[3, 0]
+    x, y = trajectory.q_paper[:, 0], trajectory.q_paper[:, 1]
+    ax.plot(x, y, color="tab:blue")
+    ax.plot(x[:1], y[:1], marker="o", color="tab:green", linestyle="none", label="start")
+    ax.plot(x[-1:], y[-1:], marker="s", color="tab:red", linestyle="none", label="end")
+    ax.set_aspect("equal", adjustable="datalim")
+    ax.set_xlabel("x [m]")
+    ax.set_ylabel("y [m]")
+    ax.set_title("path of the axle midpoint")
+    ax.legend(loc="best", fontsize="small")
+
+    ax = axes[3, 1]
+    ax.axis("off")
+    lines = [part for line in _summary_lines(trajectory) for part in textwrap.wrap(line, SUMMARY_WIDTH)]
+    ax.text(0.0, 1.0, "\n".join(lines), va="top", ha="left", family="monospace", fontsize=9)
+
+    for ax in (axes[0, 0], axes[0, 1], axes[1, 0], axes[1, 1], axes[2, 0], axes[2, 1]):
+        ax.set_xlabel("t [s]")
+        ax.grid(True, alpha=0.3)
+    axes[3, 0].grid(True, alpha=0.3)
+    return figure
+
+
+def write_plot(trajectory: Trajectory, path: str | Path) -> None:
+    """Write the figure of a run to ``path`` as PNG, atomically.
+
+    Raises:
+        OutputError: When the file cannot be written.
+    """
+    figure = build_figure(trajectory)
+    with atomic_output(path) as stream:
+        figure.savefig(stream, format="png")
+
+
+__all__ = ["FIGURE_DPI", "FIGURE_SIZE", "build_figure", "write_plot"]
