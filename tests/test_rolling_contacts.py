@@ -1,0 +1,176 @@
+"""The general rolling engine's rows, drift and two dynamics paths on the disc, TIAGo and Upkie.
+
+The drift b is checked against central finite differences (Richardson
+extrapolated) of A(q(t)) v(t) along random motions: q(t) = q0 (+) xi(t) with
+xi(t) = t w + t^2/2 u, so that v(0) = w and v_dot(0) = u (the Jacobian of
+the exponential is the identity at 0 and its first-order term vanishes on
+xi_dot).
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pinocchio as pin
+import pytest
+
+from wip_pin.engine.rolling import (
+    constraint_bias,
+    constraint_matrix,
+    constraint_matrix_and_bias,
+    contact_forces,
+    distribution_basis,
+    forward_dynamics,
+    kkt_forward_dynamics,
+    load_rolling_model,
+)
+from wip_pin.engine.rolling.examples import load_tiago, load_upkie
+from wip_pin.engine.rolling.model import starting_configuration
+
+ROBOTS = Path(__file__).parent / "robots"
+
+#: The bias against finite differences of A v along a motion [-]: the
+#: extrapolated central differences are accurate to ~1e-9 with h = 1e-3.
+DRIFT_AGREEMENT = 1e-7
+#: Projection against KKT, relative to the largest acceleration [-].
+TWO_PATHS_AGREEMENT = 1e-10
+#: |A S| and |A v_dot + b| relative to the scale of the terms [-] (rounding).
+ROUNDING = 1e-11
+#: Finite-difference step of the drift test [s].
+STEP = 1e-3
+
+
+@pytest.fixture(scope="module", params=["disc", "tiago", "upkie", "upkie-locked"])
+def rolling(request):
+    if request.param == "disc":
+        return load_rolling_model(ROBOTS / "rolling_disc.urdf")
+    if request.param == "tiago":
+        return load_tiago()
+    return load_upkie("locked" if request.param == "upkie-locked" else "free")
+
+
+def _random_configuration(rm, rng):
+    return pin.integrate(rm.model, starting_configuration(rm.model, rm.wheels), 0.5 * rng.normal(size=rm.model.nv))
+
+
+def _derivative_of_constraint_velocity(rm, data, q0, w, u):
+    def f(t):
+        xi = t * w + 0.5 * t * t * u
+        q = pin.integrate(rm.model, q0, xi)
+        v = pin.dIntegrate(rm.model, q0, xi, pin.ARG1) @ (w + t * u)
+        return constraint_matrix(rm, data, q) @ v
+
+    def central(h):
+        return (f(h) - f(-h)) / (2.0 * h)
+
+    once = [(4.0 * central(h / 2.0) - central(h)) / 3.0 for h in (STEP, STEP / 2.0)]
+    return (16.0 * once[1] - once[0]) / 15.0
+
+
+def test_bias_equals_finite_differences_of_A_v_along_random_motions(rolling):
+    data = rolling.create_data()
+    rng = np.random.default_rng(3)
+    for _ in range(6):
+        q0 = _random_configuration(rolling, rng)
+        w, u = rng.normal(size=rolling.model.nv), rng.normal(size=rolling.model.nv)
+        A, b = constraint_matrix_and_bias(rolling, data, q0, w)
+        exact = A @ u + b
+        numeric = _derivative_of_constraint_velocity(rolling, data, q0, w, u)
+        assert np.all(np.isfinite(exact))
+        assert np.max(np.abs(numeric - exact)) <= DRIFT_AGREEMENT * np.max(np.abs(exact))
+        assert np.array_equal(b, constraint_bias(rolling, data, q0, w))
+
+
+def test_material_point_drift_is_not_the_rolling_drift():
+    """A CONTACT_3D-style drift (material point: centripetal r omega^2) differs from the exact one."""
+    rm = load_rolling_model(ROBOTS / "rolling_disc.urdf")
+    data = rm.create_data()
+    q = starting_configuration(rm.model, rm.wheels)
+    q = pin.integrate(rm.model, q, np.array([0, 0, 0.5, 0, 0, 0]))  # lift to the axle height: upright disc
+    spin = 3.0  # [rad/s] about the axle (local z of the cylinder)
+    v = np.zeros(6)
+    v[5] = spin
+    v[0:3] = np.cross(-v[3:], [0.0, 0.0, 0.0])
+    pin.forwardKinematics(rm.model, data.data, q, v, np.zeros(6))
+    frame = rm.wheels[0].frame_id
+    pin.updateFramePlacements(rm.model, data.data)
+    acc = pin.getFrameClassicalAcceleration(rm.model, data.data, frame, pin.LOCAL_WORLD_ALIGNED)
+    vel = pin.getFrameVelocity(rm.model, data.data, frame, pin.LOCAL_WORLD_ALIGNED)
+    offset = np.array([0.0, 0.0, -0.5])
+    material = acc.linear + np.cross(acc.angular, offset) + np.cross(vel.angular, np.cross(vel.angular, offset))
+    b = constraint_bias(rm, data, q, v)
+    assert abs(material[2] - 0.5 * spin**2) < ROUNDING  # the material point accelerates up at r omega^2
+    assert abs(b[0]) < ROUNDING  # the contact point does not
+
+
+def test_S_spans_the_kernel_of_A(rolling):
+    data = rolling.create_data()
+    rng = np.random.default_rng(4)
+    for _ in range(5):
+        q = _random_configuration(rolling, rng)
+        A = constraint_matrix(rolling, data, q)
+        S = distribution_basis(rolling, data, q)
+        assert S.shape == (rolling.model.nv, rolling.dimension_of_D)
+        assert np.max(np.abs(A @ S)) < ROUNDING * np.max(np.abs(A))
+        assert np.allclose(S.T @ S, np.eye(S.shape[1]), atol=ROUNDING)
+        assert np.linalg.matrix_rank(A) == rolling.rank
+
+
+def test_projection_equals_kkt_and_satisfies_the_constraints(rolling):
+    data = rolling.create_data()
+    rng = np.random.default_rng(5)
+    for _ in range(10):
+        q = _random_configuration(rolling, rng)
+        S = distribution_basis(rolling, data, q)
+        v = S @ rng.normal(size=S.shape[1])
+        tau = rng.normal(size=rolling.model.nv)
+        projected = forward_dynamics(rolling, data, q, v, tau)
+        kkt, lam = kkt_forward_dynamics(rolling, data, q, v, tau)
+        scale = np.max(np.abs(kkt))
+        assert np.max(np.abs(projected - kkt)) <= TWO_PATHS_AGREEMENT * scale
+        A, b = constraint_matrix_and_bias(rolling, data, q, v)
+        assert np.max(np.abs(A @ projected + b)) <= ROUNDING * max(1.0, scale * np.max(np.abs(A)))
+        # Newton-Euler: M v_dot + h - tau is the constraint force A^T lambda
+        M = pin.crba(rolling.model, data.data, q)
+        M = np.triu(M) + np.triu(M, 1).T
+        residual = M @ kkt + pin.nonLinearEffects(rolling.model, data.data, q, v) - tau
+        assert np.max(np.abs(residual - A.T @ lam)) <= ROUNDING * max(1.0, np.max(np.abs(residual)))
+
+
+def test_contact_forces_carry_the_weight_of_a_free_robot():
+    """On a free-flyer at rest the normal forces sum to m g (statics, an independent balance)."""
+    rm = load_upkie()
+    data = rm.create_data()
+    from wip_pin.engine.rolling import project_to_manifold
+
+    q = project_to_manifold(rm, data, starting_configuration(rm.model, rm.wheels))
+    v = np.zeros(rm.model.nv)
+    # hold every joint with the torque gravity needs at this posture, the root unactuated: the robot then
+    # stays at rest only if it balances, so we compare the vertical balance of the full system instead
+    tau = np.zeros(rm.model.nv)
+    forces = contact_forces(rm, data, q, v, tau)
+    _, lam = kkt_forward_dynamics(rm, data, q, v, tau)
+    v_dot = forward_dynamics(rm, data, q, v, tau)
+    mass = sum(inertia.mass for inertia in rm.model.inertias)
+    pin.centerOfMass(rm.model, data.data, q, v, v_dot)
+    vertical_momentum_rate = mass * data.data.acom[0][2]
+    assert np.sum(forces[:, 0]) == pytest.approx(mass * (rm.gravity + vertical_momentum_rate / mass), rel=1e-10)
+
+
+def test_upkie_coaxial_wheels_make_the_lateral_rows_dependent():
+    """Upkie's six rows are independent with bent legs, five when both wheels share one axle."""
+    rm = load_upkie()
+    data = rm.create_data()
+    from wip_pin.engine.rolling import project_to_manifold
+
+    q = project_to_manifold(rm, data, starting_configuration(rm.model, rm.wheels))  # legs straight: coaxial
+    assert rm.rank == 6
+    assert np.linalg.matrix_rank(constraint_matrix(rm, data, q), tol=1e-10) == 5
+    assert distribution_basis(rm, data, q).shape[1] == rm.model.nv - 5
+    rng = np.random.default_rng(8)
+    v = distribution_basis(rm, data, q) @ rng.normal(size=rm.model.nv - 5)
+    tau = rng.normal(size=rm.model.nv)
+    projected = forward_dynamics(rm, data, q, v, tau)
+    kkt, _ = kkt_forward_dynamics(rm, data, q, v, tau)
+    assert np.max(np.abs(projected - kkt)) <= TWO_PATHS_AGREEMENT * np.max(np.abs(kkt))

@@ -1,0 +1,171 @@
+r"""Constrained dynamics of a rolling model: A, its bias b, a basis S of D, projection and KKT solves.
+
+With M(q) the mass matrix, h(q, v) Coriolis, centrifugal and gravity
+forces, tau the generalized force and A(q) v = 0 the kept rolling rows
+(:class:`~wip_pin.engine.rolling.model.RollingModel`), motions satisfy
+A v_dot + b(q, v) = 0 and
+
+    M v_dot + h = tau + A^T lambda,
+
+lambda the constraint forces of the kept rows. Two independent solves:
+
+* :func:`forward_dynamics`, the projection on D: with A = U Sigma V^T (SVD)
+  of numerical rank k, S = V[:, k:] is an orthonormal basis of D = ker A and
+  v_p = -V_k Sigma_k^{-1} U_k^T b the least-norm solution of A v_p = -b; then
+  v_dot = v_p + S nu_dot with S^T M S nu_dot = S^T (tau - h - M v_p).
+  This is S^T M S nu_dot = S^T (tau - h) - S^T M (S_dot nu) written without
+  differentiating S: S_dot nu solves A x = -b as v_p does, and their
+  difference lies in D, where it is absorbed into nu_dot.
+* :func:`kkt_forward_dynamics`, the KKT system [M -A^T; A 0] [v_dot; lambda]
+  = [tau - h; -b] solved as one least-squares system (numpy).
+
+The rank of A is taken at each q with :data:`SINGULAR_RANK_TOLERANCE`: rows
+kept for a model (independent at generic configurations) can become
+dependent at special ones, as Upkie's two lateral rows do when its wheels
+are coaxial; both solves then use the least-norm multipliers.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pinocchio as pin
+
+from wip_pin.engine.rolling.contacts import compute_contact_frames, compute_contact_rows, compute_contact_rows_and_drift
+from wip_pin.engine.rolling.model import RollingData, RollingModel
+from wip_pin.exceptions import StateError
+
+#: Rows whose norm is below this fraction of the largest carry no force in
+#: :func:`contact_forces` (the rows a root satisfies identically) [-].
+ZERO_ROW_TOLERANCE = 1e-12
+
+#: Singular values of A below this fraction of the largest are rounding at
+#: a configuration where kept rows become dependent (they are ~1e-17 there,
+#: and above 1e-3 of the largest at the robots' working configurations) [-].
+SINGULAR_RANK_TOLERANCE = 1e-10
+
+
+def check_state(rm: RollingModel, **vectors: np.ndarray) -> None:
+    """Raise :class:`StateError` unless each of q (nq), v and tau (nv) is finite and of its size."""
+    sizes = {"q": rm.model.nq, "v": rm.model.nv, "tau": rm.model.nv, "v_dot": rm.model.nv}
+    for name, value in vectors.items():
+        array = np.asarray(value, dtype=float)
+        size = sizes.get(name, rm.model.nv)
+        if array.shape != (size,):
+            raise StateError(name, f"shape {array.shape}", f"a vector of {size} numbers")
+        if not np.all(np.isfinite(array)):
+            raise StateError(name, array.tolist(), "finite numbers (no NaN or inf)")
+
+
+def constraint_matrix(rm: RollingModel, data: RollingData, q: np.ndarray) -> np.ndarray:
+    """A(q) (m x nv): the kept rolling rows, A v = 0 (full row rank on the contact manifold)."""
+    return compute_contact_rows(rm.model, data.data, rm.wheels, q)[list(rm.rows.kept)]
+
+
+def constraint_matrix_and_bias(
+    rm: RollingModel, data: RollingData, q: np.ndarray, v: np.ndarray
+) -> tuple[np.ndarray, np.ndarray]:
+    """(A(q), b(q, v)) with A v_dot + b = d/dt (A v) along any motion."""
+    R, drift = compute_contact_rows_and_drift(rm.model, data.data, rm.wheels, q, v)
+    kept = list(rm.rows.kept)
+    return R[kept], drift[kept]
+
+
+def constraint_bias(rm: RollingModel, data: RollingData, q: np.ndarray, v: np.ndarray) -> np.ndarray:
+    """b(q, v) (m,) [m/s^2]: d/dt (A(q) v) = A v_dot + b, the contact point's motion over the wheel included."""
+    return constraint_matrix_and_bias(rm, data, q, v)[1]
+
+
+def distribution_basis(rm: RollingModel, data: RollingData, q: np.ndarray) -> np.ndarray:
+    """S(q) (nv x (nv - k)): an orthonormal basis of D = ker A, k the rank of A at q (m but at special q)."""
+    A = constraint_matrix(rm, data, q)
+    _, singular, vt = np.linalg.svd(A)
+    rank = int(np.sum(singular > SINGULAR_RANK_TOLERANCE * singular[0]))
+    return vt[rank:].T.copy()
+
+
+def _mass_and_bias_forces(rm: RollingModel, data: RollingData, q: np.ndarray, v: np.ndarray):
+    model, pdata = rm.model, data.data
+    M = pin.crba(model, pdata, q)
+    M = np.triu(M) + np.triu(M, 1).T
+    h = pin.nonLinearEffects(model, pdata, q, v)
+    return M, h
+
+
+def forward_dynamics(rm: RollingModel, data: RollingData, q: np.ndarray, v: np.ndarray, tau: np.ndarray) -> np.ndarray:
+    """Joint acceleration v_dot (nv,) by projection on D (see the module docstring).
+
+    Args:
+        rm: The rolling model.
+        data: Its work space.
+        q: Configuration (nq,).
+        v: Velocity (nv,); the bias b is exact for any v, and a motion keeps
+            A v = 0 when it starts in D.
+        tau: Generalized force (nv,) [N or N m].
+    """
+    A, b = constraint_matrix_and_bias(rm, data, q, v)
+    M, h = _mass_and_bias_forces(rm, data, q, v)
+    U, singular, vt = np.linalg.svd(A)
+    k = int(np.sum(singular > SINGULAR_RANK_TOLERANCE * singular[0]))
+    S = vt[k:].T
+    v_particular = -vt[:k].T @ ((U[:, :k].T @ b) / singular[:k])
+    nu_dot = np.linalg.solve(S.T @ M @ S, S.T @ (tau - h - M @ v_particular))
+    return v_particular + S @ nu_dot
+
+
+def kkt_forward_dynamics(
+    rm: RollingModel, data: RollingData, q: np.ndarray, v: np.ndarray, tau: np.ndarray
+) -> tuple[np.ndarray, np.ndarray]:
+    """(v_dot (nv,), lambda (m,)) from the KKT system M v_dot + h = tau + A^T lambda, A v_dot + b = 0.
+
+    lambda are the constraint forces along the kept rows [N].
+    """
+    A, b = constraint_matrix_and_bias(rm, data, q, v)
+    M, h = _mass_and_bias_forces(rm, data, q, v)
+    nv, m = M.shape[0], A.shape[0]
+    kkt = np.block([[M, -A.T], [A, np.zeros((m, m))]])
+    solution = np.linalg.lstsq(kkt, np.concatenate([tau - h, -b]), rcond=SINGULAR_RANK_TOLERANCE)[0]
+    return solution[:nv], solution[nv:]
+
+
+def contact_forces(rm: RollingModel, data: RollingData, q: np.ndarray, v: np.ndarray, tau: np.ndarray) -> np.ndarray:
+    """Ground force on each wheel (n x 3) [N]: (normal, longitudinal, lateral), in its contact frame (z, t, l).
+
+    The kept rows' multipliers are spread over all contact rows by least
+    norm: coaxial wheels share their common lateral force equally. A row
+    the root satisfies identically (the WIP's height) carries no force here:
+    that reaction is the root joint's.
+    """
+    _, lam = kkt_forward_dynamics(rm, data, q, v, tau)
+    R = compute_contact_rows(rm.model, data.data, rm.wheels, q)
+    A = R[list(rm.rows.kept)]
+    norms = np.linalg.norm(R, axis=1)
+    active = np.flatnonzero(norms > ZERO_ROW_TOLERANCE * norms.max())
+    forces = np.zeros(R.shape[0])
+    forces[active] = np.linalg.lstsq(R[active].T, A.T @ lam, rcond=None)[0]
+    return forces.reshape(len(rm.wheels), 3)
+
+
+def compute_energy(rm: RollingModel, data: RollingData, q: np.ndarray, v: np.ndarray) -> float:
+    """Kinetic plus gravitational potential energy [J]."""
+    kinetic = pin.computeKineticEnergy(rm.model, data.data, q, v)
+    potential = pin.computePotentialEnergy(rm.model, data.data, q)
+    return float(kinetic + potential)
+
+
+def contact_frames(rm: RollingModel, data: RollingData, q: np.ndarray) -> np.ndarray:
+    """(n x 3 x 3) rows z, t, l of each wheel's contact frame (world)."""
+    return compute_contact_frames(rm.model, data.data, rm.wheels, q)
+
+
+__all__ = [
+    "check_state",
+    "compute_energy",
+    "constraint_bias",
+    "constraint_matrix",
+    "constraint_matrix_and_bias",
+    "contact_forces",
+    "contact_frames",
+    "distribution_basis",
+    "forward_dynamics",
+    "kkt_forward_dynamics",
+]

@@ -1,0 +1,151 @@
+r"""The contact manifold: position-level projection, velocity projection and simulation on it.
+
+The height rows are holonomic: phi_i(q) = c_z - r sqrt(1 - a_z^2) - ground
+height = 0. :func:`project_to_manifold` restores them by minimum-norm
+Newton steps on the configuration (and re-normalises quaternions);
+:func:`project_velocity` puts v back in D with the least kinetic-energy
+change (v - M^{-1} A^T (A M^{-1} A^T)^{-1} A v).
+
+:func:`simulate` integrates (q, v) with scipy's adaptive DOP853, q_dot =
+T(q) v (Pinocchio's tangent map, so quaternions and cos/sin pairs are
+integrated as such), and projects both after every output interval: the
+integrator's error never accumulates off the manifold. A negative normal
+force ends the run as a lift-off event (:class:`SimulationError`).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass
+
+import numpy as np
+import pinocchio as pin
+from scipy.integrate import solve_ivp
+
+from wip_pin.engine.rolling.dynamics import (
+    check_state,
+    compute_energy,
+    constraint_matrix,
+    contact_forces,
+    forward_dynamics,
+)
+from wip_pin.engine.rolling.model import RollingData, RollingModel, project_configuration
+from wip_pin.exceptions import SimulationError, StateError
+
+#: Default relative and absolute tolerances of DOP853 [-]: near double
+#: precision, so that the energy of a 10 s run drifts by less than 1e-9.
+DEFAULT_RTOL = 1e-12
+DEFAULT_ATOL = 1e-12
+
+
+def project_to_manifold(rm: RollingModel, data: RollingData, q: np.ndarray) -> np.ndarray:
+    """The nearest configuration with every kept contact-height row at zero (quaternions normalised)."""
+    check_state(rm, q=q)
+    q = pin.normalize(rm.model, np.asarray(q, dtype=float))
+    height_rows = tuple(i for i in rm.rows.kept if i % 3 == 0)
+    return project_configuration(rm.model, data.data, rm.wheels, q, rm.ground_height, height_rows)
+
+
+def project_velocity(rm: RollingModel, data: RollingData, q: np.ndarray, v: np.ndarray) -> np.ndarray:
+    """The velocity v moved into D = ker A(q) with the least kinetic-energy change."""
+    A = constraint_matrix(rm, data, q)
+    M = pin.crba(rm.model, data.data, q)
+    M = np.triu(M) + np.triu(M, 1).T
+    MinvAt = np.linalg.solve(M, A.T)
+    return v - MinvAt @ np.linalg.solve(A @ MinvAt, A @ v)
+
+
+@dataclass(frozen=True)
+class RollingRun:
+    """A simulated motion on the contact manifold.
+
+    Attributes:
+        t: Times (k,) [s].
+        q: Configurations (k x nq).
+        v: Velocities (k x nv).
+        energy: Kinetic plus potential energy (k,) [J].
+        normal_forces: Normal force on each wheel (k x n) [N].
+    """
+
+    t: np.ndarray
+    q: np.ndarray
+    v: np.ndarray
+    energy: np.ndarray
+    normal_forces: np.ndarray
+
+
+def simulate(
+    rm: RollingModel,
+    q0: np.ndarray,
+    v0: np.ndarray,
+    duration: float,
+    dt: float = 0.01,
+    torque: Callable[[float, np.ndarray, np.ndarray], np.ndarray] | None = None,
+    rtol: float = DEFAULT_RTOL,
+    atol: float = DEFAULT_ATOL,
+    check_lift_off: bool = True,
+) -> RollingRun:
+    """Integrate the rolling model from (q0, v0) for ``duration`` seconds.
+
+    Args:
+        rm: The rolling model.
+        q0: Initial configuration (nq,), projected onto the manifold first.
+        v0: Initial velocity (nv,), projected onto D first.
+        duration: Length of the run [s].
+        dt: Output (and projection) interval [s].
+        torque: tau(t, q, v) (nv,) [N or N m]; default none.
+        rtol: DOP853 relative tolerance.
+        atol: DOP853 absolute tolerance.
+        check_lift_off: Raise when a kept normal force turns negative.
+
+    Raises:
+        StateError: Non-finite or wrongly sized inputs, non-positive times.
+        SimulationError: The integrator failed, or a wheel lifts off.
+    """
+    for name, value in (("duration", duration), ("dt", dt)):
+        if not (np.isfinite(value) and value > 0.0):
+            raise StateError(name, value, "a positive finite time [s]")
+    check_state(rm, q=q0, v=v0)
+    model, nq, nv = rm.model, rm.model.nq, rm.model.nv
+    data = rm.create_data()
+    zero = np.zeros(nv)
+    tau_of = torque if torque is not None else (lambda t, q, v: zero)
+
+    def derivative(t: float, y: np.ndarray) -> np.ndarray:
+        q, v = y[:nq], y[nq:]
+        v_dot = forward_dynamics(rm, data, q, v, tau_of(t, q, v))
+        return np.concatenate([pin.tangentMap(model, q) @ v, v_dot])
+
+    q = project_to_manifold(rm, data, q0)
+    v = project_velocity(rm, data, q, np.asarray(v0, dtype=float))
+    steps = max(1, int(round(duration / dt)))
+    times = np.linspace(0.0, duration, steps + 1)
+    qs, vs = [q], [v]
+    for k in range(steps):
+        span = (times[k], times[k + 1])
+        solution = solve_ivp(derivative, span, np.concatenate([q, v]), "DOP853", rtol=rtol, atol=atol)
+        if not solution.success or not np.all(np.isfinite(solution.y[:, -1])):
+            raise SimulationError(f"the integrator failed at t = {times[k]:.6g} s: {solution.message}")
+        q = project_to_manifold(rm, data, solution.y[:nq, -1])
+        v = project_velocity(rm, data, q, solution.y[nq:, -1])
+        qs.append(q)
+        vs.append(v)
+    Q, V = np.array(qs), np.array(vs)
+    energy = np.array([compute_energy(rm, data, q, v) for q, v in zip(Q, V, strict=True)])
+    normal = np.array(
+        [contact_forces(rm, data, q, v, tau_of(t, q, v))[:, 0] for t, q, v in zip(times, Q, V, strict=True)]
+    )
+    if check_lift_off:
+        kept_wheels = sorted({i // 3 for i in rm.rows.kept if i % 3 == 0})
+        if kept_wheels:
+            lifted = np.argwhere(normal[:, kept_wheels] < 0.0)
+            if lifted.size:
+                k, w = lifted[0]
+                raise SimulationError(
+                    f"wheel '{rm.wheels[kept_wheels[w]].link}' lifts off at t = {times[k]:.6g} s "
+                    f"(normal force {normal[k, kept_wheels[w]]:.6g} N)"
+                )
+    return RollingRun(times, Q, V, energy, normal)
+
+
+__all__ = ["DEFAULT_ATOL", "DEFAULT_RTOL", "RollingRun", "project_to_manifold", "project_velocity", "simulate"]
