@@ -1,0 +1,81 @@
+"""The rolling disc (one thin uniform disc on a free-flyer): nonlinear runs on the contact manifold.
+
+Upright rolling at spin rate Omega is stable above the critical spin
+sqrt(g / (3 r)) (lambda^2 = (4 g / r - 12 Omega^2) / 5, sympy's
+test_linearize_rolling_disc_kane): a run above it stays up, one below falls.
+"""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import numpy as np
+import pinocchio as pin
+import pytest
+
+from wip_pin.engine.rolling import compute_contact_heights, load_rolling_model, simulate
+from wip_pin.engine.rolling.model import starting_configuration
+
+DISC = Path(__file__).parent / "robots" / "rolling_disc.urdf"
+#: Contact-height error on the manifold [m] and relative energy drift [-] over 10 s.
+HEIGHT_ERROR = 1e-10
+ENERGY_DRIFT = 1e-9
+#: Initial lean of the runs [rad].
+LEAN0 = 0.01
+
+
+@pytest.fixture(scope="module")
+def disc():
+    return load_rolling_model(DISC)
+
+
+def critical_spin(disc) -> float:
+    return math.sqrt(disc.gravity / (3.0 * disc.wheels[0].radius))
+
+
+def disc_state(disc, lean: float, spin: float):
+    """Upright-ish disc rolling along x: axle along y turned by the lean about x, spin about the axle."""
+    model, wheel = disc.model, disc.wheels[0]
+    r = wheel.radius
+    q = starting_configuration(model, disc.wheels)
+    rotation = pin.exp3(np.array([lean, 0.0, 0.0])) @ pin.XYZQUATToSE3(q[:7]).rotation
+    axle = rotation @ wheel.axis_in_link
+    n_hat = np.array([0.0, 0.0, 1.0]) - axle[2] * axle
+    n_hat /= np.linalg.norm(n_hat)
+    centre = r * n_hat
+    omega = spin * axle
+    velocity = -np.cross(omega, -r * n_hat)
+    q[:7] = pin.SE3ToXYZQUAT(pin.SE3(rotation, centre))
+    v = np.concatenate([rotation.T @ velocity, rotation.T @ omega])
+    return q, v
+
+
+def leans(disc, run) -> np.ndarray:
+    data = disc.model.createData()
+    out = []
+    for q in run.q:
+        pin.framesForwardKinematics(disc.model, data, q)
+        axle = data.oMf[disc.wheels[0].frame_id].rotation @ disc.wheels[0].axis_in_link
+        out.append(math.asin(axle[2]))
+    return np.array(out)
+
+
+def test_above_the_critical_spin_the_disc_stays_up_and_conserves_energy(disc):
+    q0, v0 = disc_state(disc, LEAN0, 2.0 * critical_spin(disc))
+    run = simulate(disc, q0, v0, duration=10.0, dt=0.05)
+    lean = leans(disc, run)
+    assert np.max(np.abs(lean)) < 5.0 * LEAN0
+    drift = np.max(np.abs(run.energy - run.energy[0])) / abs(run.energy[0])
+    assert drift <= ENERGY_DRIFT
+    data = disc.model.createData()
+    heights = [compute_contact_heights(disc.model, data, disc.wheels, q, disc.ground_height) for q in run.q]
+    assert np.max(np.abs(heights)) <= HEIGHT_ERROR
+    assert np.all(run.normal_forces > 0.0)
+
+
+def test_below_the_critical_spin_the_disc_falls(disc):
+    q0, v0 = disc_state(disc, LEAN0, 0.5 * critical_spin(disc))
+    run = simulate(disc, q0, v0, duration=2.0, dt=0.05)
+    lean = leans(disc, run)
+    assert np.max(np.abs(lean)) > 20.0 * LEAN0
