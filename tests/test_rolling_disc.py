@@ -11,11 +11,10 @@ import math
 from pathlib import Path
 
 import numpy as np
-import pinocchio as pin
 import pytest
+from rolling_states import disc_state, leans
 
 from wip_pin.engine.rolling import compute_contact_heights, load_rolling_model, simulate
-from wip_pin.engine.rolling.model import starting_configuration
 
 DISC = Path(__file__).parent / "robots" / "rolling_disc.urdf"
 #: Contact-height error on the manifold [m] and relative energy drift [-] over 10 s.
@@ -32,33 +31,6 @@ def disc():
 
 def critical_spin(disc) -> float:
     return math.sqrt(disc.gravity / (3.0 * disc.wheels[0].radius))
-
-
-def disc_state(disc, lean: float, spin: float):
-    """Upright-ish disc rolling along x: axle along y turned by the lean about x, spin about the axle."""
-    model, wheel = disc.model, disc.wheels[0]
-    r = wheel.radius
-    q = starting_configuration(model, disc.wheels)
-    rotation = pin.exp3(np.array([lean, 0.0, 0.0])) @ pin.XYZQUATToSE3(q[:7]).rotation
-    axle = rotation @ wheel.axis_in_link
-    n_hat = np.array([0.0, 0.0, 1.0]) - axle[2] * axle
-    n_hat /= np.linalg.norm(n_hat)
-    centre = r * n_hat
-    omega = spin * axle
-    velocity = -np.cross(omega, -r * n_hat)
-    q[:7] = pin.SE3ToXYZQUAT(pin.SE3(rotation, centre))
-    v = np.concatenate([rotation.T @ velocity, rotation.T @ omega])
-    return q, v
-
-
-def leans(disc, run) -> np.ndarray:
-    data = disc.model.createData()
-    out = []
-    for q in run.q:
-        pin.framesForwardKinematics(disc.model, data, q)
-        axle = data.oMf[disc.wheels[0].frame_id].rotation @ disc.wheels[0].axis_in_link
-        out.append(math.asin(axle[2]))
-    return np.array(out)
 
 
 def test_above_the_critical_spin_the_disc_stays_up_and_conserves_energy(disc):

@@ -21,11 +21,13 @@ from wip_pin.engine.rolling.dynamics import (
     forward_dynamics,
     kkt_forward_dynamics,
 )
+from wip_pin.engine.rolling.linearize import LinearSystem, linearize
 from wip_pin.engine.rolling.manifold import RollingRun, project_to_manifold, project_velocity, simulate
 from wip_pin.engine.rolling.model import RollingData, RollingModel, RowSelection, load_rolling_model
 from wip_pin.engine.rolling.wheels import Wheel, WheelReport
 
 __all__ = [
+    "LinearSystem",
     "RollingData",
     "RollingModel",
     "RollingRun",
@@ -45,6 +47,7 @@ __all__ = [
     "distribution_basis",
     "forward_dynamics",
     "kkt_forward_dynamics",
+    "linearize",
     "load_rolling_model",
     "project_to_manifold",
     "project_velocity",
