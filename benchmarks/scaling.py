@@ -1,4 +1,4 @@
-"""Scaling: the check's cost per state as the number of states grows, and TIAGo's rolling dynamics vs pin.aba.
+"""Scaling: the check's cost per state as the number of states grows.
 
 Run: ``python benchmarks/scaling.py [--quick] [--json FILE]``.
 """

@@ -1,9 +1,9 @@
-"""``wip-pin bench`` smoke run, the timing helper, and the rolling constraints of the benchmarks' larger robot.
+"""``wip-pin bench`` smoke run, the timing helper and the WIP's tilt range.
 
 No wall-clock time is asserted anywhere: speed is measured by the
 benchmarks, not tested. What is tested is that the smoke run works and
-reports every row, and that the constrained dynamics the benchmarks time
-are right (computed two ways).
+reports every row (the rolling engine's rows are tested in
+tests/test_rolling_*.py).
 """
 
 import json
@@ -13,34 +13,15 @@ import sys
 from pathlib import Path
 
 import numpy as np
-import pinocchio as pin
 import pytest
-from robots import relative_difference
 
 import wip_pin
 from wip_pin.bench.suite import GROUPS
-from wip_pin.bench.tiago_rolling import (
-    RollingDynamics,
-    RollingWheel,
-    compute_projected_accelerations,
-    compute_rolling_constraints,
-    compute_rolling_drift,
-    load_tiago_rolling,
-)
 from wip_pin.bench.timing import compare_interleaved, cpu_model
 from wip_pin.cli import main
-from wip_pin.engine.constraints import compute_constraint_matrix
 
-#: KKT solve against the explicit projection on TIAGo (nv 51): both direct
-#: solves of well-conditioned systems, they agree to ~1e-14 relative.
-TWO_PATHS_AGREEMENT = 1e-10
-#: A a = 0 and the drift to rounding of the frame Jacobians [m/s^2 per unit].
+#: Ground clearance at the ends of the tilt range: zero to rounding [m].
 CONSTRAINT_ROUNDING = 1e-12
-#: Two orthonormal row bases of the same 3-D row space: |A1 - A1 A2^T A2| to rounding [-].
-ROW_SPACE_ROUNDING = 1e-12
-#: Drift of the rolling rows at velocities of order one: zero up to the
-#: rounding of Pinocchio's accelerations (~1e-15 |v|^2) [m/s^2].
-DRIFT_ROUNDING = 1e-10
 #: Pitch step near the ends of WipModel.clear_tilt_range [rad]: well above
 #: the range's rounding (~1e-15 rad), well below any tilt that matters.
 TILT_PROBE = 1e-7
@@ -75,7 +56,15 @@ def test_quick_bench_prints_every_row_and_writes_json(tmp_path, capsys):
         assert math.isfinite(row["value"]) and row["value"] > 0.0
         # a smoke run is never judged against the targets
         assert row["verdict"] == ("smoke" if row["target"] else "-")
-    expected_starts = ("reduced dynamics", "floor:", "check throughput", "simulation:", "replay export:", "scaling:")
+    expected_starts = (
+        "reduced dynamics",
+        "floor:",
+        "check throughput",
+        "simulation:",
+        "replay export:",
+        "scaling:",
+        "rolling:",
+    )
     for start in expected_starts:
         assert any(name.startswith(start) for name in names), start
     for group in GROUPS:
@@ -129,59 +118,6 @@ def test_interleaved_timing_reports_every_round():
     ratios = [a / b for a, b in zip(comparison["a"].rounds, comparison["b"].rounds, strict=True)]
     assert comparison.ratio("a", "b") == pytest.approx(float(np.median(ratios)))
     assert cpu_model()
-
-
-# -- the constrained dynamics the benchmarks time --------------------------------------
-
-
-@pytest.fixture(scope="module")
-def tiago():
-    model, wheels = load_tiago_rolling()
-    return model, wheels, RollingDynamics(model, wheels)
-
-
-def test_tiago_kkt_solve_agrees_with_the_projection(tiago):
-    model, _, rolling = tiago
-    data = model.createData()
-    rng = np.random.default_rng(6)
-    assert rolling.A.shape == (3, model.nv)  # two coaxial wheels: shared lateral row
-    for _ in range(10):
-        q = pin.randomConfiguration(model, -np.ones(model.nq), np.ones(model.nq))
-        v = rolling.S @ rng.normal(size=rolling.S.shape[1])
-        tau = rng.normal(size=model.nv)
-        a_kkt = rolling.accelerations(q, v, tau)
-        a_projected = compute_projected_accelerations(model, data, q, v, tau, rolling.S)
-        assert relative_difference(a_kkt, a_projected) < TWO_PATHS_AGREEMENT
-        assert np.max(np.abs(rolling.A @ a_kkt)) < CONSTRAINT_ROUNDING * (1.0 + np.abs(a_kkt).max())
-
-
-def test_tiago_wheels_roll_on_the_ground(tiago):
-    model, wheels, _ = tiago
-    data = model.createData()
-    pin.framesForwardKinematics(model, data, pin.neutral(model))
-    for wheel in wheels:
-        # PMB2: the wheel centres are at the wheel radius above the floor, 0.2022 m either side
-        assert wheel.radius == pytest.approx(0.0985, abs=1e-12)
-        assert abs(data.oMf[wheel.frame].translation[1]) == pytest.approx(0.2022, abs=1e-12)
-
-
-def test_generic_rolling_rows_match_the_core_constraints(wip, rng):
-    """On the WIP, the generic wheel-frame construction spans the same rows as wip_pin.engine.constraints."""
-    structure = wip.structure
-    wheels = [
-        RollingWheel(wip.wheel_frames.left, structure.left.axis_in_joint, wip.wheel_radius),
-        RollingWheel(wip.wheel_frames.right, structure.right.axis_in_joint, wip.wheel_radius),
-    ]
-    data = wip.model.createData()
-    for _ in range(10):
-        q = wip.configuration(*rng.uniform(-2, 2, 2), *rng.uniform(-3, 3, 2), *rng.uniform(-3, 3, 2))
-        generic = compute_rolling_constraints(wip.model, data, q, wheels)
-        core = compute_constraint_matrix(wip, q)
-        core = np.linalg.qr(core.T)[0].T  # orthonormal basis of the core rows
-        assert generic.shape == core.shape
-        assert np.max(np.abs(core - core @ generic.T @ generic)) < ROW_SPACE_ROUNDING
-        drift = compute_rolling_drift(wip.model, data, q, rng.normal(size=wip.model.nv), wheels)
-        assert np.max(np.abs(drift)) < DRIFT_ROUNDING
 
 
 # -- the fast validation of the public reduced dynamics --------------------------------

@@ -180,3 +180,14 @@ def test_upkie_legs_held_by_a_pd_stays_on_the_contact_manifold():
     assert np.all(run.normal_forces > 0.0)
     assert np.max(np.abs(run.q[:, iq] - reference)) < 0.05  # the PD holds the legs
     assert abs(_com_ahead_of_axle(rm, data, run.q[-1], run.v[-1])[0]) < 0.01  # and the wheels the balance
+
+
+def test_tiago_wheels_are_found_from_their_cylinders(tiago):
+    """PMB2: wheel radius 0.0985 m, centres 0.2022 m either side, at their radius above the floor."""
+    data = tiago.create_data()
+    pin.framesForwardKinematics(tiago.model, data.data, pin.neutral(tiago.model))
+    for wheel in tiago.wheels:
+        assert wheel.radius == pytest.approx(0.0985, abs=1e-12)
+        centre = data.data.oMf[wheel.frame_id].translation
+        assert abs(centre[1]) == pytest.approx(0.2022, abs=1e-12)
+        assert centre[2] == pytest.approx(wheel.radius, abs=1e-9)

@@ -20,7 +20,10 @@ simulation             ``simulate`` 10 s at 1 kHz, RK4, LQR: wall time,   <= 0.5
                        closed-form system (the hand-written floor)
 replay export          ``export_html`` of 10 s at 60 fps: time, size      <= 2 s, <= 2 MB
 scaling                check cost per state against the number of         linear
-                       states; TIAGo (nv 51) rolling dynamics vs pin.aba  (reported)
+                       states
+rolling                the general rolling engine's reduced dynamics      <= 3x pin.aba
+                       (disc, TIAGo nv 51, Upkie) vs pin.aba of the same
+                       model
 =====================  =================================================  ==============
 
 ``quick=True`` runs every row with few iterations and smaller sizes (a
@@ -509,48 +512,6 @@ def bench_check_scaling(wip: WipModel, quick: bool = False) -> list[BenchRow]:
     return rows
 
 
-def bench_tiago(quick: bool = False) -> list[BenchRow]:
-    """One constrained-dynamics evaluation on TIAGo (nv 51, two rolling wheels) against ``pin.aba``."""
-    from wip_pin.bench.tiago_rolling import RollingDynamics, compute_projected_accelerations, load_tiago_rolling
-
-    model, wheels = load_tiago_rolling()
-    rolling = RollingDynamics(model, wheels)
-    data = model.createData()
-    rng = np.random.default_rng(0)
-    q = pin.randomConfiguration(model, -np.ones(model.nq), np.ones(model.nq))
-    v = rolling.S @ rng.normal(size=rolling.S.shape[1])
-    tau = rng.normal(size=model.nv)
-    S = rolling.S
-    comparison = compare_interleaved(
-        {
-            "aba": lambda: pin.aba(model, data, q, v, tau),
-            "kkt": lambda: rolling.accelerations(q, v, tau),
-            "projection": lambda: compute_projected_accelerations(model, data, q, v, tau, S),
-        },
-        rounds=3 if quick else 15,
-        round_seconds=0.005 if quick else 0.04,
-    )
-    aba = comparison["aba"].median
-    return [
-        BenchRow(
-            f"scaling: TIAGo (nv {model.nv}, {rolling.A.shape[0]} rolling rows) constrained dynamics, one KKT solve",
-            comparison.ratio("kkt", "aba"),
-            "x pin.aba",
-            "",
-            "-",
-            f"{_us(comparison['kkt'].median)} vs pin.aba {_us(aba)} on TIAGo",
-        ),
-        BenchRow(
-            f"scaling: TIAGo explicit projection S^T M S (S {S.shape[0]}x{S.shape[1]}, numpy)",
-            comparison.ratio("projection", "aba"),
-            "x pin.aba",
-            "",
-            "-",
-            f"{_us(comparison['projection'].median)}: crba + nle + products + solve",
-        ),
-    ]
-
-
 # -- everything --------------------------------------------------------------------
 
 #: The benchmark groups in table order: name -> runner(wip, quick).
@@ -559,8 +520,15 @@ GROUPS: dict[str, Callable[[WipModel, bool], list[BenchRow]]] = {
     "check": bench_check_throughput,
     "simulation": bench_simulation,
     "replay": lambda wip, quick: bench_replay_export(wip.params or WipParameters.default(), quick),
-    "scaling": lambda wip, quick: bench_check_scaling(wip, quick) + bench_tiago(quick),
+    "scaling": lambda wip, quick: bench_check_scaling(wip, quick),
+    "rolling": lambda wip, quick: _bench_rolling(quick),
 }
+
+
+def _bench_rolling(quick: bool) -> list[BenchRow]:
+    from wip_pin.bench.rolling_rows import bench_rolling  # imports the engine's example robots only when run
+
+    return bench_rolling(quick)
 
 
 def run_benchmarks(
@@ -602,7 +570,6 @@ __all__ = [
     "bench_reduced_dynamics",
     "bench_replay_export",
     "bench_simulation",
-    "bench_tiago",
     "circle_trajectory",
     "measure_export",
     "run_benchmarks",

@@ -56,6 +56,13 @@ ROW_KINDS = ("height", "longitudinal", "lateral")
 _Z = np.array([0.0, 0.0, 1.0])
 
 
+def _cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """a x b for 3-vectors (numpy's cross is generic over axes and costs ~50x more on 3-vectors)."""
+    a0, a1, a2 = a
+    b0, b1, b2 = b
+    return np.array([a1 * b2 - a2 * b1, a2 * b0 - a0 * b2, a0 * b1 - a1 * b0])
+
+
 def _skew(w: np.ndarray) -> np.ndarray:
     return np.array([[0.0, -w[2], w[1]], [w[2], 0.0, -w[0]], [-w[1], w[0], 0.0]])
 
@@ -67,8 +74,8 @@ def _contact_directions(axle: np.ndarray, link: str) -> tuple[np.ndarray, np.nda
         axle_text = np.round(axle, 9).tolist()
         raise ConstraintError(f"wheel '{link}' lies flat (axle {axle_text} vertical): it has no contact point")
     n_hat = (_Z - axle[2] * axle) / s
-    t = np.cross(axle, _Z) / s
-    return n_hat, t, np.cross(_Z, t), s
+    t = _cross(axle, _Z) / s
+    return n_hat, t, _cross(_Z, t), s
 
 
 def compute_contact_points(model: pin.Model, data: pin.Data, wheels: Sequence[Wheel], q: np.ndarray) -> np.ndarray:
@@ -92,7 +99,7 @@ def compute_contact_frames(model: pin.Model, data: pin.Data, wheels: Sequence[Wh
     return np.array(frames).reshape(len(wheels), 3, 3)
 
 
-def _rows_after_kinematics(model: pin.Model, data: pin.Data, wheels: Sequence[Wheel]) -> np.ndarray:
+def rows_after_kinematics(model: pin.Model, data: pin.Data, wheels: Sequence[Wheel]) -> np.ndarray:
     """Rows (3 n x nv) from data holding joint Jacobians and frame placements."""
     rows = np.empty((3 * len(wheels), model.nv))
     for k, wheel in enumerate(wheels):
@@ -114,10 +121,10 @@ def compute_contact_rows(model: pin.Model, data: pin.Data, wheels: Sequence[Whee
     """
     pin.computeJointJacobians(model, data, q)
     pin.updateFramePlacements(model, data)
-    return _rows_after_kinematics(model, data, wheels)
+    return rows_after_kinematics(model, data, wheels)
 
 
-def _drift_after_kinematics(model: pin.Model, data: pin.Data, wheels: Sequence[Wheel]) -> np.ndarray:
+def drift_after_kinematics(model: pin.Model, data: pin.Data, wheels: Sequence[Wheel]) -> np.ndarray:
     """Drift (3 n,) from data holding placements, velocities and zero-v_dot accelerations."""
     drift = np.empty(3 * len(wheels))
     for k, wheel in enumerate(wheels):
@@ -128,14 +135,14 @@ def _drift_after_kinematics(model: pin.Model, data: pin.Data, wheels: Sequence[W
         acceleration = pin.getFrameClassicalAcceleration(model, data, wheel.frame_id, pin.LOCAL_WORLD_ALIGNED)
         omega = velocity.angular
         r = wheel.radius
-        axle_rate = np.cross(omega, axle)
+        axle_rate = _cross(omega, axle)
         s_rate = -axle[2] * axle_rate[2] / s
         w_rate = -axle_rate[2] * axle - axle[2] * axle_rate  # d/dt (z - a_z a)
         n_hat_rate = (w_rate - s_rate * n_hat) / s
-        t_rate = (np.cross(axle_rate, _Z) - s_rate * t) / s
-        lateral_rate = np.cross(_Z, t_rate)
-        v_material = velocity.linear - r * np.cross(omega, n_hat)
-        a_material = acceleration.linear - r * np.cross(acceleration.angular, n_hat) - r * np.cross(omega, n_hat_rate)
+        t_rate = (_cross(axle_rate, _Z) - s_rate * t) / s
+        lateral_rate = _cross(_Z, t_rate)
+        v_material = velocity.linear - r * _cross(omega, n_hat)
+        a_material = acceleration.linear - r * _cross(acceleration.angular, n_hat) - r * _cross(omega, n_hat_rate)
         drift[3 * k] = a_material[2]
         drift[3 * k + 1] = t_rate @ v_material + t @ a_material
         drift[3 * k + 2] = lateral_rate @ v_material + lateral @ a_material
@@ -153,7 +160,7 @@ def compute_contact_rows_and_drift(
     pin.computeJointJacobians(model, data, q)
     pin.forwardKinematics(model, data, q, v, np.zeros(model.nv))
     pin.updateFramePlacements(model, data)
-    return _rows_after_kinematics(model, data, wheels), _drift_after_kinematics(model, data, wheels)
+    return rows_after_kinematics(model, data, wheels), drift_after_kinematics(model, data, wheels)
 
 
 def compute_contact_heights(
@@ -171,4 +178,6 @@ __all__ = [
     "compute_contact_points",
     "compute_contact_rows",
     "compute_contact_rows_and_drift",
+    "drift_after_kinematics",
+    "rows_after_kinematics",
 ]

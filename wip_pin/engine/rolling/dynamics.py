@@ -30,7 +30,13 @@ from __future__ import annotations
 import numpy as np
 import pinocchio as pin
 
-from wip_pin.engine.rolling.contacts import compute_contact_frames, compute_contact_rows, compute_contact_rows_and_drift
+from wip_pin.engine.rolling.contacts import (
+    compute_contact_frames,
+    compute_contact_rows,
+    compute_contact_rows_and_drift,
+    drift_after_kinematics,
+    rows_after_kinematics,
+)
 from wip_pin.engine.rolling.model import RollingData, RollingModel
 from wip_pin.exceptions import StateError
 
@@ -85,8 +91,7 @@ def distribution_basis(rm: RollingModel, data: RollingData, q: np.ndarray) -> np
 
 def _mass_and_bias_forces(rm: RollingModel, data: RollingData, q: np.ndarray, v: np.ndarray):
     model, pdata = rm.model, data.data
-    M = pin.crba(model, pdata, q)
-    M = np.triu(M) + np.triu(M, 1).T
+    M = pin.crba(model, pdata, q)  # both triangles filled (pin 4.1)
     h = pin.nonLinearEffects(model, pdata, q, v)
     return M, h
 
@@ -102,8 +107,14 @@ def forward_dynamics(rm: RollingModel, data: RollingData, q: np.ndarray, v: np.n
             A v = 0 when it starts in D.
         tau: Generalized force (nv,) [N or N m].
     """
-    A, b = constraint_matrix_and_bias(rm, data, q, v)
-    M, h = _mass_and_bias_forces(rm, data, q, v)
+    model, pdata = rm.model, data.data
+    # one pass for the kinematics at zero v_dot, the joint Jacobians, M and h
+    pin.computeAllTerms(model, pdata, q, v)
+    pin.updateFramePlacements(model, pdata)
+    kept = list(rm.rows.kept)
+    A = rows_after_kinematics(model, pdata, rm.wheels)[kept]
+    b = drift_after_kinematics(model, pdata, rm.wheels)[kept]
+    M, h = pdata.M, pdata.nle  # pin 4.1 fills both triangles of M
     U, singular, vt = np.linalg.svd(A)
     k = int(np.sum(singular > SINGULAR_RANK_TOLERANCE * singular[0]))
     S = vt[k:].T

@@ -49,8 +49,7 @@ def project_to_manifold(rm: RollingModel, data: RollingData, q: np.ndarray) -> n
 def project_velocity(rm: RollingModel, data: RollingData, q: np.ndarray, v: np.ndarray) -> np.ndarray:
     """The velocity v moved into D = ker A(q) with the least kinetic-energy change."""
     A = constraint_matrix(rm, data, q)
-    M = pin.crba(rm.model, data.data, q)
-    M = np.triu(M) + np.triu(M, 1).T
+    M = pin.crba(rm.model, data.data, q)  # both triangles filled (pin 4.1)
     MinvAt = np.linalg.solve(M, A.T)
     return v - MinvAt @ np.linalg.solve(A @ MinvAt, A @ v)
 
