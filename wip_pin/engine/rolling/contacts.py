@@ -57,7 +57,7 @@ _Z = np.array([0.0, 0.0, 1.0])
 
 
 def _cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    """a x b for 3-vectors (numpy's cross is generic over axes and costs ~50x more on 3-vectors)."""
+    """The cross product of two 3-vectors (numpy's cross is generic over axes, and slow on 3-vectors)."""
     a0, a1, a2 = a
     b0, b1, b2 = b
     return np.array([a1 * b2 - a2 * b1, a2 * b0 - a0 * b2, a0 * b1 - a1 * b0])
@@ -99,18 +99,45 @@ def compute_contact_frames(model: pin.Model, data: pin.Data, wheels: Sequence[Wh
     return np.array(frames).reshape(len(wheels), 3, 3)
 
 
+def _directions(wheel: Wheel, rotation: np.ndarray) -> tuple[list[float], list[float], float]:
+    """(a, n_hat, s) as Python floats: per-element numpy access costs more than the arithmetic."""
+    (r00, r01, r02), (r10, r11, r12), (r20, r21, r22) = rotation.tolist()
+    x, y, z = wheel.axis_in_link.tolist()
+    a = [r00 * x + r01 * y + r02 * z, r10 * x + r11 * y + r12 * z, r20 * x + r21 * y + r22 * z]
+    s = math.sqrt(max(0.0, 1.0 - a[2] * a[2]))
+    if s < FLAT_WHEEL_LIMIT:
+        raise ConstraintError(
+            f"wheel '{wheel.link}' lies flat (axle {[round(c, 9) for c in a]} vertical): no contact point"
+        )
+    n_hat = [-a[2] * a[0] / s, -a[2] * a[1] / s, (1.0 - a[2] * a[2]) / s]
+    return a, n_hat, s
+
+
+def _row_block(wheel: Wheel, rotation: np.ndarray, J: np.ndarray) -> np.ndarray:
+    """The wheel's three rows: e . J_v + r (e x n_hat) . J_omega for e = z, t, l (e . (n_hat x w) = (e x n_hat) . w)."""
+    a, (n0, n1, n2), s = _directions(wheel, rotation)
+    t0, t1 = a[1] / s, -a[0] / s  # t = a x z / s, horizontal
+    l0, l1 = -t1, t0  # l = z x t
+    r = wheel.radius
+    block = np.array(
+        [
+            [0.0, 0.0, 1.0, -r * n1, r * n0, 0.0],  # z x n = (-n1, n0, 0)
+            [t0, t1, 0.0, r * t1 * n2, -r * t0 * n2, r * (t0 * n1 - t1 * n0)],
+            [l0, l1, 0.0, r * l1 * n2, -r * l0 * n2, r * (l0 * n1 - l1 * n0)],
+        ]
+    )
+    return block @ J
+
+
 def rows_after_kinematics(model: pin.Model, data: pin.Data, wheels: Sequence[Wheel]) -> np.ndarray:
     """Rows (3 n x nv) from data holding joint Jacobians and frame placements."""
-    rows = np.empty((3 * len(wheels), model.nv))
-    for k, wheel in enumerate(wheels):
-        placement = data.oMf[wheel.frame_id]
-        n_hat, t, lateral, _ = _contact_directions(placement.rotation @ wheel.axis_in_link, wheel.link)
-        J = pin.getFrameJacobian(model, data, wheel.frame_id, pin.LOCAL_WORLD_ALIGNED)
-        J_material = J[:3] + wheel.radius * _skew(n_hat) @ J[3:]  # J_v - [p - c]_x J_omega, p - c = -r n_hat
-        rows[3 * k] = J_material[2]
-        rows[3 * k + 1] = t @ J_material
-        rows[3 * k + 2] = lateral @ J_material
-    return rows
+    blocks = [
+        _row_block(
+            w, data.oMf[w.frame_id].rotation, pin.getFrameJacobian(model, data, w.frame_id, pin.LOCAL_WORLD_ALIGNED)
+        )
+        for w in wheels
+    ]
+    return np.vstack(blocks)
 
 
 def compute_contact_rows(model: pin.Model, data: pin.Data, wheels: Sequence[Wheel], q: np.ndarray) -> np.ndarray:
@@ -124,29 +151,42 @@ def compute_contact_rows(model: pin.Model, data: pin.Data, wheels: Sequence[Whee
     return rows_after_kinematics(model, data, wheels)
 
 
+def _wheel_drift(wheel: Wheel, rotation: np.ndarray, velocity: pin.Motion, acceleration: pin.Motion) -> list[float]:
+    """The three drift terms of one wheel (module docstring), in Python floats."""
+    a, n, s = _directions(wheel, rotation)
+    w0, w1, w2 = velocity.angular.tolist()
+    v0, v1, v2 = velocity.linear.tolist()
+    c0, c1, c2 = acceleration.linear.tolist()
+    d0, d1, d2 = acceleration.angular.tolist()
+    r = wheel.radius
+    az = a[2]
+    # a_dot = omega x a
+    e0, e1, e2 = w1 * a[2] - w2 * a[1], w2 * a[0] - w0 * a[2], w0 * a[1] - w1 * a[0]
+    s_rate = -az * e2 / s
+    # n_hat_dot = (w_dot - s_dot n_hat) / s, w = z - a_z a
+    m0 = (-e2 * a[0] - az * e0 - s_rate * n[0]) / s
+    m1 = (-e2 * a[1] - az * e1 - s_rate * n[1]) / s
+    m2 = (-e2 * a[2] - az * e2 - s_rate * n[2]) / s
+    t0, t1 = a[1] / s, -a[0] / s
+    u0, u1 = (e1 - s_rate * t0) / s, (-e0 - s_rate * t1) / s  # t_dot = (a_dot x z - s_dot t) / s
+    l0, l1, k0, k1 = -t1, t0, -u1, u0  # l = z x t, l_dot = z x t_dot
+    # v_m = v - r omega x n_hat ; a_m = a_c - r alpha x n_hat - r omega x n_hat_dot
+    vm0 = v0 - r * (w1 * n[2] - w2 * n[1])
+    vm1 = v1 - r * (w2 * n[0] - w0 * n[2])
+    am0 = c0 - r * (d1 * n[2] - d2 * n[1]) - r * (w1 * m2 - w2 * m1)
+    am1 = c1 - r * (d2 * n[0] - d0 * n[2]) - r * (w2 * m0 - w0 * m2)
+    am2 = c2 - r * (d0 * n[1] - d1 * n[0]) - r * (w0 * m1 - w1 * m0)
+    return [am2, u0 * vm0 + u1 * vm1 + t0 * am0 + t1 * am1, k0 * vm0 + k1 * vm1 + l0 * am0 + l1 * am1]
+
+
 def drift_after_kinematics(model: pin.Model, data: pin.Data, wheels: Sequence[Wheel]) -> np.ndarray:
     """Drift (3 n,) from data holding placements, velocities and zero-v_dot accelerations."""
-    drift = np.empty(3 * len(wheels))
-    for k, wheel in enumerate(wheels):
-        placement = data.oMf[wheel.frame_id]
-        axle = placement.rotation @ wheel.axis_in_link
-        n_hat, t, lateral, s = _contact_directions(axle, wheel.link)
-        velocity = pin.getFrameVelocity(model, data, wheel.frame_id, pin.LOCAL_WORLD_ALIGNED)
-        acceleration = pin.getFrameClassicalAcceleration(model, data, wheel.frame_id, pin.LOCAL_WORLD_ALIGNED)
-        omega = velocity.angular
-        r = wheel.radius
-        axle_rate = _cross(omega, axle)
-        s_rate = -axle[2] * axle_rate[2] / s
-        w_rate = -axle_rate[2] * axle - axle[2] * axle_rate  # d/dt (z - a_z a)
-        n_hat_rate = (w_rate - s_rate * n_hat) / s
-        t_rate = (_cross(axle_rate, _Z) - s_rate * t) / s
-        lateral_rate = _cross(_Z, t_rate)
-        v_material = velocity.linear - r * _cross(omega, n_hat)
-        a_material = acceleration.linear - r * _cross(acceleration.angular, n_hat) - r * _cross(omega, n_hat_rate)
-        drift[3 * k] = a_material[2]
-        drift[3 * k + 1] = t_rate @ v_material + t @ a_material
-        drift[3 * k + 2] = lateral_rate @ v_material + lateral @ a_material
-    return drift
+    out: list[float] = []
+    for w in wheels:
+        velocity = pin.getFrameVelocity(model, data, w.frame_id, pin.LOCAL_WORLD_ALIGNED)
+        acceleration = pin.getFrameClassicalAcceleration(model, data, w.frame_id, pin.LOCAL_WORLD_ALIGNED)
+        out += _wheel_drift(w, data.oMf[w.frame_id].rotation, velocity, acceleration)
+    return np.array(out)
 
 
 def compute_contact_rows_and_drift(
