@@ -17,7 +17,7 @@ from collections.abc import Sequence
 from wip_pin.exceptions import WipError
 
 #: Subcommand modules, in the order ``--help`` lists them.
-SUBCOMMANDS = ("check", "params", "urdf", "dynamics", "simulate", "replay", "bench", "bicycle")
+SUBCOMMANDS = ("check", "params", "urdf", "dynamics", "simulate", "replay", "bench", "rolling", "bicycle")
 
 
 class OneLineErrorParser(argparse.ArgumentParser):

@@ -64,6 +64,7 @@ def check_state(rm: RollingModel, **vectors: np.ndarray) -> None:
 
 def constraint_matrix(rm: RollingModel, data: RollingData, q: np.ndarray) -> np.ndarray:
     """A(q) (m x nv): the kept rolling rows, A v = 0 (full row rank on the contact manifold)."""
+    check_state(rm, q=q)
     return compute_contact_rows(rm.model, data.data, rm.wheels, q)[list(rm.rows.kept)]
 
 
@@ -71,6 +72,7 @@ def constraint_matrix_and_bias(
     rm: RollingModel, data: RollingData, q: np.ndarray, v: np.ndarray
 ) -> tuple[np.ndarray, np.ndarray]:
     """(A(q), b(q, v)) with A v_dot + b = d/dt (A v) along any motion."""
+    check_state(rm, q=q, v=v)
     R, drift = compute_contact_rows_and_drift(rm.model, data.data, rm.wheels, q, v)
     kept = list(rm.rows.kept)
     return R[kept], drift[kept]
@@ -107,6 +109,7 @@ def forward_dynamics(rm: RollingModel, data: RollingData, q: np.ndarray, v: np.n
             A v = 0 when it starts in D.
         tau: Generalized force (nv,) [N or N m].
     """
+    check_state(rm, q=q, v=v, tau=tau)
     model, pdata = rm.model, data.data
     # one pass for the kinematics at zero v_dot, the joint Jacobians, M and h
     pin.computeAllTerms(model, pdata, q, v)
@@ -130,6 +133,7 @@ def kkt_forward_dynamics(
 
     lambda are the constraint forces along the kept rows [N].
     """
+    check_state(rm, tau=tau)
     A, b = constraint_matrix_and_bias(rm, data, q, v)
     M, h = _mass_and_bias_forces(rm, data, q, v)
     nv, m = M.shape[0], A.shape[0]

@@ -21,7 +21,14 @@ import numpy as np
 import pinocchio as pin
 
 from wip_pin.engine.rolling.contacts import ROW_KINDS, compute_contact_heights, compute_contact_rows
-from wip_pin.engine.rolling.wheels import Wheel, WheelReport, check_wheels_distinct, detect_wheels, named_wheels
+from wip_pin.engine.rolling.wheels import (
+    Wheel,
+    WheelReport,
+    check_wheels_distinct,
+    detect_wheels,
+    named_wheels,
+    read_cylinders,
+)
 from wip_pin.exceptions import ChoiceError, ConstraintError, UrdfError
 
 #: Relative distance of a row to the span of the rows kept before it below
@@ -285,6 +292,7 @@ def load_rolling_model(
         g = -float(model.gravity.linear[2]) if gravity is None else float(gravity)
     else:
         assert text is not None
+        read_cylinders(text, name)  # the wheels' geometry is checked before urdfdom reads the file
         model = _build_from_urdf(text, root, name)
         root_name = root
         g = STANDARD_GRAVITY if gravity is None else float(gravity)

@@ -1,0 +1,119 @@
+"""``wip-pin rolling``: what it prints and writes, and its one-line errors (exit 2) on bad input."""
+
+from __future__ import annotations
+
+import json
+import math
+from pathlib import Path
+
+import numpy as np
+import pinocchio as pin
+import pytest
+
+from wip_pin.cli import main
+from wip_pin.engine.rolling import (
+    constraint_matrix,
+    forward_dynamics,
+    load_rolling_model,
+    project_to_manifold,
+)
+from wip_pin.engine.rolling.examples import tiago_urdf
+from wip_pin.exceptions import StateError
+
+ROBOTS = Path(__file__).parent / "robots"
+
+
+def _one_line_error(capsys, *needles: str) -> None:
+    captured = capsys.readouterr()
+    lines = captured.err.strip().splitlines()
+    assert len(lines) == 1, captured.err
+    assert lines[0].startswith("wip-pin rolling: error:")
+    for needle in needles:
+        assert needle in lines[0]
+    assert "Traceback" not in captured.err
+
+
+def test_tiago_report_and_json(tmp_path, capsys):
+    out = tmp_path / "tiago.json"
+    code = main(
+        ["rolling", "--urdf", str(tiago_urdf()), "--root", "planar", "--wheels", "wheel_left_joint,wheel_right_joint"]
+        + ["--samples", "10", "--json", str(out)]
+    )
+    assert code == 0
+    printed = capsys.readouterr().out
+    assert "rank of A: 3; dimension of D: 48" in printed
+    assert "degree of mobility 2, degree of steerability 0" in printed
+    assert "row dropped: wheel_right_link lateral: dependent on wheel_left_link lateral" in printed
+    report = json.loads(out.read_text())
+    assert [w["joint"] for w in report["wheels"]] == ["wheel_left_joint", "wheel_right_joint"]
+    assert all(w["radius"] == pytest.approx(0.0985) for w in report["wheels"])
+    assert report["rank"] == 3 and report["dimension_of_D"] == 48
+    assert len(report["rows_kept"]) == 3
+    assert 0.0 <= report["kkt_vs_projection_max_rel_error"] <= 1e-10
+
+
+def test_auto_detection_prints_the_rejected_candidates(capsys):
+    import upkie_description
+
+    urdf = Path(upkie_description.URDF_PATH)
+    assert main(["rolling", "--urdf", str(urdf), "--samples", "5"]) == 0
+    printed = capsys.readouterr().out
+    assert "wheel left_wheel_tire: joint left_wheel, radius 0.05 m" in printed
+    assert "not a wheel: left_wheel_hub: turns with the larger wheel 'left_wheel_tire'" in printed
+    assert "rank of A: 6; dimension of D: 6" in printed
+
+
+def test_cart_on_a_free_flyer_is_a_wip(capsys):
+    assert main(["rolling", "--urdf", str(ROBOTS / "cart.urdf"), "--samples", "5"]) == 0
+    assert "rank of A: 5; dimension of D: 3" in capsys.readouterr().out
+
+
+@pytest.mark.parametrize(
+    ("arguments", "needles"),
+    [
+        (["--urdf", "no_such_file.urdf"], ["no_such_file.urdf", "cannot read"]),
+        (["--urdf", str(ROBOTS / "cart_without_cylinders.urdf")], ["no wheel found", "no link has a cylinder"]),
+        (
+            ["--urdf", str(ROBOTS / "cart_without_cylinders.urdf"), "--wheels", "left_wheel_joint"],
+            ["has no cylinder geometry", "NAME:RADIUS"],
+        ),
+        (["--urdf", str(ROBOTS / "cart_cylinder_without_radius.urdf")], ["left_wheel", "radius"]),
+        (
+            ["--urdf", str(ROBOTS / "cart_axis_across_cylinder.urdf")],
+            ["no wheel found", "not along its cylinder's axis"],
+        ),
+        (
+            ["--urdf", str(ROBOTS / "cart_axis_across_cylinder.urdf"), "--wheels", "left_wheel_joint"],
+            ["left_wheel_joint", "not along its cylinder's axis"],
+        ),
+        (["--urdf", str(ROBOTS / "cart.urdf"), "--root", "fixed"], ["leave no motion", "nv 2"]),
+        (["--urdf", str(ROBOTS / "cart.urdf"), "--wheels", "left_wheel_joint:-1"], ["--wheels", "positive"]),
+        (["--urdf", str(ROBOTS / "cart.urdf"), "--wheels", "nonsense"], ["nonsense", "neither a link nor a joint"]),
+        (["--urdf", str(ROBOTS / "cart.urdf"), "--ground-height", "nan"], ["--ground-height"]),
+        (["--urdf", str(ROBOTS / "cart.urdf"), "--samples", "0"], ["--samples"]),
+        (["--urdf", str(ROBOTS / "cart.urdf"), "--json", "/no/such/dir/out.json"], ["does not exist"]),
+    ],
+)
+def test_bad_input_is_a_one_line_error(arguments, needles, capsys):
+    assert main(["rolling", *arguments]) == 2
+    _one_line_error(capsys, *needles)
+
+
+def test_nan_and_inf_states_are_refused():
+    rm = load_rolling_model(ROBOTS / "cart.urdf")
+    data = rm.create_data()
+    q = project_to_manifold(rm, data, pin.neutral(rm.model))
+    v, tau = np.zeros(rm.model.nv), np.zeros(rm.model.nv)
+    for bad in (math.nan, math.inf):
+        broken = q.copy()
+        broken[0] = bad
+        with pytest.raises(StateError, match="'q'"):
+            forward_dynamics(rm, data, broken, v, tau)
+        with pytest.raises(StateError, match="'q'"):
+            constraint_matrix(rm, data, broken)
+        with pytest.raises(StateError, match="'q'"):
+            project_to_manifold(rm, data, broken)
+        with pytest.raises(StateError, match="'tau'"):
+            forward_dynamics(rm, data, q, v, np.full(rm.model.nv, bad))
+    with pytest.raises(StateError, match="'v'"):
+        forward_dynamics(rm, data, q, np.zeros(3), tau)
