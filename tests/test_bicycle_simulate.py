@@ -1,0 +1,100 @@
+"""Nonlinear 10 s runs of the benchmark bicycle: weave, self-stability and capsize, and the run's invariants.
+
+The runs start upright at speed with a roll-rate kick. The rates of growth or decay measured on the nonlinear runs
+are compared with the eigenvalues of the canonical linearization (tests/test_bicycle_benchmark.py checks those
+against the benchmark): a nonlinear model and its linearization must agree for small motions.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from wip_pin.bicycle import WhippleParameters, compute_canonical_matrices, load_whipple
+from wip_pin.bicycle.simulate import simulate_whipple
+
+pytestmark = pytest.mark.slow
+
+DURATION = 10.0  # [s]
+#: Acceptance: energy drift (relative), contact heights [m] and contact-point speeds [m/s] over a run.
+ENERGY_RTOL = 1e-9
+HEIGHT_TOLERANCE = 1e-10
+CONTACT_SPEED_TOLERANCE = 1e-12
+#: Kicks [rad/s]. At 3 m/s the weave grows as exp(1.71 t), a factor 2.6e7 in 10 s: a kick of 1e-8 rad/s ends near
+#: 0.05 rad, still a small lean (a 1e-4 kick makes the bicycle fall over, a lift-off, at 9 s). At 5 and 7 m/s the
+#: motions stay within a few hundredths of a radian with a 0.05 rad/s kick.
+KICKS = {3.0: 1e-8, 5.0: 0.05, 7.0: 0.05}
+#: Growth rates measured by a straight-line fit of log|roll| against time must match the linear eigenvalue's real
+#: part to this fraction: the fit also sees the other, faster-decaying modes and, at 3 m/s, the oscillation [-].
+RATE_RTOL = 0.05
+
+
+@pytest.fixture(scope="module")
+def bike():
+    return load_whipple(WhippleParameters.benchmark())
+
+
+@pytest.fixture(scope="module")
+def matrices(bike):
+    return compute_canonical_matrices(bike)
+
+
+@pytest.fixture(scope="module")
+def runs(bike):
+    return {speed: simulate_whipple(bike, speed, roll_rate0=kick, duration=DURATION) for speed, kick in KICKS.items()}
+
+
+@pytest.mark.parametrize("speed", sorted(KICKS))
+def test_invariants(runs, speed):
+    run = runs[speed]
+    assert np.all(np.isfinite(run.moore_q)) and np.all(np.isfinite(run.energy))
+    assert run.t[-1] == pytest.approx(DURATION)
+    assert run.energy_drift <= ENERGY_RTOL
+    assert np.max(np.abs(run.contact_heights)) <= HEIGHT_TOLERANCE
+    assert np.max(run.contact_speeds) <= CONTACT_SPEED_TOLERANCE
+    assert np.all(run.normal_forces > 0.0)
+    # Uncontrolled and without slip, the speed hardly changes over a small lean.
+    assert run.moore_u[-1, 5] == pytest.approx(run.moore_u[0, 5], rel=1e-2)
+
+
+def _sign_changes(x: np.ndarray) -> int:
+    return int(np.sum(np.signbit(x[1:]) != np.signbit(x[:-1])))
+
+
+def _log_slope(t: np.ndarray, x: np.ndarray) -> float:
+    return float(np.polyfit(t, np.log(np.abs(x)), 1)[0])
+
+
+def test_weave_at_3_m_s_grows_oscillating(runs, matrices):
+    run = runs[3.0]
+    roll = run.roll
+    assert np.max(np.abs(roll[-200:])) > 1e4 * np.max(np.abs(roll[:200]))
+    assert _sign_changes(roll[1:]) >= 6
+    # The envelope: the roll's peaks between successive zero crossings grow as exp(Re(weave) t).
+    crossings = np.flatnonzero(np.signbit(roll[2:]) != np.signbit(roll[1:-1])) + 1
+    peaks = [k0 + int(np.argmax(np.abs(roll[k0:k1]))) for k0, k1 in zip(crossings[:-1], crossings[1:], strict=True)]
+    weave = max(matrices.eigenvalues(3.0), key=lambda x: x.real)
+    assert weave.imag != 0.0
+    assert _log_slope(run.t[peaks], roll[peaks]) == pytest.approx(weave.real, rel=RATE_RTOL)
+
+
+def test_self_stable_at_5_m_s(runs, matrices):
+    run = runs[5.0]
+    roll = run.roll
+    assert np.max(np.abs(roll[-200:])) < 0.05 * np.max(np.abs(roll[:200]))
+    late = run.t >= 6.0
+    slowest = max(matrices.eigenvalues(5.0).real)
+    assert slowest < 0.0
+    assert _log_slope(run.t[late], roll[late]) == pytest.approx(slowest, rel=3 * RATE_RTOL)
+
+
+def test_capsize_at_7_m_s_diverges_slowly_without_oscillating(runs, matrices):
+    run = runs[7.0]
+    roll = run.roll
+    late = run.t >= 5.0
+    assert _sign_changes(roll[late]) == 0
+    assert np.all(np.diff(np.abs(roll[late])) > 0.0)
+    capsize = max(matrices.eigenvalues(7.0), key=lambda x: x.real)
+    assert capsize.imag == 0.0 and 0.0 < capsize.real < 0.2
+    assert _log_slope(run.t[late], roll[late]) == pytest.approx(capsize.real, rel=RATE_RTOL)
+    assert abs(roll[-1]) < 0.1  # slowly: still a small lean after 10 s
