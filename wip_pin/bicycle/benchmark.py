@@ -12,10 +12,11 @@ rear wheel turning at -v / r_R:
 * M^{-1}: the accelerations are affine in the torques, so the response to a
   unit torque minus the response to none is exact up to rounding.
 * The Jacobian of (u4_dot, u7_dot) with respect to (phi, delta, phi_dot,
-  delta_dot): by mirror symmetry (the bicycle is symmetric about its x-z
-  plane) the lateral accelerations are odd in the lateral state, so central
-  differences have only even error terms, removed by Richardson
-  extrapolation over :data:`RICHARDSON_STEPS`.
+  delta_dot): the rate columns are exact central differences (quadratic
+  dependence); for the angle columns, by mirror symmetry (the bicycle is
+  symmetric about its x-z plane) the lateral accelerations are odd in the
+  lateral state, so central differences have only even error terms,
+  removed by Richardson extrapolation over :data:`RICHARDSON_STEPS`.
 * The dependence on v and g is polynomial: the Jacobian at v = 0 gives
   g K0; at v = :data:`EXTRACTION_SPEED` it gives g K0 + v^2 K2 and v C1.
 """
@@ -30,11 +31,15 @@ from scipy.optimize import brentq
 from wip_pin.bicycle.model import WhippleModel
 from wip_pin.exceptions import StateError
 
-#: Lateral perturbation steps [rad, rad/s] of the Richardson table: each
-#: halves the last; the first is small enough for the series in h^2 to
-#: converge fast, the last large enough that rounding (1e-16 / h) stays
-#: below 1e-12.
-RICHARDSON_STEPS = (2e-2, 1e-2, 5e-3, 2.5e-3)
+#: Angle steps [rad] of the Richardson table, each half the last: five
+#: levels remove the error terms in h^2 ... h^8, so the largest step can be
+#: large (truncation ~h^10 / 10!) and the smallest stays far above rounding
+#: (1e-16 / h). Against the benchmark's 14 digits this gives ~1e-14 relative,
+#: where steps ten times smaller give ~1e-13.
+RICHARDSON_STEPS = (0.2, 0.1, 0.05, 0.025, 0.0125)
+
+#: Step of the exact rate columns [rad/s]: of the order of the rates, so that rounding stays at the terms' scale.
+RATE_STEP = 1.0
 
 #: Speed [m/s] at which K2 and C1 are read: of the order of the benchmark's
 #: speeds, so that v^2 K2 and g K0 have similar size.
@@ -88,13 +93,20 @@ def _lateral_accelerations(bike: WhippleModel, data, speed: float, state: np.nda
     return u_dot[[3, 6]]
 
 
-def lateral_jacobian(bike: WhippleModel, speed: float) -> np.ndarray:
-    """d(phi_dd, delta_dd) / d(phi, delta, phi_dot, delta_dot) (2 x 4) at upright running at ``speed`` [m/s]."""
+def lateral_jacobian(bike: WhippleModel, speed: float, steps: tuple[float, ...] = RICHARDSON_STEPS) -> np.ndarray:
+    """d(phi_dd, delta_dd) / d(phi, delta, phi_dot, delta_dot) (2 x 4) at upright running at ``speed`` [m/s].
+
+    The rate columns are exact: at a fixed configuration the dependent rates
+    are linear in the independent ones and the accelerations quadratic in
+    the rates, so a central difference of any step (:data:`RATE_STEP`) has
+    no truncation error. The angle columns are Richardson-extrapolated
+    central differences over ``steps``.
+    """
     data = bike.create_data()
     columns = []
     for j in range(4):
         estimates = []
-        for h in RICHARDSON_STEPS:
+        for h in (RATE_STEP,) if j >= 2 else steps:
             step = np.zeros(4)
             step[j] = h
             plus = _lateral_accelerations(bike, data, speed, step)
