@@ -9,12 +9,14 @@ import time
 import warnings
 import webbrowser
 
+from wip_pin.atomic import atomic_output
 from wip_pin.cli.common import add_robot_options, check_output_path, load_robot
 from wip_pin.exceptions import StateError
 from wip_pin.simulation.trajectory import load_trajectory
 from wip_pin.viewer.export import DEFAULT_EXPORT_FPS, check_speed, export_html
 from wip_pin.viewer.live import DEFAULT_LIVE_FPS, LiveViewer
 from wip_pin.viewer.robot_check import load_trajectory_robot
+from wip_pin.viewer.rolling_scene import build_rolling_html, is_rolling_run, load_rolling_run, show_rolling_run
 from wip_pin.viewer.sampling import check_frame_rate
 from wip_pin.viewer.scene import SceneOptions
 from wip_pin.viewer.server import LOOPBACK_HOST, RemoteViewerWarning, check_host
@@ -40,14 +42,18 @@ def add_parser(subparsers) -> None:
             "Drawn: the robot (its URDF visuals, as Pinocchio loads them), the ground, the axle midpoint's "
             "path, the wheel contact points, the centre of mass and velocity arrows; the camera frames "
             "the whole motion, seen from the right of the direction of travel. By default the robot "
-            "stored in the file is replayed; --params/--urdf name a robot the file must have been written for."
+            "stored in the file is replayed; --params/--urdf name a robot the file must have been written for. "
+            "A run of another rolling model (an .npz with t, q, urdf and root, such as 'wip-pin bicycle "
+            "--simulate --out run.npz' writes) replays with its own URDF's visuals on the ground."
         ),
         epilog=(
             "examples: wip-pin replay run.npz | wip-pin replay run.npz --speed 0.5 --keep | "
             "wip-pin replay run.npz --html run.html"
         ),
     )
-    parser.add_argument("trajectory", metavar="FILE", help="trajectory file (.npz) written by 'wip-pin simulate'")
+    parser.add_argument(
+        "trajectory", metavar="FILE", help="trajectory file (.npz) of 'wip-pin simulate' or of a rolling model's run"
+    )
     parser.add_argument("--html", metavar="OUT", help="write a standalone HTML replay to OUT instead of serving it")
     parser.add_argument(
         "--fps",
@@ -99,6 +105,8 @@ def _check_options(args: argparse.Namespace) -> SceneOptions:
 
 def run(args: argparse.Namespace) -> int:
     options = _check_options(args)
+    if is_rolling_run(args.trajectory):
+        return _run_rolling(args)
     trajectory = load_trajectory(args.trajectory)
     given = load_robot(args) if (args.params or args.urdf) else None
     wip = load_trajectory_robot(trajectory, args.trajectory, given)
@@ -114,7 +122,28 @@ def run(args: argparse.Namespace) -> int:
             file=sys.stderr,
         )
         return 0
-    return _run_live(args, trajectory, wip, options)
+    return _run_live(
+        args, lambda viewer, fps: viewer.show(trajectory, fps=fps, speed=args.speed, options=options, wip=wip)
+    )
+
+
+def _run_rolling(args: argparse.Namespace) -> int:
+    """A run of any rolling model (the bicycle's, the engine's): its URDF's visuals and the ground."""
+    if args.params or args.urdf:
+        raise StateError("--params/--urdf", args.params or args.urdf, "nothing: a rolling run file holds its URDF")
+    run = load_rolling_run(args.trajectory)
+    if args.html is not None:
+        out = check_output_path(args, args.html)
+        fps = args.fps if args.fps is not None else DEFAULT_EXPORT_FPS
+        text = build_rolling_html(run, fps=fps, speed=args.speed, title=f"Rolling replay: {os.path.basename(out)}")
+        with atomic_output(out) as stream:
+            stream.write(text.encode("utf-8"))
+        size = os.path.getsize(out) / 1e6
+        print(
+            f"wrote {out} ({size:.2f} MB, {run.duration:.2f} s at {fps:g} fps): open it in a browser", file=sys.stderr
+        )
+        return 0
+    return _run_live(args, lambda viewer, fps: show_rolling_run(viewer, run, fps=fps, speed=args.speed))
 
 
 def _progress_printer(stream):
@@ -129,7 +158,8 @@ def _progress_printer(stream):
     return progress
 
 
-def _run_live(args, trajectory, wip, options: SceneOptions) -> int:
+def _run_live(args, show) -> int:
+    """Serve, show the scene (``show(viewer, fps)``), wait for a browser, play, and keep serving if asked."""
     remote = check_host(args.host, args.allow_remote)
     if remote:
         print(
@@ -142,7 +172,7 @@ def _run_live(args, trajectory, wip, options: SceneOptions) -> int:
         viewer = LiveViewer(args.host, args.port, allow_remote=args.allow_remote)
     with viewer:
         print(f"meshcat viewer: {viewer.url}", flush=True)
-        viewer.show(trajectory, fps=fps, speed=args.speed, options=options, wip=wip)
+        show(viewer, fps)
         if not args.no_open:
             _open_browser(viewer.url)
         if args.wait > 0 and viewer.client_count() == 0:
