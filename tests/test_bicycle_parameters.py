@@ -149,3 +149,12 @@ def test_pinocchio_reads_the_benchmark_geometry(seed):
     axis = np.array([-math.sin(p.lam), 0.0, math.cos(p.lam)])
     np.testing.assert_allclose(column[3:], axis, atol=GEOMETRY_TOLERANCE)
     np.testing.assert_allclose(column[:3], np.cross([p.w + p.c, 0.0, 0.0], axis), atol=GEOMETRY_TOLERANCE)
+
+
+def test_committed_benchmark_urdf_is_up_to_date():
+    """urdf/whipple_benchmark.urdf is build_whipple_urdf(benchmark): regenerate it with
+    'wip-pin bicycle --write-urdf urdf/whipple_benchmark.urdf' when the generator changes."""
+    from pathlib import Path
+
+    committed = Path(__file__).resolve().parents[1] / "urdf" / "whipple_benchmark.urdf"
+    assert committed.read_text() == build_whipple_urdf(WhippleParameters.benchmark())
