@@ -160,7 +160,9 @@ def test_upkie_legs_held_by_a_pd_stays_on_the_contact_manifold():
     feed_forward = actuation @ solution[: len(iv)]
     reference = q0[iq]
     S = distribution_basis(rm, data, q0)
-    forward = S @ np.linalg.lstsq(S[:6], np.eye(6)[0], rcond=None)[0]  # rolling forward, legs still
+    held = list(range(6)) + iv  # the root moving forward at 1 m/s, the legs still: the wheels roll
+    forward = S @ np.linalg.lstsq(S[held], np.eye(len(held))[0], rcond=None)[0]
+    assert np.all(np.abs(forward[wheels]) > 1.0)  # about 1 / r: well away from a sign flip
     signs = np.sign(forward[wheels])
 
     def torque(t, q, v):

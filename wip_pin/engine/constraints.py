@@ -32,10 +32,16 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-import pinocchio as pin
 
 from wip_pin.engine.coordinates import V_FORWARD, V_PITCH, V_YAW, check_wheel_angles
 from wip_pin.engine.model import WipModel
+from wip_pin.engine.rolling.contacts import (
+    compute_contact_frames,
+    compute_contact_points,
+    compute_contact_rows_and_drift,
+)
+from wip_pin.engine.rolling.contacts import compute_contact_rows as general_contact_rows
+from wip_pin.engine.rolling.wheels import Wheel
 from wip_pin.exceptions import ChoiceError, ConstraintError
 
 #: Largest |lateral row difference| (relative to the row norm) accepted for
@@ -52,10 +58,6 @@ BASES = {
 }
 
 _Z = np.array([0.0, 0.0, 1.0])
-
-
-def _skew(w: np.ndarray) -> np.ndarray:
-    return np.array([[0.0, -w[2], w[1]], [w[2], 0.0, -w[0]], [-w[1], w[0], 0.0]])
 
 
 @dataclass(frozen=True)
@@ -75,48 +77,53 @@ class ContactKinematics:
     axle_directions: np.ndarray
 
 
-def _wheels(wip: WipModel) -> tuple[tuple[int, np.ndarray], tuple[int, np.ndarray]]:
-    structure = wip.structure
-    return (
-        (wip.wheel_frames.left, structure.left.axis_in_joint),
-        (wip.wheel_frames.right, structure.right.axis_in_joint),
+def rolling_wheels(wip: WipModel) -> tuple[Wheel, Wheel]:
+    """The WIP's two wheels as wheels of the general rolling engine (left, right)."""
+    model, structure = wip.model, wip.structure
+    left, right = (
+        Wheel(
+            info.link,
+            info.joint,
+            wip.wheel_radius,
+            np.asarray(info.axis_in_joint, dtype=float),
+            frame,
+            model.getJointId(info.joint),
+        )
+        for info, frame in ((structure.left, wip.wheel_frames.left), (structure.right, wip.wheel_frames.right))
     )
+    return left, right
+
+
+def _check_horizontal_axles(wip: WipModel, wheels: tuple[Wheel, Wheel]) -> None:
+    """Raise unless both axles are horizontal (data holds the frame placements)."""
+    for wheel in wheels:
+        axle = wip.data.oMf[wheel.frame_id].rotation @ wheel.axis_in_link
+        if abs(axle @ _Z) > SHARED_ROW_TOLERANCE:
+            raise ConstraintError(f"wheel axle {axle} is not horizontal: the rolling model assumes it is")
 
 
 def compute_contact_kinematics(wip: WipModel, q: np.ndarray) -> ContactKinematics:
-    """Contact points and material contact-point Jacobians of both wheels.
+    """Contact points and material contact-point Jacobians of both wheels (the general rolling engine's).
 
     The contact point is the lowest point of the wheel circle: p_centre - r n
     with n the upward vertical (the axle is horizontal). The material point
-    there moves with v_centre + omega x (-r n), so J_c = J_v - [-r n]_x J_omega
-    from the wheel frame's LOCAL_WORLD_ALIGNED Jacobian.
+    there moves with v_centre + omega x (-r n); the engine's rows give its
+    velocity in the contact frame (z, t, l), so J_c = [z t l]^T rows.
     """
     model, data = wip.model, wip.data
-    pin.computeJointJacobians(model, data, q)
-    pin.updateFramePlacements(model, data)
-    r = wip.wheel_radius
-    points, jacobians, rolling, lateral = [], [], [], []
-    for frame_id, axis in _wheels(wip):
-        placement = data.oMf[frame_id]
-        axle = placement.rotation @ axis
-        if abs(axle @ _Z) > SHARED_ROW_TOLERANCE:
-            raise ConstraintError(f"wheel axle {axle} is not horizontal: the rolling model assumes it is")
-        offset = -r * _Z
-        J = pin.getFrameJacobian(model, data, frame_id, pin.LOCAL_WORLD_ALIGNED)
-        points.append(placement.translation + offset)
-        jacobians.append(J[:3] - _skew(offset) @ J[3:])
-        forward = np.cross(axle, _Z)
-        rolling.append(forward / np.linalg.norm(forward))
-        lateral.append(np.cross(_Z, rolling[-1]))
-    return ContactKinematics(np.array(points), np.array(jacobians), np.array(rolling), np.array(lateral))
+    wheels = rolling_wheels(wip)
+    rows = general_contact_rows(model, data, wheels, q).reshape(2, 3, model.nv)
+    frames = compute_contact_frames(model, data, wheels, q)
+    _check_horizontal_axles(wip, wheels)
+    jacobians = np.einsum("wij,wik->wjk", frames, rows)  # [z t l]^T (rows in z, t, l)
+    points = compute_contact_points(model, data, wheels, q)
+    return ContactKinematics(points, jacobians, frames[:, 1].copy(), frames[:, 2].copy())
 
 
 def compute_contact_rows(wip: WipModel, q: np.ndarray) -> np.ndarray:
     """All four no-slip rows (4 x nv): left/right longitudinal, left/right lateral."""
-    contacts = compute_contact_kinematics(wip, q)
-    rows = [contacts.rolling_directions[i] @ contacts.jacobians[i] for i in range(2)]
-    rows += [contacts.axle_directions[i] @ contacts.jacobians[i] for i in range(2)]
-    return np.array(rows)
+    rows = general_contact_rows(wip.model, wip.data, rolling_wheels(wip), q)
+    return rows[[1, 4, 2, 5]]
 
 
 def _select_rows(rows: np.ndarray) -> np.ndarray:
@@ -141,42 +148,15 @@ def compute_contact_velocities(wip: WipModel, q: np.ndarray, v: np.ndarray) -> n
 def compute_constraint_drift(wip: WipModel, q: np.ndarray, v: np.ndarray) -> np.ndarray:
     r"""A_dot(q, v) v (3,): the velocity-product part of d/dt (A v) [m/s^2].
 
-    d/dt (A v) = A v_dot + A_dot v. For each row n^T J_c v (n the rolling or
-    axle direction, J_c v the contact-point velocity c):
-    A_dot v = n_dot^T c + n^T (a_centre + omega_dot x (-r z)), with a_centre
-    the classical acceleration of the wheel centre and omega_dot the angular
-    acceleration, both from Pinocchio's forward kinematics at zero joint
-    acceleration, and n_dot = omega x n (the directions turn with the axle).
+    The general rolling engine's drift of the rows (left longitudinal, right
+    longitudinal, left lateral): for each row n^T J_c v it is
+    n_dot^T v_c + n^T (a_centre + omega_dot x (p - c) + omega x (p_dot - c_dot)),
+    from Pinocchio's forward kinematics at zero joint acceleration; with the
+    WIP's horizontal axles the contact point stays below the centre, so the
+    last term vanishes.
     """
-    model, data = wip.model, wip.data
-    v = np.asarray(v, dtype=float)
-    pin.forwardKinematics(model, data, q, v, np.zeros(model.nv))
-    pin.updateFramePlacements(model, data)
-    r = wip.wheel_radius
-    offset = -r * _Z
-    rows = []
-    for frame_id, axis in _wheels(wip):
-        axle = data.oMf[frame_id].rotation @ axis
-        velocity = pin.getFrameVelocity(model, data, frame_id, pin.LOCAL_WORLD_ALIGNED)
-        acceleration = pin.getFrameClassicalAcceleration(model, data, frame_id, pin.LOCAL_WORLD_ALIGNED)
-        omega = velocity.angular
-        contact_velocity = velocity.linear + np.cross(omega, offset)
-        contact_drift = acceleration.linear + np.cross(acceleration.angular, offset)
-        forward = np.cross(axle, _Z)
-        norm = np.linalg.norm(forward)
-        forward = forward / norm
-        axle_rate = np.cross(omega, axle)
-        forward_rate = np.cross(axle_rate, _Z) / norm
-        forward_rate -= (forward_rate @ forward) * forward
-        lateral = np.cross(_Z, forward)
-        lateral_rate = np.cross(_Z, forward_rate)
-        rows.append(
-            (
-                forward_rate @ contact_velocity + forward @ contact_drift,
-                lateral_rate @ contact_velocity + lateral @ contact_drift,
-            )
-        )
-    return np.array([rows[0][0], rows[1][0], rows[0][1]])
+    _, drift = compute_contact_rows_and_drift(wip.model, wip.data, rolling_wheels(wip), q, np.asarray(v, dtype=float))
+    return drift[[1, 4, 2]]
 
 
 def selection_matrix(wip: WipModel, basis: str, wheel_angles: str = "absolute") -> np.ndarray:

@@ -209,7 +209,12 @@ def _make_wheel(model: pin.Model, link: str, radius: float, axis: np.ndarray, ce
     frame_id = _add_centre_frame(model, link_frame, centre)
     free = model.joints[joint_id].shortname() == _FREE_FLYER
     joint = None if free else model.names[joint_id]
-    return Wheel(link, joint, float(radius), axis / np.linalg.norm(axis), frame_id, joint_id)
+    axis = axis / np.linalg.norm(axis)
+    if model.joints[joint_id].shortname().startswith(_REVOLUTE_PREFIX):
+        # the axle points along the joint's axis, so that a positive joint rate rolls the wheel along +t
+        joint_axis = model.frames[link_frame].placement.rotation.T @ _joint_axis_in_joint(model, joint_id)
+        axis = axis if axis @ joint_axis > 0.0 else -axis
+    return Wheel(link, joint, float(radius), axis, frame_id, joint_id)
 
 
 def detect_wheels(model: pin.Model, urdf_text: str, source: str = "URDF") -> WheelReport:
