@@ -1,7 +1,7 @@
 """Benchmark rows of the general rolling engine: its reduced dynamics against ``pin.aba`` of the same model.
 
 One row per robot (the rolling disc, TIAGo's base on a planar root, Upkie
-on a free-flyer): :func:`wip_pin.engine.rolling.forward_dynamics` (the
+on a free-flyer, the Whipple bicycle of :mod:`wip_pin.bicycle`): :func:`wip_pin.engine.rolling.forward_dynamics` (the
 projection on D, drift included) and the KKT solve, as ratios against
 ``pin.aba`` timed in the same interleaved rounds.
 """
@@ -41,7 +41,14 @@ DISC_URDF = """<?xml version="1.0"?>
 
 def rolling_robots() -> dict[str, RollingModel]:
     """The benchmarked robots, by name."""
-    return {"disc": load_rolling_model(DISC_URDF), "TIAGo": load_tiago(), "Upkie": load_upkie("free")}
+    from wip_pin.bicycle import load_whipple  # the bench may import the bicycle; the engine may not
+
+    return {
+        "disc": load_rolling_model(DISC_URDF),
+        "TIAGo": load_tiago(),
+        "Upkie": load_upkie("free"),
+        "Whipple bicycle": load_whipple().rolling,
+    }
 
 
 def _ordinary_state(rm: RollingModel, seed: int = 0):
