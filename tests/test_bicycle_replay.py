@@ -96,3 +96,28 @@ def test_replay_refuses_a_robot_option_for_a_rolling_run(bike_run, capsys):
     _, path = bike_run
     assert main(["replay", str(path), "--html", "/tmp/never.html", "--params", "x.toml"]) == 2
     assert "rolling run file holds its URDF" in capsys.readouterr().err
+
+
+@pytest.mark.browser
+def test_live_replay_serves_the_bicycle_on_loopback_and_stops(bike_run):
+    from test_viewer_cli import EXIT_TIMEOUT, ReplayCommand, check_loopback_only, is_gone, url_port, wait_until
+
+    _, path = bike_run
+    command = ReplayCommand(str(path), "--no-open", "--wait", "30")
+    url = command.wait_for_line("meshcat viewer: ").split(": ", 1)[1]
+    pid = command.server_pid()
+    check_loopback_only(pid, url_port(url))
+    with launch_chromium() as browser:
+        page = open_page(browser, url)
+        page.wait_for_function(
+            "viewer.scene_tree.find(['meshcat', 'pinocchio', 'visuals', 'rear_wheel_0']).object.children.length > 0",
+            timeout=30_000,
+        )
+        shown = screenshot(page).astype(int)
+        page.evaluate("viewer.set_property(['meshcat', 'pinocchio'], 'visible', false); viewer.set_dirty()")
+        hidden = screenshot(page).astype(int)
+        assert (np.max(np.abs(shown - hidden), axis=2) > PIXEL_THRESHOLD).sum() >= MIN_BICYCLE_PIXELS
+        page.context.close()
+    code, stderr = command.finish()
+    assert code == 0, stderr
+    assert wait_until(lambda: is_gone(pid), EXIT_TIMEOUT)

@@ -14,6 +14,7 @@ and the HTML export need (``draw``, ``show_frame``, ``animation``,
 from __future__ import annotations
 
 import math
+import zipfile
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -66,7 +67,7 @@ def is_rolling_run(path: str | Path) -> bool:
     try:
         with np.load(path, allow_pickle=False) as archive:
             return all(key in archive.files for key in ROLLING_RUN_KEYS)
-    except (OSError, ValueError, EOFError):
+    except (OSError, ValueError, EOFError, zipfile.BadZipFile):
         return False
 
 
@@ -84,7 +85,7 @@ def load_rolling_run(path: str | Path) -> RollingRunFile:
                 raise TrajectoryFileError(name, f"not a rolling run: missing {', '.join(missing)}")
             t, q = np.asarray(archive["t"], dtype=float), np.asarray(archive["q"], dtype=float)
             urdf, root = str(archive["urdf"]), str(archive["root"])
-    except (OSError, ValueError, EOFError) as exc:
+    except (OSError, ValueError, EOFError, zipfile.BadZipFile) as exc:
         raise TrajectoryFileError(name, f"cannot read as a NumPy .npz archive ({exc})") from None
     if root not in ROOT_JOINTS:
         raise TrajectoryFileError(name, f"root '{root}': expected one of {', '.join(ROOT_JOINTS)}")
