@@ -158,3 +158,15 @@ def test_load_from_urdf_file(tmp_path, bike):
     assert again.params == bike.params
     assert [w.joint for w in again.rolling.wheels] == [w.joint for w in bike.rolling.wheels]
     assert again.rolling.rank == 6 and again.rolling.dimension_of_D == 3
+
+
+def test_torques_are_conjugate_to_moores_coordinates(bike):
+    """The power of the generalized force is T_delta u7 + T_rear u6 + T_phi u4 at any state (virtual work)."""
+    rng = np.random.default_rng(4)
+    for _ in range(20):
+        moore_q, moore_u = _random_moore(rng), rng.standard_normal(8)
+        q = bike.layout.configuration(moore_q)
+        v = bike.layout.velocity(moore_q, moore_u)
+        steer, rear, roll = rng.standard_normal(3)
+        tau = bike.generalized_force(q, steer_torque=steer, rear_wheel_torque=rear, roll_torque=roll)
+        assert tau @ v == pytest.approx(steer * moore_u[6] + rear * moore_u[5] + roll * moore_u[3], abs=1e-12)
