@@ -130,14 +130,39 @@ def _row_block(wheel: Wheel, rotation: np.ndarray, J: np.ndarray) -> np.ndarray:
 
 
 def rows_after_kinematics(model: pin.Model, data: pin.Data, wheels: Sequence[Wheel]) -> np.ndarray:
-    """Rows (3 n x nv) from data holding joint Jacobians and frame placements."""
+    """Rows (3 n x nv) from data holding joint placements and Jacobians.
+
+    Each wheel's placement comes from ``updateFramePlacement`` (one frame):
+    reading ``data.oMf`` converts the whole vector of frames.
+    """
     blocks = [
         _row_block(
-            w, data.oMf[w.frame_id].rotation, pin.getFrameJacobian(model, data, w.frame_id, pin.LOCAL_WORLD_ALIGNED)
+            w,
+            pin.updateFramePlacement(model, data, w.frame_id).rotation,
+            pin.getFrameJacobian(model, data, w.frame_id, pin.LOCAL_WORLD_ALIGNED),
         )
         for w in wheels
     ]
     return np.vstack(blocks)
+
+
+def rows_and_drift_after_kinematics(
+    model: pin.Model, data: pin.Data, wheels: Sequence[Wheel]
+) -> tuple[np.ndarray, np.ndarray]:
+    """Rows (3 n x nv) and drift (3 n,) in one pass over the wheels.
+
+    data holds joint placements, velocities, zero-v_dot accelerations and
+    Jacobians (``computeAllTerms`` computes all of them).
+    """
+    blocks = []
+    drift: list[float] = []
+    for w in wheels:
+        rotation = pin.updateFramePlacement(model, data, w.frame_id).rotation
+        blocks.append(_row_block(w, rotation, pin.getFrameJacobian(model, data, w.frame_id, pin.LOCAL_WORLD_ALIGNED)))
+        velocity = pin.getFrameVelocity(model, data, w.frame_id, pin.LOCAL_WORLD_ALIGNED)
+        acceleration = pin.getFrameClassicalAcceleration(model, data, w.frame_id, pin.LOCAL_WORLD_ALIGNED)
+        drift += _wheel_drift(w, rotation, velocity, acceleration)
+    return np.vstack(blocks), np.array(drift)
 
 
 def compute_contact_rows(model: pin.Model, data: pin.Data, wheels: Sequence[Wheel], q: np.ndarray) -> np.ndarray:
@@ -185,7 +210,7 @@ def drift_after_kinematics(model: pin.Model, data: pin.Data, wheels: Sequence[Wh
     for w in wheels:
         velocity = pin.getFrameVelocity(model, data, w.frame_id, pin.LOCAL_WORLD_ALIGNED)
         acceleration = pin.getFrameClassicalAcceleration(model, data, w.frame_id, pin.LOCAL_WORLD_ALIGNED)
-        out += _wheel_drift(w, data.oMf[w.frame_id].rotation, velocity, acceleration)
+        out += _wheel_drift(w, pin.updateFramePlacement(model, data, w.frame_id).rotation, velocity, acceleration)
     return np.array(out)
 
 
@@ -220,4 +245,5 @@ __all__ = [
     "compute_contact_rows_and_drift",
     "drift_after_kinematics",
     "rows_after_kinematics",
+    "rows_and_drift_after_kinematics",
 ]

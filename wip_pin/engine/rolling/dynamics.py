@@ -9,15 +9,19 @@ A v_dot + b(q, v) = 0 and
 
 lambda the constraint forces of the kept rows. Two independent solves:
 
-* :func:`forward_dynamics`, the projection on D: with A = U Sigma V^T (SVD)
+* :func:`forward_dynamics`: Pinocchio's Cholesky solve of the constraint
+  forces (the Schur complement A M^-1 A^T), certified by the residual of
+  A v_dot + b, else (A of lower rank at this q) :func:`projected_accelerations`,
+  the projection on D: with A = U Sigma V^T (SVD)
   of numerical rank k, S = V[:, k:] is an orthonormal basis of D = ker A and
   v_p = -V_k Sigma_k^{-1} U_k^T b the least-norm solution of A v_p = -b; then
   v_dot = v_p + S nu_dot with S^T M S nu_dot = S^T (tau - h - M v_p).
   This is S^T M S nu_dot = S^T (tau - h) - S^T M (S_dot nu) written without
   differentiating S: S_dot nu solves A x = -b as v_p does, and their
   difference lies in D, where it is absorbed into nu_dot.
-* :func:`kkt_forward_dynamics`, the KKT system [M -A^T; A 0] [v_dot; lambda]
-  = [tau - h; -b] solved as one least-squares system (numpy).
+* :func:`kkt_forward_dynamics`, the second path: the KKT system
+  [M -A^T; A 0] [v_dot; lambda] = [tau - h; -b] solved as one least-squares
+  system (numpy), with the constraint forces lambda.
 
 The rank of A is taken at each q with :data:`SINGULAR_RANK_TOLERANCE`: rows
 kept for a model (independent at generic configurations) can become
@@ -34,8 +38,7 @@ from wip_pin.engine.rolling.contacts import (
     compute_contact_frames,
     compute_contact_rows,
     compute_contact_rows_and_drift,
-    drift_after_kinematics,
-    rows_after_kinematics,
+    rows_and_drift_after_kinematics,
 )
 from wip_pin.engine.rolling.model import RollingData, RollingModel
 from wip_pin.exceptions import StateError
@@ -48,6 +51,11 @@ ZERO_ROW_TOLERANCE = 1e-12
 #: a configuration where kept rows become dependent (they are ~1e-17 there,
 #: and above 1e-3 of the largest at the robots' working configurations) [-].
 SINGULAR_RANK_TOLERANCE = 1e-10
+
+#: Largest |A v_dot + b|, relative to the scale of its terms, for the Cholesky
+#: solve to be accepted [-]: it is rounding (~1e-15) when A has full rank, and
+#: of order one when the Cholesky factor of a singular A M^-1 A^T fails.
+CONSTRAINT_RESIDUAL_TOLERANCE = 1e-10
 
 
 def check_state(rm: RollingModel, **vectors: np.ndarray) -> None:
@@ -98,8 +106,27 @@ def _mass_and_bias_forces(rm: RollingModel, data: RollingData, q: np.ndarray, v:
     return M, h
 
 
+def projected_accelerations(A: np.ndarray, b: np.ndarray, M: np.ndarray, h: np.ndarray, tau: np.ndarray) -> np.ndarray:
+    """v_dot = v_p + S nu_dot with S^T M S nu_dot = S^T (tau - h - M v_p) (module docstring), A of any rank."""
+    U, singular, vt = np.linalg.svd(A)
+    k = int(np.sum(singular > SINGULAR_RANK_TOLERANCE * singular[0]))
+    S = vt[k:].T
+    v_particular = -vt[:k].T @ ((U[:, :k].T @ b) / singular[:k])
+    nu_dot = np.linalg.solve(S.T @ M @ S, S.T @ (tau - h - M @ v_particular))
+    return v_particular + S @ nu_dot
+
+
 def forward_dynamics(rm: RollingModel, data: RollingData, q: np.ndarray, v: np.ndarray, tau: np.ndarray) -> np.ndarray:
-    """Joint acceleration v_dot (nv,) by projection on D (see the module docstring).
+    """Joint acceleration v_dot (nv,) of the rolling model (see the module docstring).
+
+    One ``computeAllTerms`` pass gives the kinematics at zero v_dot, the
+    Jacobians, M and h. The accelerations come from Pinocchio's Cholesky
+    solve of the constraint forces, (A M^-1 A^T) lambda = -(b + A M^-1 (tau - h)),
+    accepted when they are finite and satisfy A v_dot + b = 0 to
+    :data:`CONSTRAINT_RESIDUAL_TOLERANCE` (then they are the unique
+    constrained accelerations, whatever lambda); otherwise (A of lower rank
+    at this q, as Upkie's at its symmetric stance) the projection on D of
+    :func:`projected_accelerations`.
 
     Args:
         rm: The rolling model.
@@ -111,19 +138,16 @@ def forward_dynamics(rm: RollingModel, data: RollingData, q: np.ndarray, v: np.n
     """
     check_state(rm, q=q, v=v, tau=tau)
     model, pdata = rm.model, data.data
-    # one pass for the kinematics at zero v_dot, the joint Jacobians, M and h
     pin.computeAllTerms(model, pdata, q, v)
-    pin.updateFramePlacements(model, pdata)
+    R, drift = rows_and_drift_after_kinematics(model, pdata, rm.wheels)
     kept = list(rm.rows.kept)
-    A = rows_after_kinematics(model, pdata, rm.wheels)[kept]
-    b = drift_after_kinematics(model, pdata, rm.wheels)[kept]
-    M, h = pdata.M, pdata.nle  # pin 4.1 fills both triangles of M
-    U, singular, vt = np.linalg.svd(A)
-    k = int(np.sum(singular > SINGULAR_RANK_TOLERANCE * singular[0]))
-    S = vt[k:].T
-    v_particular = -vt[:k].T @ ((U[:, :k].T @ b) / singular[:k])
-    nu_dot = np.linalg.solve(S.T @ M @ S, S.T @ (tau - h - M @ v_particular))
-    return v_particular + S @ nu_dot
+    A, b = R[kept], drift[kept]
+    v_dot = pin.forwardDynamics(model, pdata, tau, A, b, 0.0)
+    residual = A @ v_dot + b
+    scale = 1.0 + abs(b).max() + abs(A).max() * abs(v_dot).max()
+    if abs(residual).max() <= CONSTRAINT_RESIDUAL_TOLERANCE * scale:  # False for NaN too
+        return v_dot
+    return projected_accelerations(A, b, pdata.M, pdata.nle, tau)
 
 
 def kkt_forward_dynamics(
@@ -183,4 +207,5 @@ __all__ = [
     "distribution_basis",
     "forward_dynamics",
     "kkt_forward_dynamics",
+    "projected_accelerations",
 ]
