@@ -105,3 +105,15 @@ def test_bad_speed_range(benchmark_matrices):
         critical_speeds(benchmark_matrices, 5.0, 1.0)
     with pytest.raises(StateError):
         eigenvalues(benchmark_matrices, float("nan"))
+
+
+@pytest.mark.parametrize("speed", [6.0, 6.02, CAPSIZE_SPEED, 6.03])
+def test_eigenvalues_near_the_capsize_speed_with_an_absolute_tolerance(benchmark_matrices, speed):
+    """The capsize eigenvalue crosses zero here: relative errors are unbounded, so the bound is absolute (1e-9)."""
+    M, C1, K0, K2 = dtk_bicycle.benchmark_matrices()
+    A, _ = dtk_bicycle.benchmark_state_space(M, C1, K0, K2, float(speed), 9.81)
+    reference = np.linalg.eigvals(A)
+    reference = reference[np.lexsort((reference.imag, reference.real))]
+    ours = eigenvalues(benchmark_matrices, float(speed))
+    np.testing.assert_allclose(ours, reference, rtol=0.0, atol=EIGENVALUE_ATOL)
+    assert np.min(np.abs(ours.real)) < 5e-3  # the capsize eigenvalue is indeed near zero

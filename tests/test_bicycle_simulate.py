@@ -98,3 +98,21 @@ def test_capsize_at_7_m_s_diverges_slowly_without_oscillating(runs, matrices):
     assert capsize.imag == 0.0 and 0.0 < capsize.real < 0.2
     assert _log_slope(run.t[late], roll[late]) == pytest.approx(capsize.real, rel=RATE_RTOL)
     assert abs(roll[-1]) < 0.1  # slowly: still a small lean after 10 s
+
+
+def test_a_run_from_a_general_moore_state_keeps_its_invariants(bike):
+    """Leaning, steered, yawed and turning: a state of moore_state, simulated for 1 s and read back in Moore's terms."""
+    from wip_pin.bicycle import simulate_from_moore
+
+    q, u, u_dot = bike.moore_state(0.4, 0.15, 0.1, -0.2, -4.0 / bike.params.r_R, 0.3)
+    run = simulate_from_moore(bike, q, u, duration=1.0)
+    np.testing.assert_allclose(run.moore_q[0], q, atol=1e-12)
+    np.testing.assert_allclose(run.moore_u[0], u, atol=1e-12)
+    # The run's start agrees with moore_state's accelerations: a one-sided second-order difference over the first
+    # three outputs (error ~ h^2 u''' / 3 with h = 0.01 s: well under 1 % of the accelerations here).
+    h = run.t[1] - run.t[0]
+    early = (-3.0 * run.moore_u[0] + 4.0 * run.moore_u[1] - run.moore_u[2]) / (2.0 * h)
+    np.testing.assert_allclose(early, u_dot, atol=0.01 * np.max(np.abs(u_dot)))
+    assert run.energy_drift <= ENERGY_RTOL
+    assert np.max(np.abs(run.contact_heights)) <= HEIGHT_TOLERANCE
+    assert np.max(run.contact_speeds) <= CONTACT_SPEED_TOLERANCE

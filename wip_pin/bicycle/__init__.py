@@ -25,10 +25,12 @@ from wip_pin.bicycle.parameters import (
     load_whipple_parameters,
     save_whipple_parameters,
 )
+from wip_pin.bicycle.simulate import BicycleRun, simulate_from_moore, simulate_whipple
 from wip_pin.bicycle.urdf import build_whipple_urdf, read_whipple_parameters
 
 __all__ = [
     "UNITS",
+    "BicycleRun",
     "CanonicalMatrices",
     "CriticalSpeeds",
     "WhippleModel",
@@ -42,4 +44,6 @@ __all__ = [
     "load_whipple_parameters",
     "read_whipple_parameters",
     "save_whipple_parameters",
+    "simulate_from_moore",
+    "simulate_whipple",
 ]

@@ -129,6 +129,30 @@ def simulate_whipple(
         if not math.isfinite(value):
             raise StateError(name, value, "a finite number")
     moore_q, moore_u, _ = bike.moore_state(0.0, roll0, steer0, roll_rate0, -speed / bike.params.r_R, steer_rate0)
+    return simulate_from_moore(bike, moore_q, moore_u, duration, dt)
+
+
+def simulate_from_moore(
+    bike: WhippleModel, moore_q: np.ndarray, moore_u: np.ndarray, duration: float = 10.0, dt: float = DEFAULT_DT
+) -> BicycleRun:
+    """An uncontrolled run from a state in Moore's coordinates (for instance one of :meth:`WhippleModel.moore_state`).
+
+    Args:
+        bike: The bicycle.
+        moore_q: Moore's q1..q8 (the pitch q5 on the contact manifold; it is projected there first).
+        moore_u: Moore's u1..u8 (projected onto the rolling constraints first).
+        duration: Length of the run [s].
+        dt: Output (and projection) interval [s].
+
+    Raises:
+        StateError: Non-finite or wrongly sized states, non-positive times.
+        SimulationError: The integrator fails or a wheel lifts off.
+    """
+    moore_q, moore_u = np.asarray(moore_q, dtype=float), np.asarray(moore_u, dtype=float)
+    for name, value in (("moore_q", moore_q), ("moore_u", moore_u)):
+        if value.shape != (8,) or not np.all(np.isfinite(value)):
+            raise StateError(name, value.tolist(), "eight finite numbers in Moore's order")
+    speed = -float(moore_u[5]) * bike.params.r_R
     q0 = bike.layout.configuration(moore_q)
     v0 = bike.layout.velocity(moore_q, moore_u)
     run = simulate(bike.rolling, q0, v0, duration, dt)
