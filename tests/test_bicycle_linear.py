@@ -16,8 +16,12 @@ POLYNOMIAL_RTOL = 1e-10
 #: the largest entry [-].
 FINITE_DIFFERENCE_RTOL = 1e-7
 #: The engine's own linearization (another state space: Pinocchio's tangent coordinates, 18 states) must have the
-#: canonical form's four eigenvalues; its other eigenvalues are those of cyclic coordinates, zero [1/s].
+#: canonical form's four eigenvalues [1/s]: simple eigenvalues, as accurate as the matrices (~1e-9 relative).
 ENGINE_EIGENVALUE_ATOL = 1e-7
+#: Its other eigenvalues belong to cyclic coordinates (position, yaw, wheel angles) and are zero, but defective:
+#: a Jordan block of size k moves as eps^(1/k) under a perturbation eps, so the engine's ~1e-10 relative accuracy
+#: leaves them at ~1e-5 (2 x 2 blocks: the rear contact's position driven by yaw) [1/s].
+CYCLIC_EIGENVALUE_ATOL = 1e-4
 
 SPEED = 5.0  # [m/s]
 
@@ -76,4 +80,4 @@ def test_engine_linearization_has_the_canonical_eigenvalues(bike, matrices):
     for value in canonical:
         assert np.min(np.abs(engine - value)) <= ENGINE_EIGENVALUE_ATOL, (value, engine)
     others = sorted(engine, key=lambda x: min(abs(x - c) for c in canonical))[len(canonical) :]
-    assert np.max(np.abs(others)) <= ENGINE_EIGENVALUE_ATOL, others
+    assert np.max(np.abs(others)) <= CYCLIC_EIGENVALUE_ATOL, others
