@@ -117,3 +117,58 @@ def test_eigenvalues_near_the_capsize_speed_with_an_absolute_tolerance(benchmark
     ours = eigenvalues(benchmark_matrices, float(speed))
     np.testing.assert_allclose(ours, reference, rtol=0.0, atol=EIGENVALUE_ATOL)
     assert np.min(np.abs(ours.real)) < 5e-3  # the capsize eigenvalue is indeed near zero
+
+
+#: Meijaard et al. 2007, Table 2, 14 decimals: the weave pair (Re, Im) and the real (capsize, castering)
+#: eigenvalues [1/s] at v = 0, 1, ..., 10 m/s. At v = 0 the "weave" entries are the real +3.13..., +5.53...
+TABLE_2_WEAVE = {
+    0: (3.13164324790656, 5.53094371765393),
+    1: (3.52696170990070, 0.80774027519930),
+    2: (2.68234517512745, 1.68066296590675),
+    3: (1.70675605663975, 2.31582447384325),
+    4: (0.41325331521125, 3.07910818603206),
+    5: (-0.77534188219585, 4.46486771378823),
+    6: (-1.52644486584142, 5.87673060598709),
+    7: (-2.13875644258362, 7.19525913329805),
+    8: (-2.69348683581097, 8.46037971396931),
+    9: (-3.21675402252485, 9.69377351531791),
+    10: (-3.72016840437287, 10.90681139476287),
+}
+TABLE_2_REAL = {
+    0: (-3.13164324790656, -5.53094371765393),
+    1: (-3.13423125066578, -7.11008014637442),
+    2: (-3.07158645641514, -8.67387984831735),
+    3: (-2.63366137253667, -10.35101467245920),
+    4: (-1.42944427361326, -12.15861426576447),
+    5: (-0.32286642900409, -14.07838969279822),
+    6: (-0.00406690076970, -16.08537123098026),
+    7: (0.10268170574766, -18.15788466125262),
+    8: (0.14327879765713, -20.27940894394569),
+    9: (0.15790184030917, -22.43788559040858),
+    10: (0.16105338653172, -24.62459635017404),
+}
+#: Table 2 also gives the speed where the weave pair appears (a double root) and the weave frequency at v_w.
+DOUBLE_ROOT_SPEED = 0.68428307889246  # [m/s]
+WEAVE_FREQUENCY = 3.43503384866144  # [rad/s]
+#: The table's 14 decimals, with the absolute bound of the acceptance (see EIGENVALUE_ATOL) [1/s].
+TABLE_2_ATOL = EIGENVALUE_ATOL
+
+
+@pytest.mark.parametrize("speed", range(11))
+def test_eigenvalues_equal_meijaards_table_2(benchmark_matrices, speed):
+    if speed == 0:
+        expected = [*TABLE_2_REAL[0], *TABLE_2_WEAVE[0]]
+    else:
+        re, im = TABLE_2_WEAVE[speed]
+        expected = [*TABLE_2_REAL[speed], complex(re, im), complex(re, -im)]
+    expected = np.array(expected, dtype=complex)
+    expected = expected[np.lexsort((expected.imag, expected.real))]
+    np.testing.assert_allclose(eigenvalues(benchmark_matrices, float(speed)), expected, rtol=0.0, atol=TABLE_2_ATOL)
+
+
+def test_double_root_speed_and_weave_frequency(benchmark_matrices):
+    from wip_pin.bicycle.benchmark import compute_double_root_speed
+
+    assert compute_double_root_speed(benchmark_matrices) == pytest.approx(DOUBLE_ROOT_SPEED, abs=SPEED_TOLERANCE)
+    at_weave = eigenvalues(benchmark_matrices, critical_speeds(benchmark_matrices).weave)
+    assert np.max(np.abs(at_weave.imag)) == pytest.approx(WEAVE_FREQUENCY, abs=TABLE_2_ATOL)

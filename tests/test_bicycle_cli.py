@@ -27,6 +27,7 @@ def test_prints_critical_speeds_and_writes_json_and_plot(tmp_path, capsys):
     document = json.loads(out_json.read_text())
     assert document["weave_speed"] == pytest.approx(WEAVE_SPEED, abs=SPEED_TOLERANCE)
     assert document["capsize_speed"] == pytest.approx(CAPSIZE_SPEED, abs=SPEED_TOLERANCE)
+    assert document["double_root_speed"] == pytest.approx(0.68428307889246, abs=SPEED_TOLERANCE)  # Table 2
     assert len(document["eigenvalues"]) == 41
     first = document["eigenvalues"][0]
     assert first["speed"] == 0.0 and len(first["values"]) == 4 and all(len(x) == 2 for x in first["values"])

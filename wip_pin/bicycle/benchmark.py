@@ -224,3 +224,29 @@ def eigenvalues(source: WhippleModel | CanonicalMatrices, speed: float) -> np.nd
 def critical_speeds(source: WhippleModel | CanonicalMatrices, low: float = 0.0, high: float = 10.0) -> CriticalSpeeds:
     """Weave and capsize speeds [m/s] in [low, high] (see :func:`compute_critical_speeds`)."""
     return compute_critical_speeds(_matrices(source), low, high)
+
+
+def _pair_discriminant(matrices: CanonicalMatrices, speed: float) -> float:
+    """(l3 - l4)^2 of the two eigenvalues with the largest real parts: > 0 real pair, < 0 complex pair.
+
+    A symmetric function of the pair, so it is smooth through the double
+    root even where the eigenvalues themselves are only sqrt(eps)-accurate.
+    """
+    values = matrices.eigenvalues(speed)
+    top = values[np.argsort(values.real)[-2:]]
+    return float(((top[0] - top[1]) ** 2).real)
+
+
+def compute_double_root_speed(matrices: CanonicalMatrices, low: float = 0.0, high: float = 2.0) -> float | None:
+    """Speed [m/s] where the two largest real eigenvalues meet and become the weave pair (Meijaard's v_d).
+
+    Brent's method on the pair's discriminant (see :func:`_pair_discriminant`); None when it does not change
+    sign in [low, high].
+    """
+    grid = np.linspace(low, high, int(round((high - low) / SCAN_STEP)) + 1)
+    values = [_pair_discriminant(matrices, float(v)) for v in grid]
+    for k in range(len(grid) - 1):
+        if values[k] > 0.0 >= values[k + 1]:
+            f = lambda v: _pair_discriminant(matrices, v)  # noqa: E731
+            return float(brentq(f, grid[k], grid[k + 1], xtol=SPEED_XTOL, rtol=4.0 * np.finfo(float).eps))
+    return None

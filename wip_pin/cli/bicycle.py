@@ -103,12 +103,14 @@ def _matrix_rows(name: str, matrix: np.ndarray) -> list[str]:
 
 def _run_benchmark(args: argparse.Namespace, bike) -> int:
     from wip_pin.bicycle import compute_canonical_matrices, compute_critical_speeds
+    from wip_pin.bicycle.benchmark import compute_double_root_speed
     from wip_pin.bicycle.plot import eigenvalue_sweep, write_eigenvalue_plot
 
     speeds = parse_speeds(args.speeds)
     print("linearizing the rolling engine's dynamics about upright straight running...", file=sys.stderr)
     matrices = compute_canonical_matrices(bike)
     critical = compute_critical_speeds(matrices, float(speeds[0]), float(speeds[-1]))
+    double_root = compute_double_root_speed(matrices, float(speeds[0]), float(speeds[-1]))
     values = eigenvalue_sweep(matrices, speeds)
     if not np.all(np.isfinite(values)):
         raise StateError("eigenvalues", "non-finite", "finite eigenvalues (the model is degenerate)")
@@ -118,6 +120,8 @@ def _run_benchmark(args: argparse.Namespace, bike) -> int:
     weave = "none in range" if critical.weave is None else f"{critical.weave:.14f} m/s"
     capsize = "none in range" if critical.capsize is None else f"{critical.capsize:.14f} m/s"
     lines += [f"weave speed   {weave}", f"capsize speed {capsize}"]
+    if double_root is not None:
+        lines.append(f"weave pair appears (double root) at {double_root:.14f} m/s")
     band = critical.self_stable
     lines.append("self-stable   " + (f"{band[0]:.6f} < v < {band[1]:.6f} m/s" if band else "nowhere in range"))
     lines.append("eigenvalues [1/s]:")
@@ -135,6 +139,7 @@ def _run_benchmark(args: argparse.Namespace, bike) -> int:
             "weave_speed": critical.weave,
             "capsize_speed": critical.capsize,
             "self_stable": list(band) if band else None,
+            "double_root_speed": double_root,
             "M": matrices.M.tolist(),
             "C1": matrices.C1.tolist(),
             "K0": matrices.K0.tolist(),
