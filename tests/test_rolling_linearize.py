@@ -16,6 +16,7 @@ import math
 from pathlib import Path
 
 import numpy as np
+import pinocchio as pin
 import pytest
 from rolling_states import disc_state
 from scipy.optimize import brentq
@@ -170,3 +171,28 @@ def test_the_unit_disc_matches_sympy_kane_linearization():
             a, b = np.trace(np.linalg.matrix_power(ours, k)), np.trace(np.linalg.matrix_power(theirs, k))
             scale = max(1.0, float(np.max(np.abs(np.linalg.eigvals(theirs)))) ** k)
             assert abs(a - b) <= LINEAR_AGREEMENT * scale
+
+
+def test_analytic_derivatives_agree_with_richardson(disc):
+    """Pinocchio's RNEA derivatives through the KKT system (implicit function theorem) against differences."""
+    q0, v0 = disc_state(disc, 0.0, 2.0)
+    richardson = linearize(disc, q0, v0, method="richardson")
+    analytic = linearize(disc, q0, v0, method="analytic")
+    assert np.max(np.abs(richardson.A - analytic.A)) <= LINEAR_AGREEMENT * np.max(np.abs(richardson.A))
+    assert np.max(np.abs(richardson.B - analytic.B)) <= LINEAR_AGREEMENT * np.max(np.abs(richardson.B))
+
+
+def test_a_cart_rolling_straight_on_a_planar_root_is_neutral():
+    """A differential-drive cart at 1 m/s: a steady motion whose linear system has only zero eigenvalues."""
+    cart = load_rolling_model(ROBOTS / "cart.urdf", root="planar")
+    model = cart.model
+    q0 = pin.neutral(model)
+    v0 = np.zeros(model.nv)
+    v0[0] = 1.0  # forward [m/s]
+    for wheel in cart.wheels:
+        v0[model.joints[wheel.joint_id].idx_v] = 1.0 / wheel.radius  # axles along +y: rolling forward
+    systems = [linearize(cart, q0, v0, method=method) for method in ("richardson", "polynomial", "analytic")]
+    for other in systems[1:]:
+        assert np.max(np.abs(other.A - systems[0].A)) <= LINEAR_AGREEMENT * max(1.0, np.max(np.abs(systems[0].A)))
+    assert systems[0].basis.shape[1] == 2 * model.nv - cart.rank  # no height rows on a planar root
+    assert np.max(np.abs(systems[0].eigenvalues())) < 1e-6  # a Jordan block at zero: rounding moves it by ~sqrt(eps)

@@ -45,6 +45,7 @@ import pinocchio as pin
 from wip_pin.engine.rolling.dynamics import (
     check_state,
     constraint_matrix,
+    constraint_matrix_and_bias,
     forward_dynamics,
     kkt_forward_dynamics,
 )
@@ -71,7 +72,7 @@ GROUND_MOTION_TOLERANCE = 1e-9
 #: largest span the manifold's tangent [-].
 TANGENT_RANK_TOLERANCE = 1e-9
 
-METHODS = ("richardson", "polynomial")
+METHODS = ("richardson", "polynomial", "analytic")
 
 
 @dataclass(frozen=True)
@@ -188,8 +189,8 @@ def _generator(rm: RollingModel, data: pin.Data, sym: _Symmetry, q: np.ndarray, 
     return zeta_q, zeta_v
 
 
-def _flow(rm: RollingModel, q0: np.ndarray, v0: np.ndarray, kkt: bool = False):
-    """F(delta_q, delta_v, tau) of the module docstring, and the symmetry used."""
+def _flow(rm: RollingModel, q0: np.ndarray, v0: np.ndarray, kkt: bool = False, dynamics: bool = True):
+    """F(delta_q, delta_v, tau) of the module docstring (without v_dot when ``dynamics`` is False)."""
     model = rm.model
     data = rm.create_data()
     scratch = model.createData()
@@ -198,7 +199,9 @@ def _flow(rm: RollingModel, q0: np.ndarray, v0: np.ndarray, kkt: bool = False):
     def flow(delta_q: np.ndarray, delta_v: np.ndarray, tau: np.ndarray) -> np.ndarray:
         q = pin.integrate(model, q0, delta_q)
         v = v0 + delta_v
-        if kkt:
+        if not dynamics:
+            v_dot = np.zeros(model.nv)
+        elif kkt:
             v_dot = kkt_forward_dynamics(rm, data, q, v, tau)[0]
         else:
             v_dot = forward_dynamics(rm, data, q, v, tau)
@@ -216,6 +219,63 @@ def _richardson(f: Callable[[float], np.ndarray], h: float) -> np.ndarray:
     d1, d2, d3 = central(h), central(h / 2.0), central(h / 4.0)
     r1, r2 = (4.0 * d2 - d1) / 3.0, (4.0 * d3 - d2) / 3.0
     return (16.0 * r2 - r1) / 15.0
+
+
+def acceleration_derivatives(
+    rm: RollingModel, q: np.ndarray, v: np.ndarray, tau: np.ndarray
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    r"""(d v_dot/dq, d v_dot/dv, d v_dot/dtau) (nv x nv each) by the implicit-function theorem on the KKT system.
+
+    With RNEA(q, v, v_dot) - tau - A^T lambda = 0 and A v_dot + b = 0,
+
+        [M  -A^T] [dv_dot ]     [d RNEA/dq - d(A^T lambda)/dq |  d RNEA/dv  | -I]
+        [A    0 ] [dlambda] = - [d(A v_dot + b)/dq            |  d b/dv     |  0],
+
+    with Pinocchio's analytic RNEA derivatives (``computeRNEADerivatives``,
+    tangent derivatives at q as ``integrate`` perturbs it); the contact
+    terms, which Pinocchio does not differentiate, by Richardson differences
+    in q (at fixed v_dot and lambda) and exact central differences in v (b is
+    quadratic in v).
+    """
+    model = rm.model
+    data = rm.create_data()
+    nv = model.nv
+    v_dot, lam = kkt_forward_dynamics(rm, data, q, v, tau)
+    pdata = model.createData()
+    pin.computeRNEADerivatives(model, pdata, q, v, v_dot)
+    dtau_dq, dtau_dv = np.array(pdata.dtau_dq), np.array(pdata.dtau_dv)
+    M = pin.crba(model, pdata, q)  # both triangles filled (pin 4.1)
+    A = constraint_matrix(rm, data, q)
+    m = A.shape[0]
+
+    def generalized_force(e: np.ndarray) -> Callable[[float], np.ndarray]:
+        return lambda s: constraint_matrix(rm, data, pin.integrate(model, q, s * e)).T @ lam
+
+    def contact_acceleration_q(e: np.ndarray) -> Callable[[float], np.ndarray]:
+        def f(s: float) -> np.ndarray:
+            A_s, b_s = constraint_matrix_and_bias(rm, data, pin.integrate(model, q, s * e), v)
+            return A_s @ v_dot + b_s
+
+        return f
+
+    def bias_v(e: np.ndarray) -> np.ndarray:
+        plus = constraint_matrix_and_bias(rm, data, q, v + POLYNOMIAL_STEP * e)[1]
+        minus = constraint_matrix_and_bias(rm, data, q, v - POLYNOMIAL_STEP * e)[1]
+        return (plus - minus) / (2.0 * POLYNOMIAL_STEP)
+
+    basis = np.eye(nv)
+    dG_dq = np.column_stack([_richardson(generalized_force(e), RICHARDSON_STEP) for e in basis])
+    dC_dq = np.column_stack([_richardson(contact_acceleration_q(e), RICHARDSON_STEP) for e in basis]).reshape(m, nv)
+    dC_dv = np.column_stack([bias_v(e) for e in basis]).reshape(m, nv)
+    kkt = np.block([[M, -A.T], [A, np.zeros((m, m))]])
+    rhs = -np.block(
+        [
+            [dtau_dq - dG_dq, dtau_dv, -np.eye(nv)],
+            [dC_dq, dC_dv, np.zeros((m, nv))],
+        ]
+    )
+    solution = np.linalg.lstsq(kkt, rhs, rcond=None)[0][:nv]
+    return solution[:, :nv], solution[:, nv : 2 * nv], solution[:, 2 * nv :]
 
 
 def _manifold_basis(rm: RollingModel, q0: np.ndarray, v0: np.ndarray) -> np.ndarray:
@@ -261,6 +321,8 @@ def linearize(
     tau0 = np.zeros(nv) if tau0 is None else np.asarray(tau0, dtype=float)
     check_state(rm, q=q0, v=v0, tau=tau0)
     q0, v0 = np.asarray(q0, dtype=float), np.asarray(v0, dtype=float)
+    if method == "analytic":
+        return _linearize_analytic(rm, q0, v0, tau0)
     flow = _flow(rm, q0, v0, kkt=(method == "polynomial"))
     zero = np.zeros(nv)
     residual = flow(zero, zero, tau0)
@@ -294,4 +356,35 @@ def linearize(
     return LinearSystem(A, B, _manifold_basis(rm, q0, v0), q0, v0, tau0)
 
 
-__all__ = ["METHODS", "LinearSystem", "linearize"]
+def _linearize_analytic(rm: RollingModel, q0: np.ndarray, v0: np.ndarray, tau0: np.ndarray) -> LinearSystem:
+    """The linear system with v_dot's derivatives from :func:`acceleration_derivatives`."""
+    nv = rm.model.nv
+    kinematic = _flow(rm, q0, v0, dynamics=False)
+    full = _flow(rm, q0, v0)
+    zero = np.zeros(nv)
+    residual = full(zero, zero, tau0)
+    scale = 1.0 + float(np.max(np.abs(v0))) ** 2 + float(np.max(np.abs(tau0)))
+    if np.max(np.abs(residual)) > STEADY_TOLERANCE * scale:
+        raise ConstraintError(
+            f"(q0, v0, tau0) is not a steady motion: the co-moving state changes at {np.max(np.abs(residual)):.3g}"
+        )
+
+    def along_q(e: np.ndarray) -> Callable[[float], np.ndarray]:
+        return lambda s: kinematic(s * e, zero, tau0)
+
+    def exact_v(e: np.ndarray) -> np.ndarray:  # the kinematic part is linear in delta_v
+        return (kinematic(zero, POLYNOMIAL_STEP * e, tau0) - kinematic(zero, -POLYNOMIAL_STEP * e, tau0)) / (
+            2.0 * POLYNOMIAL_STEP
+        )
+
+    A = np.column_stack(
+        [_richardson(along_q(e), RICHARDSON_STEP) for e in np.eye(nv)] + [exact_v(e) for e in np.eye(nv)]
+    )
+    dq, dv, dtau = acceleration_derivatives(rm, q0, v0, tau0)
+    A[nv:, :nv] += dq
+    A[nv:, nv:] += dv
+    B = np.vstack([np.zeros((nv, nv)), dtau])
+    return LinearSystem(A, B, _manifold_basis(rm, q0, v0), q0, v0, tau0)
+
+
+__all__ = ["METHODS", "LinearSystem", "acceleration_derivatives", "linearize"]
