@@ -24,6 +24,7 @@ from wip_pin.engine.rolling import (
 )
 from wip_pin.engine.rolling.examples import load_tiago, load_upkie
 from wip_pin.engine.rolling.model import starting_configuration
+from wip_pin.exceptions import UrdfError
 
 #: The engine's target for its reduced dynamics [x pin.aba of the same model].
 ROLLING_DYNAMICS_TARGET = 3.0
@@ -40,15 +41,16 @@ DISC_URDF = """<?xml version="1.0"?>
 
 
 def rolling_robots() -> dict[str, RollingModel]:
-    """The benchmarked robots, by name."""
+    """The benchmarked robots, by name (Upkie only when upkie-description, a test extra, is installed)."""
     from wip_pin.bicycle import load_whipple  # the bench may import the bicycle; the engine may not
 
-    return {
-        "disc": load_rolling_model(DISC_URDF),
-        "TIAGo": load_tiago(),
-        "Upkie": load_upkie("free"),
-        "Whipple bicycle": load_whipple().rolling,
-    }
+    robots = {"disc": load_rolling_model(DISC_URDF), "TIAGo": load_tiago()}
+    try:
+        robots["Upkie"] = load_upkie("free")
+    except UrdfError:
+        pass  # its row is absent from the table, as the package is from the machine
+    robots["Whipple bicycle"] = load_whipple().rolling
+    return robots
 
 
 def _ordinary_state(rm: RollingModel, seed: int = 0):

@@ -95,7 +95,8 @@ def simulate(
         torque: tau(t, q, v) (nv,) [N or N m]; default none.
         rtol: DOP853 relative tolerance.
         atol: DOP853 absolute tolerance.
-        check_lift_off: Raise when a kept normal force turns negative.
+        check_lift_off: Raise when a wheel's normal force (of a kept height row)
+            turns negative at an output time: the run stops there.
 
     Raises:
         StateError: Non-finite or wrongly sized inputs, non-positive times.
@@ -115,11 +116,23 @@ def simulate(
         v_dot = forward_dynamics(rm, data, q, v, tau_of(t, q, v))
         return np.concatenate([pin.tangentMap(model, q) @ v, v_dot])
 
+    grounded = sorted({i // 3 for i in rm.rows.kept if i % 3 == 0})  # wheels whose normal force is a row's
+
+    def normal_forces(t: float, q: np.ndarray, v: np.ndarray) -> np.ndarray:
+        forces = contact_forces(rm, data, q, v, tau_of(t, q, v))[:, 0]
+        lifted = [w for w in grounded if forces[w] < 0.0]
+        if check_lift_off and lifted:
+            raise SimulationError(
+                f"wheel '{rm.wheels[lifted[0]].link}' lifts off at t = {t:.6g} s "
+                f"(normal force {forces[lifted[0]]:.6g} N): the rolling model ends there"
+            )
+        return forces
+
     q = project_to_manifold(rm, data, q0)
     v = project_velocity(rm, data, q, np.asarray(v0, dtype=float))
     steps = max(1, int(round(duration / dt)))
     times = np.linspace(0.0, duration, steps + 1)
-    qs, vs = [q], [v]
+    qs, vs, normal = [q], [v], [normal_forces(0.0, q, v)]
     for k in range(steps):
         span = (times[k], times[k + 1])
         solution = solve_ivp(derivative, span, np.concatenate([q, v]), "DOP853", rtol=rtol, atol=atol)
@@ -127,24 +140,12 @@ def simulate(
             raise SimulationError(f"the integrator failed at t = {times[k]:.6g} s: {solution.message}")
         q = project_to_manifold(rm, data, solution.y[:nq, -1])
         v = project_velocity(rm, data, q, solution.y[nq:, -1])
+        normal.append(normal_forces(float(times[k + 1]), q, v))  # a lift-off stops the run here
         qs.append(q)
         vs.append(v)
     Q, V = np.array(qs), np.array(vs)
     energy = np.array([compute_energy(rm, data, q, v) for q, v in zip(Q, V, strict=True)])
-    normal = np.array(
-        [contact_forces(rm, data, q, v, tau_of(t, q, v))[:, 0] for t, q, v in zip(times, Q, V, strict=True)]
-    )
-    if check_lift_off:
-        kept_wheels = sorted({i // 3 for i in rm.rows.kept if i % 3 == 0})
-        if kept_wheels:
-            lifted = np.argwhere(normal[:, kept_wheels] < 0.0)
-            if lifted.size:
-                k, w = lifted[0]
-                raise SimulationError(
-                    f"wheel '{rm.wheels[kept_wheels[w]].link}' lifts off at t = {times[k]:.6g} s "
-                    f"(normal force {normal[k, kept_wheels[w]]:.6g} N)"
-                )
-    return RollingRun(times, Q, V, energy, normal)
+    return RollingRun(times, Q, V, energy, np.array(normal))
 
 
 __all__ = ["DEFAULT_ATOL", "DEFAULT_RTOL", "RollingRun", "project_to_manifold", "project_velocity", "simulate"]
