@@ -27,6 +27,12 @@ KICKS = {3.0: 1e-8, 5.0: 0.05, 7.0: 0.05}
 #: Growth rates measured by a straight-line fit of log|roll| against time must match the linear eigenvalue's real
 #: part to this fraction: the fit also sees the other, faster-decaying modes and, at 3 m/s, the oscillation [-].
 RATE_RTOL = 0.05
+#: A small run against the published linear model, relative to each state's peak: the nonlinear terms are cubic
+#: (~1e-4 at 0.01 rad) and the speed drifts at second order [-].
+LINEAR_RTOL = 2e-3
+#: The ratio of those differences for kicks a factor 10 apart is 100 for a cubic remainder; a factor this far off
+#: would mean a first-order (10x) or a wrong second-order term [-].
+CUBIC_SCALING_SLACK = 1.5
 
 
 @pytest.fixture(scope="module")
@@ -116,3 +122,24 @@ def test_a_run_from_a_general_moore_state_keeps_its_invariants(bike):
     assert run.energy_drift <= ENERGY_RTOL
     assert np.max(np.abs(run.contact_heights)) <= HEIGHT_TOLERANCE
     assert np.max(run.contact_speeds) <= CONTACT_SPEED_TOLERANCE
+
+
+def test_small_motion_follows_the_published_linear_model(bike):
+    """Meijaard's Fig. 4 situation (4.6 m/s, a roll-rate kick), small: the nonlinear run against exp(A t) x0, A from
+    dynamicisttoolkit's published matrices. The dynamics are odd in the lateral state, so the difference is cubic
+    in the amplitude: relative to the peak it falls 100-fold when the kick falls 10-fold (measured 6.9e-5 at
+    0.01 rad/s, 6.9e-7 at 0.001 rad/s), which holds only if the linearization is right to first order."""
+    dtk_bicycle = pytest.importorskip("dtk.bicycle", reason="dynamicisttoolkit is a test dependency")
+    from scipy.linalg import expm
+
+    speed = 4.6
+    A, _ = dtk_bicycle.benchmark_state_space(*dtk_bicycle.benchmark_matrices(), speed, 9.81)
+    errors = []
+    for kick in (0.01, 0.001):
+        run = simulate_whipple(bike, speed, roll_rate0=kick, duration=5.0)
+        x0 = np.array([0.0, 0.0, kick, 0.0])
+        linear = np.array([expm(A * t) @ x0 for t in run.t])
+        nonlinear = np.column_stack([run.moore_q[:, 3], run.moore_q[:, 6], run.moore_u[:, 3], run.moore_u[:, 6]])
+        errors.append(float(np.max(np.abs(nonlinear - linear) / np.max(np.abs(linear), axis=0))))
+    assert errors[0] <= LINEAR_RTOL
+    assert 100.0 / CUBIC_SCALING_SLACK <= errors[0] / errors[1] <= 100.0 * CUBIC_SCALING_SLACK

@@ -63,3 +63,36 @@ def write_eigenvalue_plot(
     with atomic_output(path) as stream:
         fig.savefig(stream, format=suffix)
     plt.close(fig)
+
+
+def write_run_plot(
+    path: str | Path, t: np.ndarray, moore_u: np.ndarray, speed: float, title: str | None = None
+) -> None:
+    """Roll rate, steer rate and forward speed against time (the style of Meijaard et al. 2007, Fig. 4).
+
+    Args:
+        path: Output file (PNG or SVG by suffix), written atomically.
+        t: Times (k,) [s].
+        moore_u: Moore's rates (k x 8): u4 roll rate, u7 steer rate [rad/s].
+        speed: The run's initial forward speed [m/s] (title).
+        title: Optional title.
+    """
+    import matplotlib
+
+    matplotlib.use("Agg")
+    from matplotlib import pyplot as plt
+
+    fig, ax = plt.subplots(figsize=(6.4, 4.0), dpi=120)
+    ax.plot(t, moore_u[:, 3], "k--", label="roll rate u4")
+    ax.plot(t, moore_u[:, 6], "k:", label="steer rate u7")
+    ax.set_xlabel("time [s]")
+    ax.set_ylabel("angular rate [rad/s]")
+    ax.axhline(0.0, color="0.6", linewidth=0.6)
+    ax.set_xlim(float(t[0]), float(t[-1]))
+    ax.set_title(title or f"Whipple bicycle, uncontrolled run from {speed:g} m/s", fontsize=10)
+    ax.legend(loc="upper right", fontsize=8)
+    fig.tight_layout()
+    suffix = Path(path).suffix.lstrip(".").lower() or "png"
+    with atomic_output(path) as stream:
+        fig.savefig(stream, format=suffix)
+    plt.close(fig)

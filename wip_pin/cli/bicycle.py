@@ -44,7 +44,12 @@ def add_parser(subparsers) -> None:
         metavar="START:STOP:STEP",
         help="speed sweep [m/s] for the eigenvalues, the plot and the critical speeds (default 0:10:0.01)",
     )
-    parser.add_argument("--plot", metavar="FILE", help="write the eigenvalues against speed (PNG or SVG, Fig. 3 style)")
+    parser.add_argument(
+        "--plot",
+        metavar="FILE",
+        help="write the eigenvalues against speed (Fig. 3 style), or with --simulate the run's roll and steer rates "
+        "against time (Fig. 4 style); PNG or SVG by suffix",
+    )
     parser.add_argument("--json", metavar="FILE", help="write the results as JSON ('-' for standard output)")
     parser.add_argument("--write-params", metavar="FILE", help="also write the parameters used as TOML")
     parser.add_argument("--write-urdf", metavar="FILE", help="also write the bicycle's URDF")
@@ -185,6 +190,11 @@ def _run_simulation(args: argparse.Namespace, bike) -> int:
     if args.out:
         run.save(args.out)
         print(f"wrote {args.out}", file=sys.stderr)
+    if args.plot:
+        from wip_pin.bicycle.plot import write_run_plot
+
+        write_run_plot(args.plot, run.t, run.moore_u, run.speed)
+        print(f"wrote {args.plot}", file=sys.stderr)
     return 0
 
 
