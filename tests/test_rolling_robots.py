@@ -193,3 +193,22 @@ def test_tiago_wheels_are_found_from_their_cylinders(tiago):
         centre = data.data.oMf[wheel.frame_id].translation
         assert abs(centre[1]) == pytest.approx(0.2022, abs=1e-12)
         assert centre[2] == pytest.approx(wheel.radius, abs=1e-9)
+
+
+@pytest.mark.parametrize(
+    ("robot", "expected"),
+    [("tiago", (2, 0)), ("upkie-free", (2, 0)), ("upkie-locked", (2, 0)), ("bicycle", (1, 1))],
+)
+def test_campion_degrees_of_mobility_and_steerability(robot, expected):
+    """Campion et al. 1996: a differential drive is (2, 0), a bicycle (one fixed, one steered wheel) (1, 1)."""
+    from wip_pin.engine.rolling.mobility import compute_mobility
+
+    if robot == "bicycle":
+        from wip_pin.bicycle import load_whipple
+
+        rm = load_whipple().rolling
+    else:
+        rm = load_tiago() if robot == "tiago" else load_upkie(robot.split("-")[1])
+    data = rm.create_data()
+    q = project_to_manifold(rm, data, starting_configuration(rm.model, rm.wheels))
+    assert compute_mobility(rm, data, q) == expected

@@ -4,9 +4,13 @@ Campion et al. classify a wheeled mobile robot by two numbers:
 
 * the degree of mobility delta_m, the dimension of the base's planar
   motions xi = (v_x, v_y, yaw rate) that the wheels allow at fixed steering
-  angles; here the rank of E_xi S, E_xi the root's planar twist (the world
+  angles. Their base is a rigid planar body, so here the other joints are
+  held (every joint but the root and the wheels' spin joints) and so are
+  the root's roll and pitch rates (a leaning bicycle's roll, Upkie's pitch):
+  delta_m is the rank of E_xi S_base, E_xi the root's planar twist (the world
   x, y velocity of the root's origin and its yaw rate, from the root
-  joint's LOCAL_WORLD_ALIGNED Jacobian) and S a basis of D;
+  joint's LOCAL_WORLD_ALIGNED Jacobian) and S_base a basis of D with those
+  rates at zero;
 * the degree of steerability delta_s, the number of independently steered
   wheels; here the rank of the map from the non-root joints that are not a
   wheel's spin joint to the wheels' heading rates z . omega_wheel.
@@ -45,9 +49,13 @@ def compute_mobility(rm: RollingModel, data: RollingData, q: np.ndarray) -> tupl
     pin.computeJointJacobians(model, pdata, q)
     pin.updateFramePlacements(model, pdata)
     J_root = pin.getJointJacobian(model, pdata, 1, pin.LOCAL_WORLD_ALIGNED)
-    mobility = _rank(J_root[[0, 1, 5]] @ S)
     spin = {model.joints[w.joint_id].idx_v for w in rm.wheels if w.joint is not None}
     others = [i for i in range(root.nv, model.nv) if i not in spin]
+    held = np.vstack([J_root[3:5], np.eye(model.nv)[others]]) @ S  # roll, pitch and the other joints
+    _, singular, vt = np.linalg.svd(held)
+    rank = int(np.sum(singular > MOBILITY_RANK_TOLERANCE * max(float(singular[0]) if singular.size else 0.0, 1.0)))
+    S_base = S @ vt[rank:].T
+    mobility = _rank(J_root[[0, 1, 5]] @ S_base)
     headings = np.array(
         [pin.getFrameJacobian(model, pdata, w.frame_id, pin.LOCAL_WORLD_ALIGNED)[5, others] for w in rm.wheels]
     )
