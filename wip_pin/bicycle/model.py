@@ -77,7 +77,9 @@ class WhippleModel:
     def front_contact_height(self, data: RollingData, moore_q: np.ndarray) -> float:
         """Height of the front wheel's contact point above the ground [m] at Moore's q."""
         q = self.layout.configuration(moore_q)
-        heights = compute_contact_heights(self.rolling.model, data.data, self.rolling.wheels, q, 0.0)
+        heights = compute_contact_heights(
+            self.rolling.model, data.data, self.rolling.wheels, q, self.rolling.ground_height
+        )
         return float(heights[self._front_wheel])
 
     @property

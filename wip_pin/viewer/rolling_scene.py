@@ -62,13 +62,22 @@ class RollingRunFile:
         return float(self.t[-1] - self.t[0])
 
 
+def _open_archive(path: str | Path):
+    """``np.load`` of ``path`` when it is an ``.npz`` archive, else None (an ``.npy`` array, whatever its name)."""
+    loaded = np.load(path, allow_pickle=False)
+    return loaded if isinstance(loaded, np.lib.npyio.NpzFile) else None
+
+
 def is_rolling_run(path: str | Path) -> bool:
     """Whether ``path`` is an ``.npz`` holding a rolling run's keys (False for anything else, unreadable included)."""
     try:
-        with np.load(path, allow_pickle=False) as archive:
-            return all(key in archive.files for key in ROLLING_RUN_KEYS)
+        archive = _open_archive(path)
     except (OSError, ValueError, EOFError, zipfile.BadZipFile):
         return False
+    if archive is None:
+        return False
+    with archive:
+        return all(key in archive.files for key in ROLLING_RUN_KEYS)
 
 
 def load_rolling_run(path: str | Path) -> RollingRunFile:
@@ -79,7 +88,10 @@ def load_rolling_run(path: str | Path) -> RollingRunFile:
     """
     name = str(path)
     try:
-        with np.load(path, allow_pickle=False) as archive:
+        archive = _open_archive(path)
+        if archive is None:
+            raise TrajectoryFileError(name, "not a rolling run: a single array, not an .npz archive")
+        with archive:
             missing = [key for key in ROLLING_RUN_KEYS if key not in archive.files]
             if missing:
                 raise TrajectoryFileError(name, f"not a rolling run: missing {', '.join(missing)}")
