@@ -24,6 +24,7 @@ from wip_pin.engine.rolling import (
     forward_dynamics,
     kkt_forward_dynamics,
     load_rolling_model,
+    project_to_manifold,
 )
 from wip_pin.engine.rolling.examples import load_tiago, load_upkie
 from wip_pin.engine.rolling.model import starting_configuration
@@ -37,6 +38,8 @@ DRIFT_AGREEMENT = 1e-7
 TWO_PATHS_AGREEMENT = 1e-10
 #: |A S| and |A v_dot + b| relative to the scale of the terms [-] (rounding).
 ROUNDING = 1e-11
+#: Sum of the normal forces against m (g + a_com,z) [-] (two solves of one system).
+FORCE_BALANCE = 1e-10
 #: Finite-difference step of the drift test [s].
 STEP = 1e-3
 
@@ -138,32 +141,30 @@ def test_projection_equals_kkt_and_satisfies_the_constraints(rolling):
         assert np.max(np.abs(residual - A.T @ lam)) <= ROUNDING * max(1.0, np.max(np.abs(residual)))
 
 
-def test_contact_forces_carry_the_weight_of_a_free_robot():
-    """On a free-flyer at rest the normal forces sum to m g (statics, an independent balance)."""
+def test_contact_forces_balance_the_centre_of_mass_motion():
+    """Newton on the whole robot: the normal forces sum to m (g + a_com,z) (an independent balance).
+
+    Upkie on a free-flyer, unactuated, released at rest at random postures:
+    the ground's vertical forces are the only vertical forces but gravity.
+    """
     rm = load_upkie()
     data = rm.create_data()
-    from wip_pin.engine.rolling import project_to_manifold
-
-    q = project_to_manifold(rm, data, starting_configuration(rm.model, rm.wheels))
-    v = np.zeros(rm.model.nv)
-    # hold every joint with the torque gravity needs at this posture, the root unactuated: the robot then
-    # stays at rest only if it balances, so we compare the vertical balance of the full system instead
-    tau = np.zeros(rm.model.nv)
-    forces = contact_forces(rm, data, q, v, tau)
-    _, lam = kkt_forward_dynamics(rm, data, q, v, tau)
-    v_dot = forward_dynamics(rm, data, q, v, tau)
-    mass = sum(inertia.mass for inertia in rm.model.inertias)
-    pin.centerOfMass(rm.model, data.data, q, v, v_dot)
-    vertical_momentum_rate = mass * data.data.acom[0][2]
-    assert np.sum(forces[:, 0]) == pytest.approx(mass * (rm.gravity + vertical_momentum_rate / mass), rel=1e-10)
+    mass = pin.computeTotalMass(rm.model)
+    rng = np.random.default_rng(9)
+    for _ in range(5):
+        q = project_to_manifold(rm, data, _random_configuration(rm, rng))
+        v, tau = np.zeros(rm.model.nv), np.zeros(rm.model.nv)
+        forces = contact_forces(rm, data, q, v, tau)
+        v_dot = forward_dynamics(rm, data, q, v, tau)
+        pin.centerOfMass(rm.model, data.data, q, v, v_dot)
+        expected = mass * (rm.gravity + data.data.acom[0][2])
+        assert np.sum(forces[:, 0]) == pytest.approx(expected, rel=FORCE_BALANCE)
 
 
 def test_upkie_coaxial_wheels_make_the_lateral_rows_dependent():
     """Upkie's six rows are independent with bent legs, five when both wheels share one axle."""
     rm = load_upkie()
     data = rm.create_data()
-    from wip_pin.engine.rolling import project_to_manifold
-
     q = project_to_manifold(rm, data, starting_configuration(rm.model, rm.wheels))  # legs straight: coaxial
     assert rm.rank == 6
     assert np.linalg.matrix_rank(constraint_matrix(rm, data, q), tol=1e-10) == 5
