@@ -117,3 +117,21 @@ def test_nan_and_inf_states_are_refused():
             forward_dynamics(rm, data, q, v, np.full(rm.model.nv, bad))
     with pytest.raises(StateError, match="'v'"):
         forward_dynamics(rm, data, q, np.zeros(3), tau)
+
+
+def test_wheels_named_with_their_radius_need_no_cylinder(capsys):
+    """The cart without geometry, its wheels named with r = 0.1 m: the same rows as the cart with cylinders."""
+    named = ["--wheels", "left_wheel_joint:0.1,right_wheel_joint:0.1", "--samples", "5"]
+    assert main(["rolling", "--urdf", str(ROBOTS / "cart_without_cylinders.urdf"), *named]) == 0
+    assert "rank of A: 5; dimension of D: 3" in capsys.readouterr().out
+    bare = load_rolling_model(
+        ROBOTS / "cart_without_cylinders.urdf", wheels=[("left_wheel_joint", 0.1), ("right_wheel_joint", 0.1)]
+    )
+    full = load_rolling_model(ROBOTS / "cart.urdf")
+    data_bare, data_full = bare.create_data(), full.create_data()
+    rng = np.random.default_rng(4)
+    for _ in range(5):
+        q = project_to_manifold(
+            full, data_full, pin.integrate(full.model, pin.neutral(full.model), 0.3 * rng.normal(size=full.model.nv))
+        )
+        assert np.max(np.abs(constraint_matrix(bare, data_bare, q) - constraint_matrix(full, data_full, q))) < 1e-14
