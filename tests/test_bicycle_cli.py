@@ -101,3 +101,10 @@ def test_short_simulation_writes_a_run(tmp_path, capsys):
         assert run["q"].shape == (11, 12) and run["moore_q"].shape == (11, 8)
         assert "<robot" in str(run["urdf"])
         assert run["moore_u"][0, 3] == pytest.approx(0.2)
+
+
+def test_unknown_plot_format_exits_2_before_any_work(tmp_path, capsys):
+    out = tmp_path / "eig.json"
+    assert main(["bicycle", "--plot", str(tmp_path / "eig.txt"), "--json", str(out)]) == 2
+    assert "plot format" in _one_line_error(capsys)
+    assert not out.exists()

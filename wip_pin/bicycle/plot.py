@@ -8,9 +8,25 @@ import numpy as np
 
 from wip_pin.atomic import atomic_output
 from wip_pin.bicycle.benchmark import CanonicalMatrices, CriticalSpeeds
+from wip_pin.exceptions import OutputError
 
 #: Vertical range of the plot [1/s], Fig. 3's.
 EIGENVALUE_RANGE = (-10.0, 10.0)
+
+#: File formats of the plots, by suffix.
+PLOT_FORMATS = ("png", "svg", "pdf")
+
+
+def check_plot_path(path: str | Path) -> str:
+    """The plot format of ``path`` from its suffix.
+
+    Raises:
+        OutputError: Unless the suffix is one of :data:`PLOT_FORMATS`.
+    """
+    suffix = Path(path).suffix.lstrip(".").lower()
+    if suffix not in PLOT_FORMATS:
+        raise OutputError(str(path), f"unknown plot format '{suffix}': name a .png, .svg or .pdf file")
+    return suffix
 
 
 def eigenvalue_sweep(matrices: CanonicalMatrices, speeds: np.ndarray) -> np.ndarray:
@@ -59,7 +75,7 @@ def write_eigenvalue_plot(
     ax.set_title(title or "Whipple bicycle upright, eigenvalues vs speed (Meijaard 2007, Fig. 3)", fontsize=10)
     ax.legend(loc="upper right", fontsize=8, markerscale=6)
     fig.tight_layout()
-    suffix = Path(path).suffix.lstrip(".").lower() or "png"
+    suffix = check_plot_path(path)
     with atomic_output(path) as stream:
         fig.savefig(stream, format=suffix)
     plt.close(fig)
@@ -92,7 +108,7 @@ def write_run_plot(
     ax.set_title(title or f"Whipple bicycle, uncontrolled run from {speed:g} m/s", fontsize=10)
     ax.legend(loc="upper right", fontsize=8)
     fig.tight_layout()
-    suffix = Path(path).suffix.lstrip(".").lower() or "png"
+    suffix = check_plot_path(path)
     with atomic_output(path) as stream:
         fig.savefig(stream, format=suffix)
     plt.close(fig)

@@ -34,6 +34,12 @@ def add_parser(subparsers) -> None:
             "bicycle uncontrolled from upright straight running after a roll-rate kick instead. States are in "
             "Moore's coordinates (roll positive leaning right, steer positive steering right)."
         ),
+        epilog=(
+            "examples: wip-pin bicycle | wip-pin bicycle --plot eig.png --json eig.json | "
+            "wip-pin bicycle --params bike.toml --speeds 2:8:0.001 | "
+            "wip-pin bicycle --simulate --speed 4.6 --roll-rate0 0.5 --duration 5 --plot run.png --out run.npz "
+            "&& wip-pin replay run.npz --html run.html"
+        ),
     )
     source = parser.add_mutually_exclusive_group()
     source.add_argument("--params", metavar="FILE", help="bicycle parameters as TOML (Table 1 names: w, c, lam, ...)")
@@ -202,6 +208,10 @@ def run(args: argparse.Namespace) -> int:
     targets = {"--plot": args.plot, "--json": args.json, "--write-params": args.write_params}
     targets.update({"--write-urdf": args.write_urdf, "--out": args.out})
     check_output_targets(args, targets)
+    if args.plot:
+        from wip_pin.bicycle.plot import check_plot_path
+
+        check_plot_path(args.plot)
     if not args.simulate:
         parse_speeds(args.speeds)  # refuse a bad sweep before the (slower) model build
     bike = _load(args)
