@@ -172,3 +172,20 @@ def test_double_root_speed_and_weave_frequency(benchmark_matrices):
     assert compute_double_root_speed(benchmark_matrices) == pytest.approx(DOUBLE_ROOT_SPEED, abs=SPEED_TOLERANCE)
     at_weave = eigenvalues(benchmark_matrices, critical_speeds(benchmark_matrices).weave)
     assert np.max(np.abs(at_weave.imag)) == pytest.approx(WEAVE_FREQUENCY, abs=TABLE_2_ATOL)
+
+
+@pytest.mark.parametrize(
+    "changes",
+    [
+        {"lam": -0.2, "c": -0.05},  # steer axis tilted forward, negative trail
+        {"lam": 0.0},  # vertical steer axis
+        {"lam": 1.2, "c": 0.3},  # a chopper
+        {"r_F": 0.7, "w": 1.5},  # a penny-farthing-like front wheel
+    ],
+)
+def test_canonical_matrices_of_unusual_geometries_equal_meijaards_formulas(changes):
+    params = WhippleParameters.benchmark().with_values(**changes)
+    ours = compute_canonical_matrices(load_whipple(params))
+    reference = dtk_bicycle.benchmark_par_to_canonical({k.replace("_", ""): v for k, v in params.to_dict().items()})
+    for name, mine, theirs in zip(("M", "C1", "K0", "K2"), (ours.M, ours.C1, ours.K0, ours.K2), reference, strict=True):
+        _assert_entries_close(mine, theirs, name)
