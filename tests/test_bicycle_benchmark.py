@@ -17,7 +17,7 @@ from wip_pin.exceptions import StateError
 
 dtk_bicycle = pytest.importorskip("dtk.bicycle", reason="dynamicisttoolkit is a test dependency")
 
-#: Published critical speeds of the benchmark bicycle (Meijaard et al. 2007, section 5) [m/s].
+#: Published critical speeds of the benchmark bicycle (Meijaard et al. 2007) [m/s].
 WEAVE_SPEED = 4.29238253634111
 CAPSIZE_SPEED = 6.02426201538837
 

@@ -1,6 +1,6 @@
 r"""Linearization about upright straight running: Meijaard's canonical form, eigenvalues, critical speeds.
 
-The canonical form (Meijaard et al. 2007, eq. 5.1) with q = (roll phi, steer delta):
+The canonical form of Meijaard et al. 2007, with q = (roll phi, steer delta):
 
     M q_dd + v C1 q_d + (g K0 + v^2 K2) q = f,
 
