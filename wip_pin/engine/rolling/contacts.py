@@ -113,9 +113,12 @@ def _directions(wheel: Wheel, rotation: np.ndarray) -> tuple[list[float], list[f
     return a, n_hat, s
 
 
-def _row_block(wheel: Wheel, rotation: np.ndarray, J: np.ndarray) -> np.ndarray:
+_Directions = tuple[list[float], list[float], float]
+
+
+def _row_block(wheel: Wheel, directions: _Directions, J: np.ndarray) -> np.ndarray:
     """The wheel's three rows: e . J_v + r (e x n_hat) . J_omega for e = z, t, l (e . (n_hat x w) = (e x n_hat) . w)."""
-    a, (n0, n1, n2), s = _directions(wheel, rotation)
+    a, (n0, n1, n2), s = directions
     t0, t1 = a[1] / s, -a[0] / s  # t = a x z / s, horizontal
     l0, l1 = -t1, t0  # l = z x t
     r = wheel.radius
@@ -138,7 +141,7 @@ def rows_after_kinematics(model: pin.Model, data: pin.Data, wheels: Sequence[Whe
     blocks = [
         _row_block(
             w,
-            pin.updateFramePlacement(model, data, w.frame_id).rotation,
+            _directions(w, pin.updateFramePlacement(model, data, w.frame_id).rotation),
             pin.getFrameJacobian(model, data, w.frame_id, pin.LOCAL_WORLD_ALIGNED),
         )
         for w in wheels
@@ -157,11 +160,12 @@ def rows_and_drift_after_kinematics(
     blocks = []
     drift: list[float] = []
     for w in wheels:
-        rotation = pin.updateFramePlacement(model, data, w.frame_id).rotation
-        blocks.append(_row_block(w, rotation, pin.getFrameJacobian(model, data, w.frame_id, pin.LOCAL_WORLD_ALIGNED)))
+        directions = _directions(w, pin.updateFramePlacement(model, data, w.frame_id).rotation)
+        J = pin.getFrameJacobian(model, data, w.frame_id, pin.LOCAL_WORLD_ALIGNED)
+        blocks.append(_row_block(w, directions, J))
         velocity = pin.getFrameVelocity(model, data, w.frame_id, pin.LOCAL_WORLD_ALIGNED)
         acceleration = pin.getFrameClassicalAcceleration(model, data, w.frame_id, pin.LOCAL_WORLD_ALIGNED)
-        drift += _wheel_drift(w, rotation, velocity, acceleration)
+        drift += _wheel_drift(w, directions, velocity, acceleration)
     return np.vstack(blocks), np.array(drift)
 
 
@@ -176,13 +180,11 @@ def compute_contact_rows(model: pin.Model, data: pin.Data, wheels: Sequence[Whee
     return rows_after_kinematics(model, data, wheels)
 
 
-def _wheel_drift(wheel: Wheel, rotation: np.ndarray, velocity: pin.Motion, acceleration: pin.Motion) -> list[float]:
+def _wheel_drift(wheel: Wheel, directions: _Directions, velocity: pin.Motion, acceleration: pin.Motion) -> list[float]:
     """The three drift terms of one wheel (module docstring), in Python floats."""
-    a, n, s = _directions(wheel, rotation)
-    w0, w1, w2 = velocity.angular.tolist()
-    v0, v1, v2 = velocity.linear.tolist()
-    c0, c1, c2 = acceleration.linear.tolist()
-    d0, d1, d2 = acceleration.angular.tolist()
+    a, n, s = directions
+    v0, v1, v2, w0, w1, w2 = velocity.vector.tolist()
+    c0, c1, c2, d0, d1, d2 = acceleration.vector.tolist()
     r = wheel.radius
     az = a[2]
     # a_dot = omega x a
@@ -210,7 +212,8 @@ def drift_after_kinematics(model: pin.Model, data: pin.Data, wheels: Sequence[Wh
     for w in wheels:
         velocity = pin.getFrameVelocity(model, data, w.frame_id, pin.LOCAL_WORLD_ALIGNED)
         acceleration = pin.getFrameClassicalAcceleration(model, data, w.frame_id, pin.LOCAL_WORLD_ALIGNED)
-        out += _wheel_drift(w, pin.updateFramePlacement(model, data, w.frame_id).rotation, velocity, acceleration)
+        directions = _directions(w, pin.updateFramePlacement(model, data, w.frame_id).rotation)
+        out += _wheel_drift(w, directions, velocity, acceleration)
     return np.array(out)
 
 

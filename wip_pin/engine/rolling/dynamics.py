@@ -60,14 +60,33 @@ CONSTRAINT_RESIDUAL_TOLERANCE = 1e-10
 
 def check_state(rm: RollingModel, **vectors: np.ndarray) -> None:
     """Raise :class:`StateError` unless each of q (nq), v and tau (nv) is finite and of its size."""
-    sizes = {"q": rm.model.nq, "v": rm.model.nv, "tau": rm.model.nv, "v_dot": rm.model.nv}
+    model = rm.model
     for name, value in vectors.items():
-        array = np.asarray(value, dtype=float)
-        size = sizes.get(name, rm.model.nv)
+        array = value if type(value) is np.ndarray else np.asarray(value, dtype=float)
+        size = model.nq if name == "q" else model.nv
         if array.shape != (size,):
             raise StateError(name, f"shape {array.shape}", f"a vector of {size} numbers")
-        if not np.all(np.isfinite(array)):
+        if not np.isfinite(array).all():
             raise StateError(name, array.tolist(), "finite numbers (no NaN or inf)")
+
+
+def _checked(rm: RollingModel, q, v, tau) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(q, v, tau) as float arrays, checked by :func:`check_state` unless they are plainly valid (the hot path)."""
+    nq, nv = rm.model.nq, rm.model.nv
+    if (
+        type(q) is np.ndarray
+        and type(v) is np.ndarray
+        and type(tau) is np.ndarray
+        and q.shape == (nq,)
+        and v.shape == tau.shape == (nv,)
+        and q.dtype == v.dtype == tau.dtype == np.float64
+        and np.isfinite(q).all()
+        and np.isfinite(v).all()
+        and np.isfinite(tau).all()
+    ):
+        return q, v, tau
+    check_state(rm, q=q, v=v, tau=tau)  # raises, naming the vector at fault, or they were only not float arrays
+    return np.asarray(q, dtype=float), np.asarray(v, dtype=float), np.asarray(tau, dtype=float)
 
 
 def constraint_matrix(rm: RollingModel, data: RollingData, q: np.ndarray) -> np.ndarray:
@@ -136,16 +155,17 @@ def forward_dynamics(rm: RollingModel, data: RollingData, q: np.ndarray, v: np.n
             A v = 0 when it starts in D.
         tau: Generalized force (nv,) [N or N m].
     """
-    check_state(rm, q=q, v=v, tau=tau)
     model, pdata = rm.model, data.data
+    q, v, tau = _checked(rm, q, v, tau)
     pin.computeAllTerms(model, pdata, q, v)
     R, drift = rows_and_drift_after_kinematics(model, pdata, rm.wheels)
     kept = list(rm.rows.kept)
     A, b = R[kept], drift[kept]
     v_dot = pin.forwardDynamics(model, pdata, tau, A, b, 0.0)
-    residual = A @ v_dot + b
-    scale = 1.0 + abs(b).max() + abs(A).max() * abs(v_dot).max()
-    if abs(residual).max() <= CONSTRAINT_RESIDUAL_TOLERANCE * scale:  # False for NaN too
+    A_v_dot = A @ v_dot
+    residual = A_v_dot + b
+    scale = 1.0 + float(A_v_dot @ A_v_dot) + float(b @ b)
+    if float(residual @ residual) <= CONSTRAINT_RESIDUAL_TOLERANCE**2 * scale:  # False for NaN too
         return v_dot
     return projected_accelerations(A, b, pdata.M, pdata.nle, tau)
 
