@@ -108,3 +108,16 @@ def test_unknown_plot_format_exits_2_before_any_work(tmp_path, capsys):
     assert main(["bicycle", "--plot", str(tmp_path / "eig.txt"), "--json", str(out)]) == 2
     assert "plot format" in _one_line_error(capsys)
     assert not out.exists()
+
+
+def test_write_params_round_trips_and_never_overwrites_the_input(tmp_path, capsys):
+    from wip_pin.bicycle import load_whipple_parameters
+
+    written = tmp_path / "written.toml"
+    assert main(["bicycle", "--speeds", "4:7:0.5", "--write-params", str(written)]) == 0
+    assert load_whipple_parameters(written) == WhippleParameters.benchmark()
+    capsys.readouterr()
+    before = written.read_text()
+    assert main(["bicycle", "--params", str(written), "--write-params", str(written)]) == 2
+    assert "is an input" in _one_line_error(capsys)
+    assert written.read_text() == before
