@@ -70,12 +70,13 @@ def test_linearization_agrees_with_finite_differences_of_the_nonlinear_kkt_dynam
     assert np.max(np.abs(numeric - predicted)) <= FINITE_DIFFERENCE_RTOL * np.max(np.abs(predicted))
 
 
-def test_engine_linearization_has_the_canonical_eigenvalues(bike, matrices):
+@pytest.mark.parametrize("method", ["richardson", "polynomial", "analytic"])
+def test_engine_linearization_has_the_canonical_eigenvalues(bike, matrices, method):
     from wip_pin.engine.rolling.linearize import linearize
 
     moore_q, moore_u, _ = bike.moore_state(0.0, 0.0, 0.0, 0.0, -SPEED / bike.params.r_R, 0.0)
     q0, v0 = bike.layout.configuration(moore_q), bike.layout.velocity(moore_q, moore_u)
-    engine = linearize(bike.rolling, q0, v0).eigenvalues()
+    engine = linearize(bike.rolling, q0, v0, method=method).eigenvalues()
     canonical = matrices.eigenvalues(SPEED)
     for value in canonical:
         assert np.min(np.abs(engine - value)) <= ENGINE_EIGENVALUE_ATOL, (value, engine)
