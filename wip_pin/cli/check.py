@@ -30,6 +30,13 @@ def add_parser(subparsers) -> None:
     parser.add_argument("--json", metavar="FILE", help="write the report as JSON (schema in the README)")
     parser.add_argument("--markdown", metavar="FILE", help="write the errata document as Markdown")
     parser.add_argument("--only", metavar="ID", nargs="+", help="check only these entries (ids as in the table)")
+    parser.add_argument(
+        "--equations",
+        metavar="FILE",
+        help="check your own equations instead of the paper's: a Python file declaring them (see docs/equations.md; "
+        "it is executed, so only check files you trust). Exit status 0 when every statement holds, 1 when one "
+        "fails or cannot be evaluated, 2 when the file cannot be used",
+    )
     parser.add_argument("--quiet", action="store_true", help="print only the summary line")
     parser.add_argument(
         "--progress", action="store_true", default=None, help="show progress even when not on a terminal"
@@ -38,6 +45,10 @@ def add_parser(subparsers) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
+    if getattr(args, "equations", None):
+        from wip_pin.cli.check_equations import run_equations
+
+        return run_equations(args)
     from wip_pin.paper import REGISTRY, CheckError, run_check
     from wip_pin.paper.check import check_sizes
     from wip_pin.paper.report import report_to_json, report_to_markdown, report_to_table

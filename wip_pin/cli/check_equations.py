@@ -1,0 +1,40 @@
+"""``wip-pin check --equations FILE``: the user's own equations against Pinocchio (see docs/equations.md)."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+
+from wip_pin.cli.common import check_output_targets, load_robot, write_text_output
+from wip_pin.exceptions import StateError
+from wip_pin.progress import ProgressBar
+
+#: Options of ``wip-pin check`` that belong to the paper's check only.
+PAPER_ONLY_OPTIONS = ("only",)
+
+
+def run_equations(args: argparse.Namespace) -> int:
+    """Check the statements of ``args.equations``: 0 all hold, 1 one fails or errs, 2 the file is unusable."""
+    from wip_pin.equations.check import run_equations_check
+    from wip_pin.equations.loader import load_equation_file
+    from wip_pin.equations.report import report_to_json, report_to_markdown, report_to_table, summary_line
+    from wip_pin.paper.check import check_sizes
+
+    for option in PAPER_ONLY_OPTIONS:
+        if getattr(args, option, None):
+            raise StateError(f"--{option}", getattr(args, option), "no --only with --equations (it names paper entries)")
+    check_sizes(args.states, args.seed)
+    args.check = args.equations  # an input: never overwritten by --json / --markdown
+    check_output_targets(args, {"--json": args.json, "--markdown": args.markdown})
+    wip = load_robot(args)
+    loaded = load_equation_file(args.equations)
+    with ProgressBar("check", total=max(len(loaded.statements), 1), unit="statements", enabled=args.progress) as bar:
+        report = run_equations_check(
+            loaded, wip, states=args.states, seed=args.seed, progress=lambda done, total: bar.update(done)
+        )
+    if args.json:
+        write_text_output(args, args.json, report_to_json(report))
+    if args.markdown:
+        write_text_output(args, args.markdown, report_to_markdown(report))
+    sys.stdout.write(summary_line(report) + "\n" if args.quiet else report_to_table(report))
+    return 1 if report.failed else 0

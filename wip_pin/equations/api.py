@@ -1,0 +1,67 @@
+"""The symbols and functions an equation file imports (re-exported by :mod:`wip_pin.equations`)."""
+
+from __future__ import annotations
+
+import difflib
+
+from wip_pin.equations.expr import Sym, function
+from wip_pin.equations.symbols import SYMBOLS
+
+# parameters (floats for the robot checked)
+m_b, b, r, d, m_W = Sym("m_b"), Sym("b"), Sym("r"), Sym("d"), Sym("m_W")
+I_Bxx, I_Byy, I_Bzz, I_Wyy, I_Wzz, g = Sym("I_Bxx"), Sym("I_Byy"), Sym("I_Bzz"), Sym("I_Wyy"), Sym("I_Wzz"), Sym("g")
+# coordinates, rates, accelerations
+x, y, theta, alpha, phi1, phi2 = Sym("x"), Sym("y"), Sym("theta"), Sym("alpha"), Sym("phi1"), Sym("phi2")
+x_dot, y_dot, theta_dot, alpha_dot = Sym("x_dot"), Sym("y_dot"), Sym("theta_dot"), Sym("alpha_dot")
+phi1_dot, phi2_dot = Sym("phi1_dot"), Sym("phi2_dot")
+x_ddot, y_ddot, theta_ddot, alpha_ddot = Sym("x_ddot"), Sym("y_ddot"), Sym("theta_ddot"), Sym("alpha_ddot")
+phi1_ddot, phi2_ddot = Sym("phi1_ddot"), Sym("phi2_ddot")
+v, v_dot = Sym("v"), Sym("v_dot")
+# inputs and momenta
+tau1, tau2 = Sym("tau1"), Sym("tau2")
+p1, p2, p1_dot, p2_dot = Sym("p1"), Sym("p2"), Sym("p1_dot"), Sym("p2_dot")
+
+
+def sin(value):
+    """sin of an expression."""
+    return function("sin", value)
+
+
+def cos(value):
+    """cos of an expression."""
+    return function("cos", value)
+
+
+def tan(value):
+    """tan of an expression."""
+    return function("tan", value)
+
+
+def sqrt(value):
+    """Square root of an expression."""
+    return function("sqrt", value)
+
+
+def exp(value):
+    """Exponential of an expression."""
+    return function("exp", value)
+
+
+def log(value):
+    """Natural logarithm of an expression."""
+    return function("log", value)
+
+
+def arctan(value):
+    """arctan of an expression."""
+    return function("arctan", value)
+
+
+def unknown_symbol_message(name: str) -> str:
+    """Why ``name`` is not a symbol, with the closest valid names."""
+    close = difflib.get_close_matches(name, list(SYMBOLS), n=3, cutoff=0.5)
+    hint = f"did you mean {' or '.join(close)}? " if close else ""
+    return (
+        f"wip_pin.equations has no symbol {name!r}: {hint}map your own names with symbols({name}=...) "
+        "(symbols: " + ", ".join(SYMBOLS) + ")"
+    )

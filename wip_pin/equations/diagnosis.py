@@ -1,0 +1,297 @@
+r"""Why a statement fails: one term off by a factor or a sign, a spurious term, or a missing one.
+
+For a failing component with additive terms t_k (the user's, moved to one
+side, and Pinocchio's) and residual R = sum t_k, three kinds of single
+change are tried, each found by least squares on the user's robot:
+
+* term k scaled by kappa = 1 - <R, t_k> / <t_k, t_k> (kappa = -1: a wrong
+  sign; kappa = 0: a term that does not belong);
+* a missing term c f, for f the state part of one of the terms (or 1):
+  c = -<R, f> / <f, f>, c then recognized as a small rational times a
+  product of at most three robot parameters (powers -2..2).
+
+A change is reported only when the equation so changed holds, both on the
+user's robot and on a second, randomly perturbed robot (so that a number
+which fits one robot by coincidence, like a factor 1.059 on J_phi, is not
+taken for the missing 2 I_Wzz): the corrected form is checked, never assumed.
+"""
+
+from __future__ import annotations
+
+import itertools
+import math
+from dataclasses import dataclass, replace
+from fractions import Fraction
+
+import numpy as np
+
+from wip_pin.engine.model import load_wip
+from wip_pin.equations.declarations import Component
+from wip_pin.equations.evaluation import Evaluation, component_residual, evaluate_component, evaluate_term
+from wip_pin.equations.expr import Const, Expr, Sym, format_number, free_symbols, mul, power, split_coefficient, sum_text, to_text
+from wip_pin.equations.linearization import COMPLEX_STEP, sample_perturbations
+from wip_pin.equations.readings import EquationReading
+from wip_pin.equations.symbols import PARAMETERS, SYMBOLS
+from wip_pin.equations.values import EvaluationError
+from wip_pin.exceptions import WipError
+from wip_pin.paper.entry import HOLDS_TOLERANCE
+from wip_pin.paper.truth import sample_states
+from wip_pin.paper.units import characteristic_scale
+from wip_pin.robot.parameters import WipParameters
+
+#: States of the second robot [-]: enough for a corrected form that holds by
+#: coincidence on one robot to fail on the other (it fails at every state).
+SECOND_ROBOT_STATES = 256
+
+#: Relative tolerance for recognizing a fitted number as a rational or a
+#: parameter product [-] (a least-squares fit of an exact relation is good to
+#: ~1e-14; coincidences are then ruled out by the second robot).
+RECOGNITION_TOLERANCE = 1e-9
+
+#: Candidate rational coefficients of a missing term or a factor.
+_RATIONALS = tuple(
+    sorted(
+        {Fraction(p, q) for p in (1, 2, 3, 4) for q in (1, 2, 3, 4, 6, 12)},
+        key=lambda f: (f.denominator, f.numerator),
+    )
+)
+
+
+@dataclass
+class Diagnosis:
+    """A single change that makes a failing component hold on two robots.
+
+    Attributes:
+        text: What is wrong, in one sentence.
+        component: The component so corrected.
+        corrected: The corrected equation (Python syntax, the user's names).
+        residual: Its largest relative residual on the user's robot.
+    """
+
+    text: str
+    component: Component
+    corrected: str
+    residual: float
+
+
+def perturbed_parameters(params: WipParameters, seed: int = 20260101) -> WipParameters:
+    """A second robot: every parameter of ``params`` scaled by its own random factor in (0.8, 1.25)."""
+    rng = np.random.default_rng(seed)
+    for _ in range(100):
+        f = rng.uniform(0.8, 1.25, 11)
+        ixx, iyy, izz = params.body_inertia
+        try:
+            candidate = WipParameters(
+                body_mass=params.body_mass * f[0],
+                com_distance=params.com_distance * f[1],
+                body_inertia=(ixx * f[2], iyy * f[3], izz * f[4]),
+                wheel_mass=params.wheel_mass * f[5],
+                wheel_radius=params.wheel_radius * f[6],
+                wheel_inertia_axial=params.wheel_inertia_axial * f[7],
+                wheel_inertia_diametral=params.wheel_inertia_diametral * f[8],
+                track_width=params.track_width * f[9],
+                gravity=params.gravity * f[10],
+            )
+            load_wip(candidate)
+        except WipError:
+            continue
+        return candidate
+    raise ValueError("no valid perturbed robot found")  # pragma: no cover - the factors are mild
+
+
+def second_evaluation(params: WipParameters, seed: int) -> Evaluation:
+    """The perturbed robot with its own states and perturbations."""
+    wip = load_wip(perturbed_parameters(params))
+    return Evaluation.build(
+        wip, sample_states(SECOND_ROBOT_STATES, seed + 101), sample_perturbations(SECOND_ROBOT_STATES, seed + 101)
+    )
+
+
+def residual_of(component: Component, reading: EquationReading, domain: str, evaluation: Evaluation, exponents) -> float:
+    """Largest relative residual of ``component`` on a robot (NaN-free or EvaluationError)."""
+    values = evaluation.values(reading, domain)
+    scale = characteristic_scale(exponents, *evaluation.scales)
+    return component_residual(evaluate_component(component, values, evaluation.states), scale)
+
+
+def _holds_on_both(component, reading, domain, main, second, exponents) -> float | None:
+    try:
+        on_main = residual_of(component, reading, domain, main, exponents)
+        if on_main >= HOLDS_TOLERANCE:
+            return None
+        if residual_of(component, reading, domain, second, exponents) >= HOLDS_TOLERANCE:
+            return None
+    except EvaluationError:
+        return None
+    return on_main
+
+
+def nice_number(value: float) -> Fraction | None:
+    """``value`` as a small fraction (see :data:`_RATIONALS`, with sign) when it is one, else None."""
+    if value == 0.0:
+        return Fraction(0)
+    for f in _RATIONALS:
+        for signed in (f, -f):
+            if abs(float(signed) - value) <= RECOGNITION_TOLERANCE * abs(value):
+                return signed
+    return None
+
+
+def _scaled(term: Expr, factor: float) -> Expr:
+    return mul(Const(factor), term)
+
+
+def _state_part(term: Expr) -> Expr:
+    """The factors of a monomial that depend on the state (everything but numbers and parameters)."""
+    _, factors = split_coefficient(term)
+    state = [f for f in factors if any(SYMBOLS[n].kind != "parameter" for n in free_symbols(f))]
+    return mul(*state) if state else Const(1.0)
+
+
+def _parameter_monomials(parameters: dict[str, float], target: float) -> list[Expr]:
+    """Products k * prod p_i^e_i (at most three parameters, |e_i| <= 2) equal to ``target``, simplest first."""
+    if target == 0.0 or not math.isfinite(target):
+        return []
+    names = [n for n in PARAMETERS if parameters.get(n, 0.0) > 0.0]
+    logs = np.array([math.log(parameters[n]) for n in names])
+    found: list[tuple[tuple, Expr]] = []
+    exponents = (1, 2, -1, -2)
+    for size in (1, 2, 3):
+        for chosen in itertools.combinations(range(len(names)), size):
+            for powers in itertools.product(exponents, repeat=size):
+                value = math.exp(float(sum(logs[i] * e for i, e in zip(chosen, powers, strict=True))))
+                ratio = target / value
+                k = nice_number(ratio)
+                if k is None or k == 0:
+                    continue
+                factors = [power(Sym(names[i]), Const(float(e))) for i, e in zip(chosen, powers, strict=True)]
+                expr = mul(Const(float(k)), *factors)
+                complexity = (size, sum(abs(e) for e in powers), k.denominator + abs(k.numerator))
+                found.append((complexity, expr))
+        if len(found) > 0 and size >= 2:
+            break
+    found.sort(key=lambda item: item[0])
+    return [expr for _, expr in found]
+
+
+def _user_aliases(component: Component) -> dict[str, str]:
+    """The user's display names of the parameters, from the component's terms."""
+    names: dict[str, str] = {}
+    stack = list(component.terms)
+    while stack:
+        e = stack.pop()
+        if isinstance(e, Sym):
+            names.setdefault(e.canonical, e.display)
+        else:
+            stack.extend(getattr(e, "args", ()) or ())
+            for attr in ("base", "exponent", "arg", "expr"):
+                if hasattr(e, attr):
+                    stack.append(getattr(e, attr))
+    return names
+
+
+def _rename(expr: Expr, aliases: dict[str, str]) -> Expr:
+    if isinstance(expr, Sym):
+        return Sym(expr.canonical, aliases.get(expr.canonical, expr.display))
+    if hasattr(expr, "args") and isinstance(expr.args, tuple):
+        return type(expr)(tuple(_rename(a, aliases) for a in expr.args))
+    if hasattr(expr, "base"):
+        return power(_rename(expr.base, aliases), _rename(expr.exponent, aliases))
+    return expr
+
+
+def _equation_text(component: Component) -> str:
+    prefix = f"{component.name}: " if component.name else ""
+    lhs, rhs = sum_text(component.lhs), sum_text(component.rhs)
+    if component.truth is not None:
+        return f"{prefix}{lhs} = {rhs}"
+    return f"{prefix}{lhs} = {rhs}"
+
+
+def diagnose(
+    component: Component, reading: EquationReading, domain: str, main: Evaluation, second: Evaluation, exponents
+) -> Diagnosis | None:
+    """The simplest single change that makes ``component`` hold on both robots, or None."""
+    values = main.values(reading, domain)
+    n = main.states
+    evaluated = evaluate_component(component, values, n)
+    arrays = evaluated.user + ([evaluated.truth] if evaluated.truth is not None else [])
+    residual = np.sum(arrays, axis=0)
+    terms = component.terms
+    sides = ["lhs"] * len(component.lhs) + ["rhs"] * len(component.rhs)
+    # 1. one term scaled (sign, spurious, factor)
+    for k, t in enumerate(evaluated.user):
+        norm = float(np.dot(t, t))
+        if norm == 0.0:
+            continue
+        kappa = 1.0 - float(np.dot(residual, t)) / norm
+        nice = nice_number(kappa)
+        factor = float(nice) if nice is not None else kappa
+        changed = _replace_term(component, k, _scaled(terms[k], factor) if factor != 0.0 else None)
+        ok = _holds_on_both(changed, reading, domain, main, second, exponents)
+        if ok is None:
+            continue
+        term_text = to_text(terms[k])
+        if nice == -1:
+            text = f"{term_text} has the wrong sign"
+        elif nice == 0:
+            text = f"{term_text} does not belong: the equation holds without it"
+        else:
+            shown = format_number(factor) if nice is not None else f"{factor:.9g}"
+            text = f"{term_text} is off by a factor {shown}: it should be {shown}*({term_text})"
+        return Diagnosis(text, changed, _equation_text(changed), ok)
+    # 2. one term missing
+    aliases = _user_aliases(component)
+    candidates: dict[str, tuple[Expr, str]] = {"1": (Const(1.0), "lhs")}
+    for t, side in zip(terms, sides, strict=True):
+        part = _state_part(t)
+        candidates.setdefault(to_text(part), (part, side))
+    parameters = {name: float(values[name]) for name in PARAMETERS}
+    for part, side in candidates.values():
+        try:
+            f = evaluate_term(part, values, n)
+        except EvaluationError:
+            continue
+        f = np.imag(f) / COMPLEX_STEP if values.linear else np.asarray(f, dtype=float)
+        norm = float(np.dot(f, f))
+        if norm == 0.0:
+            continue
+        c = -float(np.dot(residual, f)) / norm
+        if np.max(np.abs(residual + c * f)) > HOLDS_TOLERANCE * max(np.max(np.sum(np.abs(arrays), axis=0)), 1e-300):
+            continue  # not a constant times this factor
+        sign = 1.0 if side == "lhs" else -1.0
+        for monomial in _parameter_monomials(parameters, sign * c)[:40]:
+            new_term = mul(_rename(monomial, aliases), part) if not isinstance(part, Const) else _rename(monomial, aliases)
+            changed = _add_term(component, side, new_term)
+            ok = _holds_on_both(changed, reading, domain, main, second, exponents)
+            if ok is not None:
+                unused = sorted(free_symbols(monomial) - set(aliases))
+                hint = "; ".join(f"{name}: {SYMBOLS[name].meaning}" for name in unused)
+                text = f"a term is missing: {to_text(new_term)}" + (f" ({hint})" if hint else "")
+                return Diagnosis(text, changed, _equation_text(changed), ok)
+        return _unrecognized_missing(component, part, side, sign * c)
+    return None
+
+
+def _unrecognized_missing(component: Component, part: Expr, side: str, c: float) -> Diagnosis:
+    text = (
+        f"a term c*{to_text(part)} is missing on the {'left' if side == 'lhs' else 'right'}-hand side, with c = "
+        f"{c:.6g} on this robot (not a simple product of the parameters: no corrected form)"
+    )
+    return Diagnosis(text, component, "", float("nan"))
+
+
+def _replace_term(component: Component, k: int, new: Expr | None) -> Component:
+    lhs, rhs = list(component.lhs), list(component.rhs)
+    if k < len(lhs):
+        lhs = lhs[:k] + ([new] if new is not None else []) + lhs[k + 1 :]
+    else:
+        j = k - len(lhs)
+        rhs = rhs[:j] + ([new] if new is not None else []) + rhs[j + 1 :]
+    return replace(component, lhs=lhs, rhs=rhs)
+
+
+def _add_term(component: Component, side: str, term: Expr) -> Component:
+    if side == "lhs":
+        return replace(component, lhs=[*component.lhs, term])
+    return replace(component, rhs=[*component.rhs, term])
