@@ -62,6 +62,6 @@ def unknown_symbol_message(name: str) -> str:
     close = difflib.get_close_matches(name, list(SYMBOLS), n=3, cutoff=0.5)
     hint = f"did you mean {' or '.join(close)}? " if close else ""
     return (
-        f"wip_pin.equations has no symbol {name!r}: {hint}map your own names with symbols({name}=...) "
-        "(symbols: " + ", ".join(SYMBOLS) + ")"
+        f"wip_pin.equations has no symbol {name!r}: {hint}map your own names onto wip_pin's with "
+        f"symbols({name}=\"...\") (the symbols are listed in docs/equations.md)"
     )

@@ -290,6 +290,8 @@ def _check_statement(result: StatementResult, conventions, main, unit_base, scal
     assert statement is not None
     result.allowed = allowed_readings(statement, conventions)
     result.fields = statement_fields(statement)
+    for component in statement.components:  # a NaN is reported against the sampled states, before anything else
+        evaluate_component(component, main.values(result.allowed[0], statement.domain), main.states)
     result.units, exponents = _units(statement, result.allowed[0], unit_base, scaled)
     result.exponents = exponents
     computed: dict[EquationReading, float] = {}

@@ -323,8 +323,7 @@ def mass_matrix(M, speeds: Sequence, *, name: str | None = None) -> None:
         raise DeclarationError(f"mass_matrix: {n} speeds given: expected 3 (on D) or 6 (on TQ)")
     rows = _matrix(M, "mass_matrix M")
     if len(rows) != n or any(len(row) != n for row in rows):
-        shape = f"{len(rows)} x {'/'.join(str(len(r)) for r in rows) if rows else 0}"
-        raise DeclarationError(f"mass_matrix: M is {shape}, expected {n} x {n} (one row and column per speed)")
+        raise DeclarationError(f"mass_matrix: M is {_shape(rows)}, expected {n} x {n} (one row and column per speed)")
     for s in speeds_e:
         bad = sorted(n_ for n_ in free_symbols(s) if SYMBOLS[n_].kind not in ("parameter", "coordinate", "rate"))
         if bad:

@@ -219,8 +219,10 @@ def diagnose(
     residual = np.sum(arrays, axis=0)
     terms = component.terms
     sides = ["lhs"] * len(component.lhs) + ["rhs"] * len(component.rhs)
-    # 1. one term scaled (sign, spurious, factor)
-    for k, t in enumerate(evaluated.user):
+    # 1. one term scaled (sign, spurious, factor); a lone measured symbol (v, alpha_ddot...) is tried last
+    order = sorted(range(len(terms)), key=lambda k: isinstance(terms[k], Sym))
+    for k in order:
+        t = evaluated.user[k]
         norm = float(np.dot(t, t))
         if norm == 0.0:
             continue
@@ -238,7 +240,7 @@ def diagnose(
             text = f"{term_text} does not belong: the equation holds without it"
         else:
             shown = format_number(factor) if nice is not None else f"{factor:.9g}"
-            text = f"{term_text} is off by a factor {shown}: it should be {shown}*({term_text})"
+            text = f"{term_text} is off by a factor {shown}: it should be {to_text(_scaled(terms[k], factor))}"
         return Diagnosis(text, changed, _equation_text(changed), ok)
     # 2. one term missing
     aliases = _user_aliases(component)

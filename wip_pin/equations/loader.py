@@ -131,7 +131,7 @@ def _split_imports(statement: ast.stmt) -> list[ast.stmt]:
         out = []
         for alias in statement.names:
             node = ast.ImportFrom(module=statement.module, names=[alias], level=statement.level)
-            ast.copy_location(node, statement)
+            ast.copy_location(node, alias)  # an unknown name is reported at its own line
             out.append(node)
         return out
     return [statement]
@@ -187,7 +187,7 @@ def load_equation_file(path: str) -> LoadedFile:
     Raises:
         EquationFileError: When the file cannot be used at all.
     """
-    filename = str(Path(path).resolve()) if Path(path).exists() else path
+    filename = str(path)  # tracebacks name the file as the user named it
     source = read_source(path)
     tree, errors = parse_recovering(source, filename)
     collector = FileCollector(filename)
@@ -195,7 +195,7 @@ def load_equation_file(path: str) -> LoadedFile:
     namespace: dict = {"__name__": "__wip_pin_equations__", "__file__": filename, "__builtins__": builtins}
     failed: dict[str, int] = {}
     token = collecting(collector)
-    directory = str(Path(filename).parent)
+    directory = str(Path(filename).resolve().parent)
     sys.path.insert(0, directory)  # the file may import helpers beside it, as under pytest
     try:
         for top in tree.body:

@@ -1,0 +1,221 @@
+"""wip-pin check --equations: the user's own equations, checked like the paper's."""
+
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import wip_pin
+from wip_pin.cli import main
+from wip_pin.equations.check import run_equations_check
+from wip_pin.equations.loader import EquationFileError, load_equation_file
+
+ROOT = Path(__file__).resolve().parents[1]
+EXAMPLES = ROOT / "examples" / "equations"
+STATES = 300
+
+
+def check(path, states=STATES):
+    return run_equations_check(load_equation_file(str(path)), wip_pin.WipParameters.default(), states=states)
+
+
+def run(capsys, *argv):
+    code = main(list(argv))
+    out, err = capsys.readouterr()
+    return code, out, err
+
+
+def test_paper_case2_file_holds_everywhere(capsys):
+    code, out, _ = run(capsys, "check", "--equations", str(EXAMPLES / "paper_case2.py"), "--states", str(STATES))
+    assert code == 0, out
+    report = check(EXAMPLES / "paper_case2.py")
+    assert len(report.results) >= 15
+    assert all(r.verdict == "holds" for r in report.results)
+    assert all(r.dimensionally_consistent for r in report.results)
+    kinds = {r.statement.kind for r in report.results}
+    assert kinds >= {
+        "identity",
+        "accelerations",
+        "momenta",
+        "kinetic_energy",
+        "lagrangian",
+        "mass_matrix",
+        "constraint",
+        "linear_model",
+    }
+
+
+def test_nxtway_gs_readings_and_diagnosis():
+    report = check(EXAMPLES / "nxtway_gs.py")
+    theta, psi, phi = (report.result(name) for name in ("theta equation", "psi equation", "phi equation"))
+    for result in (theta, psi):
+        assert result.verdict == "holds"
+        assert {r.wheel_angles for r in result.holds_under} == {"absolute"}
+        assert {r.pitch for r in result.holds_under} == {"forward"}
+        relative = [value for reading, value in result.readings.items() if reading.wheel_angles == "relative"]
+        assert min(relative) > 1e-3  # the mean wheel angle relative to the body gives other equations
+    # F_psi = -(tau1 + tau2) is the reaction on the body: without it the psi equation fails
+    assert {r.torque for r in psi.holds_under} == {"random"}
+    assert phi.verdict == "fails" and not phi.holds_under
+    assert "a term is missing: 2*I_Wzz*phi_ddot" in phi.diagnosis
+    assert phi.corrected is not None and phi.corrected_max_rel_residual < 1e-12
+
+
+def test_nxtway_yaw_coefficient_is_the_true_yaw_inertia():
+    """Second computation of the phi equation's defect: Pinocchio's yaw inertia on D at upright."""
+    params = wip_pin.WipParameters.default()
+    wip = wip_pin.load_wip(params)
+    S = wip.reduced_dynamics.S
+    K = S.T @ wip_pin.engine.model.pin.crba(wip.model, wip.data, wip.configuration()) @ S
+    d, r = params.track_width, params.wheel_radius
+    nxtway = params.wheel_mass * d**2 / 2 + params.body_inertia[2] + params.wheel_inertia_axial * d**2 / (2 * r**2)
+    assert K[2, 2] - nxtway == pytest.approx(2 * params.wheel_inertia_diametral, rel=1e-12)
+
+
+def test_broken_file_reports_every_kind_of_error(capsys):
+    path = EXAMPLES / "broken.py"
+    code, out, err = run(capsys, "check", "--equations", str(path), "--states", str(STATES))
+    assert code == 1
+    assert "Traceback" not in out + err
+    report = check(path)
+    by_line = {r.line: r for r in report.results}
+    lines = path.read_text().splitlines()
+
+    def line_of(text):
+        return next(i + 1 for i, line in enumerate(lines) if text in line)
+
+    expected = {
+        line_of("psi,  # unknown symbol"): ("unknown symbol", "'psi'"),
+        line_of('pitch="up"'): ("declaration", "pitch='up'"),
+        line_of("2 * ) * r**2"): ("syntax", "SyntaxError"),
+        line_of("math.sin(tilt)"): ("declaration", "math.sin"),
+        line_of("k = 1 /"): ("exception", "ZeroDivisionError"),
+        line_of("momenta(p2=f"): ("exception", "its definition at line"),
+        line_of("alpha_dto"): ("unknown symbol", "did you mean alpha_dot"),
+        line_of("mass_matrix([[1, 0, 0], [0, 1, 0]]"): ("declaration", "2 x 3, expected 3 x 3"),
+        line_of("sqrt(-1"): ("evaluation", f"NaN or infinite at {STATES} of {STATES}"),
+        line_of("m_b * alpha_ddot"): ("declaration", "use on='D'"),
+        line_of("dependent speeds"): ("evaluation", "not three independent speeds"),
+    }
+    for line, (category, text) in expected.items():
+        result = by_line[line]
+        assert result.verdict == "error" and result.error.category == category, (line, result.error)
+        assert text in result.error.message, (line, result.error.message)
+    # the file's own frames only, with the file's name as given
+    trace = by_line[line_of("math.sin(tilt)")].error.traceback
+    assert "yaw_inertia" in trace and "wip_pin/" not in trace
+    doubled = report.result("rolling, doubled")
+    assert doubled.verdict == "fails" and "off by a factor 1/2" in doubled.diagnosis
+    assert report.result("pendulum, not an identity").verdict == "fails"
+
+
+def test_third_statement_raises_the_others_are_checked(tmp_path):
+    path = tmp_path / "eqs.py"
+    path.write_text(
+        "from wip_pin.equations import identity, v, r, phi1_dot, phi2_dot, theta_dot, d\n"
+        "identity(v, r * (phi1_dot + phi2_dot) / 2, name='first')\n"
+        "identity(theta_dot, r * (phi2_dot - phi1_dot) / d, name='second')\n"
+        "identity(v, [1, 2] + 3, name='third')\n"
+        "identity(2 * v, r * (phi1_dot + phi2_dot), name='fourth')\n"
+    )
+    report = check(path)
+    assert [r.verdict for r in report.results] == ["holds", "holds", "error", "holds"]
+    third = report.results[2]
+    assert third.line == 4 and third.error.category == "exception" and "TypeError" in third.error.message
+    assert third.error.traceback.count("line 4") == 1
+
+
+@pytest.mark.parametrize(
+    "setup, message",
+    [
+        (lambda p: None, "no such file"),
+        (lambda p: p.write_text("x = 1\n"), "declares no statement"),
+        (lambda p: p.write_bytes(b"\xff\xfe\x00bad"), "not UTF-8"),
+        (lambda p: p.mkdir(), "not a regular file"),
+    ],
+)
+def test_unusable_file_exits_2_with_one_line(capsys, tmp_path, setup, message):
+    path = tmp_path / "eqs.py"
+    setup(path)
+    with pytest.raises(EquationFileError, match=message):
+        load_equation_file(str(path))
+    code, out, err = run(capsys, "check", "--equations", str(path))
+    assert code == 2 and message in err and len(err.strip().splitlines()) == 1 and "Traceback" not in err
+
+
+def test_outputs_never_overwrite_the_equation_file(capsys, tmp_path):
+    path = tmp_path / "eqs.py"
+    source = "from wip_pin.equations import identity, v\nidentity(v, v)\n"
+    path.write_text(source)
+    code, _, err = run(capsys, "check", "--equations", str(path), "--json", str(path))
+    assert code == 2 and "is an input" in err and path.read_text() == source
+
+
+def test_json_report_follows_the_schema(capsys, tmp_path):
+    import json
+
+    out = tmp_path / "r.json"
+    code, _, _ = run(capsys, "check", "--equations", str(EXAMPLES / "nxtway_gs.py"), "--states", "200", "--json", str(out))
+    assert code == 1
+    document = json.loads(out.read_text())
+    assert document["schema_version"] == 1 and document["holds_tolerance"] == 1e-9
+    entry = next(e for e in document["entries"] if e["id"] == "phi equation")
+    assert entry["verdict"] == "fails" and entry["corrected"] and entry["line"] == 29
+    assert {"track", "wheel_angles", "torque", "pitch", "wheel1", "allowed", "verdict"} <= set(entry["readings"][0])
+    assert len(entry["readings"]) == 48
+
+
+def test_console_entry_point_runs_a_file():
+    result = subprocess.run(
+        [sys.executable, "-m", "wip_pin", "check", "--equations", str(EXAMPLES / "nxtway_gs.py"), "--states", "50",
+         "--quiet"],
+        capture_output=True,
+        text=True,
+        cwd=ROOT,
+    )  # fmt: skip
+    assert result.returncode == 1, result.stderr
+    assert "2 hold, 1 fail" in result.stdout
+
+
+def test_exact_linearization_agrees_with_the_engines_finite_differences(default_wip):
+    from wip_pin.equations.linearization import LinearTruth, sample_perturbations
+    from wip_pin.simulation.control import linearise_upright
+
+    A, B = LinearTruth(default_wip, sample_perturbations(4, 0)).state_matrices()
+    reference = linearise_upright(default_wip)
+    # central differences with step 1e-5: truncation ~1e-8 relative (LINEARISATION_STEP's comment)
+    assert np.abs(A - reference.A).max() < 1e-6 * np.abs(reference.A).max()
+    assert np.abs(B - reference.B).max() < 1e-6 * np.abs(reference.B).max()
+
+
+HESSIAN_FILE = """
+from wip_pin.equations import *
+from wip_pin.equations import diff, mass_matrix
+
+I_theta = 2 * I_Wzz + I_Bzz * cos(alpha) ** 2 + m_W * d**2 / 2 + (I_Bxx + m_b * b**2) * sin(alpha) ** 2
+m = m_b + 2 * m_W
+L = (
+    m * x_dot**2 / 2 + m * y_dot**2 / 2 + I_theta * theta_dot**2 / 2 + (m_b * b**2 + I_Byy) * alpha_dot**2 / 2
+    + I_Wyy * (phi1_dot**2 + phi2_dot**2) / 2
+    - m_b * b * sin(alpha) * sin(theta) * x_dot * theta_dot + m_b * b * cos(alpha) * cos(theta) * alpha_dot * x_dot
+    + m_b * b * sin(alpha) * cos(theta) * theta_dot * y_dot + m_b * b * cos(alpha) * sin(theta) * alpha_dot * y_dot
+    - m_b * g * b * cos(alpha)
+)
+rates = [x_dot, y_dot, theta_dot, alpha_dot, phi1_dot, phi2_dot]
+mass_matrix([[diff(diff(L, a), c) for c in rates] for a in rates], speeds=rates, name="hessian")
+mass_matrix([[2 * diff(diff(L, a), c) for c in rates] for a in rates], speeds=rates, name="doubled")
+"""
+
+
+def test_mass_matrix_on_TQ_from_the_lagrangians_hessian(tmp_path):
+    """The six-speed mass matrix declared as the Hessian (by diff) of the corrected Lagrangian holds."""
+    path = tmp_path / "hessian.py"
+    path.write_text(HESSIAN_FILE)
+    report = check(path, states=100)
+    hessian = report.result("hessian")
+    assert hessian.verdict == "holds", hessian.error
+    assert {r.wheel_angles for r in hessian.holds_under} == {"absolute"}
+    doubled = report.result("doubled")
+    assert doubled.verdict == "fails" and "off by a factor 1/2" in doubled.diagnosis
