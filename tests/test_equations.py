@@ -1,5 +1,6 @@
 """wip-pin check --equations: the user's own equations, checked like the paper's."""
 
+import re
 import subprocess
 import sys
 from pathlib import Path
@@ -157,7 +158,9 @@ def test_json_report_follows_the_schema(capsys, tmp_path):
     import json
 
     out = tmp_path / "r.json"
-    code, _, _ = run(capsys, "check", "--equations", str(EXAMPLES / "nxtway_gs.py"), "--states", "200", "--json", str(out))
+    code, _, _ = run(
+        capsys, "check", "--equations", str(EXAMPLES / "nxtway_gs.py"), "--states", "200", "--json", str(out)
+    )
     assert code == 1
     document = json.loads(out.read_text())
     assert document["schema_version"] == 1 and document["holds_tolerance"] == 1e-9
@@ -219,3 +222,43 @@ def test_mass_matrix_on_TQ_from_the_lagrangians_hessian(tmp_path):
     assert {r.wheel_angles for r in hessian.holds_under} == {"absolute"}
     doubled = report.result("doubled")
     assert doubled.verdict == "fails" and "off by a factor 1/2" in doubled.diagnosis
+
+
+REPORT_ROW = re.compile(
+    r"^\| \[`(?P<id>[^`]+)`\]\(#[^)]*\) \| (?P<line>\d+) \| (?P<verdict>[^|]+) \| [^|]+ \| (?P<holds>[^|]+) \| "
+    r"(?P<diagnosis>.*) \|$"
+)
+
+
+def report_rows(markdown):
+    """id -> (line, verdict, holds under, diagnosis) of the summary table (residual digits left out)."""
+    return {
+        m["id"]: (m["line"], m["verdict"].strip(), m["holds"].strip(), m["diagnosis"].strip())
+        for m in map(REPORT_ROW.match, markdown.splitlines())
+        if m
+    }
+
+
+@pytest.mark.parametrize("name", ["paper_case2", "nxtway_gs", "broken"])
+def test_committed_reports_are_current(name, monkeypatch):
+    """Fails when docs/equations/NAME.md is stale: regenerate with
+    `wip-pin check --equations examples/equations/NAME.py --markdown docs/equations/NAME.md` (from the root)."""
+    from wip_pin.equations.report import report_to_markdown
+
+    monkeypatch.chdir(ROOT)
+    committed = (ROOT / "docs" / "equations" / f"{name}.md").read_text()
+    report = run_equations_check(
+        load_equation_file(f"examples/equations/{name}.py"), wip_pin.WipParameters.default(), states=2000, seed=0
+    )
+    current = report_to_markdown(report)
+    assert report_rows(committed) == report_rows(current) and len(report_rows(current)) >= 3
+    strip = re.compile(r"\d\.\de[+-]\d\d")  # residual digits may differ by rounding between machines
+    assert strip.sub("R", committed) == strip.sub("R", current)
+
+
+def test_the_minimal_file_of_the_docs_runs(tmp_path):
+    text = (ROOT / "docs" / "equations.md").read_text().split("## A minimal file")[1]
+    path = tmp_path / "minimal.py"
+    path.write_text(text.split("```python\n")[1].split("```")[0])
+    report = check(path)
+    assert [(r.id, r.verdict) for r in report.results] == [("rolling", "holds")]

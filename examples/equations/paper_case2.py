@@ -70,7 +70,8 @@ identity(v, r * dt(phi), name="rolling")
 # eqn:6, eqn:7: the momentum equations with the inputs u1 = tau1 + tau2, u2 = d (tau2 - tau1) / (2 r)
 identity(dt(p1), m_b * r * b * sin(alpha) * p2**2 / f**2 + tau1 + tau2, name="eqn:6")
 identity(
-    dt(p2), -m_b * b * r * sin(alpha) * p2 * (p1 - coupling * alpha_dot) / (f * h) + d * (tau2 - tau1) / (2 * r),
+    dt(p2),
+    -m_b * b * r * sin(alpha) * p2 * (p1 - coupling * alpha_dot) / (f * h) + d * (tau2 - tau1) / (2 * r),
     name="eqn:7",
 )
 

@@ -22,7 +22,9 @@ def run_equations(args: argparse.Namespace) -> int:
 
     for option in PAPER_ONLY_OPTIONS:
         if getattr(args, option, None):
-            raise StateError(f"--{option}", getattr(args, option), "no --only with --equations (it names paper entries)")
+            raise StateError(
+                f"--{option}", getattr(args, option), "no --only with --equations (it names paper entries)"
+            )
     check_sizes(args.states, args.seed)
     args.check = args.equations  # an input: never overwritten by --json / --markdown
     check_output_targets(args, {"--json": args.json, "--markdown": args.markdown})

@@ -23,17 +23,17 @@ p1, p2, p1_dot, p2_dot = Sym("p1"), Sym("p2"), Sym("p1_dot"), Sym("p2_dot")
 
 
 def sin(value):
-    """sin of an expression."""
+    """Sin of an expression."""
     return function("sin", value)
 
 
 def cos(value):
-    """cos of an expression."""
+    """Cos of an expression."""
     return function("cos", value)
 
 
 def tan(value):
-    """tan of an expression."""
+    """Tan of an expression."""
     return function("tan", value)
 
 
@@ -53,7 +53,7 @@ def log(value):
 
 
 def arctan(value):
-    """arctan of an expression."""
+    """Arctan of an expression."""
     return function("arctan", value)
 
 
@@ -63,5 +63,5 @@ def unknown_symbol_message(name: str) -> str:
     hint = f"did you mean {' or '.join(close)}? " if close else ""
     return (
         f"wip_pin.equations has no symbol {name!r}: {hint}map your own names onto wip_pin's with "
-        f"symbols({name}=\"...\") (the symbols are listed in docs/equations.md)"
+        f'symbols({name}="...") (the symbols are listed in docs/equations.md)'
     )

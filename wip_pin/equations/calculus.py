@@ -84,7 +84,9 @@ def _diff(e: Expr, name: str) -> Expr:
         log_base = function("log", e.base)
         return mul(
             e,
-            add(mul(_diff(e.exponent, name), log_base), mul(e.exponent, _diff(e.base, name), power(e.base, Const(-1.0)))),
+            add(
+                mul(_diff(e.exponent, name), log_base), mul(e.exponent, _diff(e.base, name), power(e.base, Const(-1.0)))
+            ),
         )
     if isinstance(e, Func):
         return mul(_derivative_of_function(e.name, e.arg), _diff(e.arg, name))
@@ -115,7 +117,9 @@ def _dt(e: Expr) -> Expr:
             continue
         rate = RATE_OF.get(name)
         if rate is None:
-            raise ExpressionError(f"dt(): {name} has no sampled rate (torques and accelerations cannot be differentiated)")
+            raise ExpressionError(
+                f"dt(): {name} has no sampled rate (torques and accelerations cannot be differentiated)"
+            )
         partial = _diff(e, name)
         if isinstance(partial, Const) and partial.value == 0.0:
             continue

@@ -106,10 +106,11 @@ class StatementResult:
 
     @property
     def best_reading(self) -> EquationReading | None:
-        """The allowed reading with the smallest residual (the primary one among equals)."""
+        """The first allowed reading under which it holds (primary first), else the one with the least residual."""
         if not self.allowed or self.error is not None:
             return None
-        return min(self.allowed, key=lambda r: (self.readings[r], r != self.allowed[0]))
+        holding = self.holds_under  # in the allowed order: the primary reading first
+        return holding[0] if holding else min(self.allowed, key=lambda r: self.readings[r])
 
     @property
     def max_rel_residual(self) -> float | None:
@@ -198,10 +199,12 @@ def statement_fields(statement: Statement) -> set[str]:
 
 def _units(statement: Statement, reading: EquationReading, base: Evaluation, scaled: list[Evaluation]):
     """(ComponentUnits per component, exponents per component) from the base and rescaled robots."""
-    measurements = []
+    measurements: list[tuple] = []
     layout = []
     for component in statement.components:
-        evaluations = [evaluate_component(component, e.values(reading, statement.domain), e.states) for e in [base, *scaled]]
+        evaluations = [
+            evaluate_component(component, e.values(reading, statement.domain), e.states) for e in [base, *scaled]
+        ]
         slots = []
         series = [ev.user + ([ev.truth] if ev.truth is not None else []) for ev in evaluations]
         size = max(float(abs(a).max()) for a in series[0]) if series[0] else 0.0
@@ -321,7 +324,9 @@ def _diagnose(result: StatementResult, main: Evaluation, second: Evaluation) -> 
         found: Diagnosis | None = diagnose(component, reading, statement.domain, main, second, units)
         label = f"{component.name}: " if component.name else ""
         if found is None:
-            texts.append(label + "no single change of one term (a factor, a sign, a missing parameter term) explains it")
+            texts.append(
+                label + "no single change of one term (a factor, a sign, a missing parameter term) explains it"
+            )
             continue
         texts.append(label + found.text)
         if found.corrected:

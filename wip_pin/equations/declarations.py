@@ -202,8 +202,7 @@ def _check_domain_symbols(components: list[Component], domain: str) -> None:
             bad = sorted(n for n in names if SYMBOLS[n].kind in ("acceleration", "momentum", "momentum_rate", "torque"))
             if bad:
                 raise DeclarationError(
-                    f"{', '.join(bad)} cannot appear in a statement on TQ (velocities off the constraints): "
-                    "use on='D'"
+                    f"{', '.join(bad)} cannot appear in a statement on TQ (velocities off the constraints): use on='D'"
                 )
 
 
@@ -220,7 +219,9 @@ def identity(lhs, rhs=0, *, name: str | None = None, linear: bool = False) -> No
     lhs_e, rhs_e = _expr(lhs, "left-hand side"), _expr(rhs, "right-hand side")
     component = _component("", lhs_e, rhs_e)
     text = f"{to_text(lhs_e)} = {to_text(rhs_e)}"
-    current_collector().add("linearized" if linear else "identity", name, text, "upright" if linear else "D", [component])
+    current_collector().add(
+        "linearized" if linear else "identity", name, text, "upright" if linear else "D", [component]
+    )
 
 
 def linearized(lhs, rhs=0, *, name: str | None = None) -> None:
@@ -272,7 +273,9 @@ def momenta(*, p1=None, p2=None, name: str | None = None) -> None:
 
 def _domain_argument(on: str) -> str:
     if on not in ("TQ", "D"):
-        raise DeclarationError(f"on={on!r}: expected 'TQ' (any velocity) or 'D' (velocities satisfying the constraints)")
+        raise DeclarationError(
+            f"on={on!r}: expected 'TQ' (any velocity) or 'D' (velocities satisfying the constraints)"
+        )
     return on
 
 
@@ -327,14 +330,18 @@ def mass_matrix(M, speeds: Sequence, *, name: str | None = None) -> None:
     for s in speeds_e:
         bad = sorted(n_ for n_ in free_symbols(s) if SYMBOLS[n_].kind not in ("parameter", "coordinate", "rate"))
         if bad:
-            raise DeclarationError(f"mass_matrix: speed {to_text(s)} contains {', '.join(bad)}: a speed is linear in the rates")
+            raise DeclarationError(
+                f"mass_matrix: speed {to_text(s)} contains {', '.join(bad)}: a speed is linear in the rates"
+            )
     domain = "D" if n == 3 else "TQ"
     components = []
     for i in range(n):
         for j in range(n):
             truth = _true_mass_entry(speeds_e, i, j)
             components.append(
-                _component(f"M[{i}][{j}]", _expr(rows[i][j], f"M[{i}][{j}]"), 0, truth=truth, truth_text="Pinocchio's M")
+                _component(
+                    f"M[{i}][{j}]", _expr(rows[i][j], f"M[{i}][{j}]"), 0, truth=truth, truth_text="Pinocchio's M"
+                )
             )
     _check_domain_symbols(components, "TQ")
     text = "M = [" + "; ".join(", ".join(to_text(_expr(v, "M")) for v in row) for row in rows) + "]"
@@ -360,7 +367,9 @@ def constraints(*exprs, name: str | None = None) -> None:
         components = [_component("", e_, 0)]
         bad = sorted(n_ for n_ in free_symbols(e_) if SYMBOLS[n_].kind not in ("parameter", "coordinate", "rate"))
         if bad:
-            raise DeclarationError(f"constraints: {to_text(e_)} contains {', '.join(bad)}: constraints are in q and q_dot")
+            raise DeclarationError(
+                f"constraints: {to_text(e_)} contains {', '.join(bad)}: constraints are in q and q_dot"
+            )
         ident = f"{name}.{k + 1}" if name else None
         current_collector().add("constraint", ident, f"{to_text(e_)} = 0", "D", components)
 
@@ -374,11 +383,15 @@ def linear_model(A, B, state: Sequence, inputs: Sequence | None = None, *, name:
         state: The n state variables z (expressions of the coordinates and
             rates, e.g. ``[alpha, alpha_dot, v, theta_dot]``).
         inputs: The m inputs u (default ``[tau1, tau2]``).
+        name: The statement's id in the report.
     """
     from wip_pin.equations.api import tau1, tau2
 
     z = [_expr(s, f"state {i}") for i, s in enumerate(_sequence(state, "state"))]
-    u = [_expr(s, f"input {i}") for i, s in enumerate(_sequence(inputs if inputs is not None else [tau1, tau2], "inputs"))]
+    u = [
+        _expr(s, f"input {i}")
+        for i, s in enumerate(_sequence(inputs if inputs is not None else [tau1, tau2], "inputs"))
+    ]
     n, m = len(z), len(u)
     A_rows, B_rows = _matrix(A, "linear_model A"), _matrix(B, "linear_model B")
     if len(A_rows) != n or any(len(row) != n for row in A_rows):
@@ -403,7 +416,9 @@ def linear_model(A, B, state: Sequence, inputs: Sequence | None = None, *, name:
         rhs = rhs_terms[0] if len(rhs_terms) == 1 else (sum(rhs_terms[1:], rhs_terms[0]) if rhs_terms else Const(0.0))
         components.append(_component(f"row {i} (d/dt {to_text(z[i])})", dt(z[i]), rhs))
     text = (
-        "d/dt [" + ", ".join(to_text(s) for s in z) + "] = A z + B u, A = ["
+        "d/dt ["
+        + ", ".join(to_text(s) for s in z)
+        + "] = A z + B u, A = ["
         + "; ".join(", ".join(to_text(_expr(v, "A")) for v in row) for row in A_rows)
         + "], B = ["
         + "; ".join(", ".join(to_text(_expr(v, "B")) for v in row) for row in B_rows)
@@ -457,16 +472,20 @@ def conventions(**fields: str) -> None:
 
 
 def define(name: str, expr) -> Named:
-    """A named combination (shown by its name in the report, kept as one term): ``theta_w = define("theta", ...)``."""
+    """A named combination, shown by its name in the report and kept as one term.
+
+    Example: ``theta_w = define("theta", (phi1 + phi2) / 2)``.
+    """
     if not isinstance(name, str) or not name.isidentifier():
         raise DeclarationError(f"define({name!r}, ...): the name must be a Python identifier")
     return Named(name, _expr(expr, name))
 
 
 def symbols(**mapping: str):
-    """The user's names for wip_pin's symbols: ``M, L, psi = symbols(M="m_b", L="b", psi="alpha")``.
+    """Give wip_pin's symbols the user's names (M for m_b, psi for alpha...), shown in the report.
 
-    Returns one symbol per keyword, in order (a single one when one is given).
+    Example: ``M, L, psi = symbols(M="m_b", L="b", psi="alpha")``. Returns
+    one symbol per keyword, in order (a single one when one is given).
     """
     out = []
     for display, canonical in mapping.items():

@@ -28,7 +28,20 @@ import numpy as np
 from wip_pin.engine.model import load_wip
 from wip_pin.equations.declarations import Component
 from wip_pin.equations.evaluation import Evaluation, component_residual, evaluate_component, evaluate_term
-from wip_pin.equations.expr import Const, Expr, Sym, format_number, free_symbols, mul, power, split_coefficient, sum_text, to_text
+from wip_pin.equations.expr import (
+    Const,
+    Expr,
+    Mul,
+    Pow,
+    Sym,
+    format_number,
+    free_symbols,
+    mul,
+    power,
+    split_coefficient,
+    sum_text,
+    to_text,
+)
 from wip_pin.equations.linearization import COMPLEX_STEP, sample_perturbations
 from wip_pin.equations.readings import EquationReading
 from wip_pin.equations.symbols import PARAMETERS, SYMBOLS
@@ -107,7 +120,9 @@ def second_evaluation(params: WipParameters, seed: int) -> Evaluation:
     )
 
 
-def residual_of(component: Component, reading: EquationReading, domain: str, evaluation: Evaluation, exponents) -> float:
+def residual_of(
+    component: Component, reading: EquationReading, domain: str, evaluation: Evaluation, exponents
+) -> float:
     """Largest relative residual of ``component`` on a robot (NaN-free or EvaluationError)."""
     values = evaluation.values(reading, domain)
     scale = characteristic_scale(exponents, *evaluation.scales)
@@ -191,11 +206,12 @@ def _user_aliases(component: Component) -> dict[str, str]:
 
 
 def _rename(expr: Expr, aliases: dict[str, str]) -> Expr:
+    """A parameter monomial with the user's names for the parameters they use."""
     if isinstance(expr, Sym):
         return Sym(expr.canonical, aliases.get(expr.canonical, expr.display))
-    if hasattr(expr, "args") and isinstance(expr.args, tuple):
-        return type(expr)(tuple(_rename(a, aliases) for a in expr.args))
-    if hasattr(expr, "base"):
+    if isinstance(expr, Mul):
+        return mul(*(_rename(a, aliases) for a in expr.args))
+    if isinstance(expr, Pow):
         return power(_rename(expr.base, aliases), _rename(expr.exponent, aliases))
     return expr
 
@@ -245,8 +261,8 @@ def diagnose(
     # 2. one term missing
     aliases = _user_aliases(component)
     candidates: dict[str, tuple[Expr, str]] = {"1": (Const(1.0), "lhs")}
-    for t, side in zip(terms, sides, strict=True):
-        part = _state_part(t)
+    for term, side in zip(terms, sides, strict=True):
+        part = _state_part(term)
         candidates.setdefault(to_text(part), (part, side))
     parameters = {name: float(values[name]) for name in PARAMETERS}
     for part, side in candidates.values():
@@ -263,7 +279,9 @@ def diagnose(
             continue  # not a constant times this factor
         sign = 1.0 if side == "lhs" else -1.0
         for monomial in _parameter_monomials(parameters, sign * c)[:40]:
-            new_term = mul(_rename(monomial, aliases), part) if not isinstance(part, Const) else _rename(monomial, aliases)
+            new_term = (
+                mul(_rename(monomial, aliases), part) if not isinstance(part, Const) else _rename(monomial, aliases)
+            )
             changed = _add_term(component, side, new_term)
             ok = _holds_on_both(changed, reading, domain, main, second, exponents)
             if ok is not None:

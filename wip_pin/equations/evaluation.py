@@ -113,7 +113,9 @@ def _finite(value: np.ndarray, term: Expr, values: Values, n: int) -> None:
         )
 
 
-def evaluate_component(component: Component, values: Values, n: int, extra: list[Expr] | None = None) -> ComponentValues:
+def evaluate_component(
+    component: Component, values: Values, n: int, extra: list[Expr] | None = None
+) -> ComponentValues:
     """The component's terms at ``values`` (``extra``: further terms on the left-hand side)."""
     user: list[np.ndarray] = []
     constant: list[np.ndarray] = []

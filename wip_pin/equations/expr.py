@@ -16,6 +16,7 @@ from __future__ import annotations
 import math
 from collections.abc import Callable, Mapping
 from fractions import Fraction
+from typing import Any
 
 import numpy as np
 
@@ -324,10 +325,11 @@ def evaluate(expr: Expr, values: Mapping[str, object], where: str = "here"):
     """
     cache: dict[int, object] = {}
 
-    def walk(e: Expr):
+    def walk(e: Expr) -> Any:
         key = id(e)
         if key in cache:
             return cache[key]
+        out: Any
         if isinstance(e, Const):
             out = e.value
         elif isinstance(e, Sym):
@@ -345,8 +347,10 @@ def evaluate(expr: Expr, values: Mapping[str, object], where: str = "here"):
         elif isinstance(e, Pow):
             base, exponent = walk(e.base), walk(e.exponent)
             if isinstance(e.exponent, Const) and float(e.exponent.value).is_integer():
-                out = np.power(base, int(e.exponent.value)) if e.exponent.value >= 0 else 1.0 / np.power(
-                    base, -int(e.exponent.value)
+                out = (
+                    np.power(base, int(e.exponent.value))
+                    if e.exponent.value >= 0
+                    else 1.0 / np.power(base, -int(e.exponent.value))
                 )
             else:
                 out = np.power(base, exponent)
@@ -489,7 +493,7 @@ def _text(e: Expr) -> tuple[str, int]:
             head = [] if fraction.numerator == 1 else [str(fraction.numerator)]
             denominator = [Const(float(fraction.denominator)), *denominator]
         else:
-            head = [] if magnitude == 1.0 else [format_number(magnitude)]
+            head = [] if format_number(magnitude) == "1" else [format_number(magnitude)]
         top = "*".join(head + ([joined(numerator)] if numerator else [])) or "1"
         if denominator:
             if len(denominator) == 1:

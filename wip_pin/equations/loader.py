@@ -128,7 +128,7 @@ def parse_recovering(source: str, path: str) -> tuple[ast.Module, list[Statement
 def _split_imports(statement: ast.stmt) -> list[ast.stmt]:
     """``from wip_pin.equations import a, b`` as one statement per name (others unchanged)."""
     if isinstance(statement, ast.ImportFrom) and statement.module == "wip_pin.equations" and len(statement.names) > 1:
-        out = []
+        out: list[ast.stmt] = []
         for alias in statement.names:
             node = ast.ImportFrom(module=statement.module, names=[alias], level=statement.level)
             ast.copy_location(node, alias)  # an unknown name is reported at its own line

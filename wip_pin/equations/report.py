@@ -283,7 +283,7 @@ def _statement_markdown(report: EquationsReport, r: StatementResult) -> list[str
     )
     lines.append(f"- Holds under: {holds_under_text(r)}.")
     if r.verdict == "fails":
-        lines.append(f"- Diagnosis: {r.diagnosis}.")
+        lines.append(f"- Diagnosis (reading {best.name if best else '-'}): {r.diagnosis}.")
     units = []
     for u in r.units:
         label = f"{u.component}: " if u.component else ""

@@ -64,7 +64,9 @@ for _name, _meaning in _COORDINATES.items():
 SYMBOLS["v"] = SymbolInfo("v", "rate", "forward speed of the axle midpoint along the heading [m s^-1]")
 SYMBOLS["v_dot"] = SymbolInfo("v_dot", "acceleration", "rate of v [m s^-2]")
 RATE_OF["v"] = "v_dot"
-SYMBOLS["tau1"] = SymbolInfo("tau1", "torque", "motor torque on wheel 1 (body takes the reaction, see conventions) [N m]")
+SYMBOLS["tau1"] = SymbolInfo(
+    "tau1", "torque", "motor torque on wheel 1 (body takes the reaction, see conventions) [N m]"
+)
 SYMBOLS["tau2"] = SymbolInfo("tau2", "torque", "motor torque on wheel 2 [N m]")
 SYMBOLS["p1"] = SymbolInfo("p1", "momentum", "nonholonomic momentum along the rolling generator (xi_1)_Q [kg m^2 s^-1]")
 SYMBOLS["p2"] = SymbolInfo("p2", "momentum", "nonholonomic momentum along the turning generator (xi_2)_Q [kg m^2 s^-1]")

@@ -165,7 +165,9 @@ class StateValues(Values):
             return Values(values, self.reading, self.domain)
 
         def speed_values(values: Values) -> np.ndarray:
-            return np.stack([np.broadcast_to(np.asarray(values.evaluate(s), dtype=float), (n_states,)) for s in speeds], 1)
+            return np.stack(
+                [np.broadcast_to(np.asarray(values.evaluate(s), dtype=float), (n_states,)) for s in speeds], 1
+            )
 
         U = np.empty((n_states, len(speeds), 6))
         base = speed_values(with_rates(np.zeros((n_states, 6))))
