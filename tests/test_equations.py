@@ -62,6 +62,36 @@ def test_nxtway_gs_readings_and_diagnosis():
     assert phi.verdict == "fails" and not phi.holds_under
     assert "a term is missing: 2*I_Wzz*phi_ddot" in phi.diagnosis
     assert phi.corrected is not None and phi.corrected_max_rel_residual < 1e-12
+    pitch_model, yaw_model = report.result("state space (theta, psi)"), report.result("state space (phi)")
+    assert {r.wheel_angles for r in pitch_model.holds_under} == {"absolute"}
+    assert yaw_model.verdict == "fails"
+    assert "B[1][0] =" in yaw_model.diagnosis and "B[1][1] =" in yaw_model.diagnosis
+    assert "A[1]" not in yaw_model.diagnosis  # the yaw model's A is right
+
+
+def test_linear_model_rows_against_the_engines_linearization(default_wip, tmp_path):
+    """Pinocchio's row quoted by the diagnosis is the engine's LQR linearization (a second computation)."""
+    from wip_pin.simulation.control import linearise_upright
+
+    path = tmp_path / "lqr.py"
+    path.write_text(
+        "from wip_pin.equations import alpha, alpha_dot, conventions, v, theta_dot, linear_model\n"
+        "conventions(torque='reaction')\n"
+        "linear_model(A=[[0, 1, 0, 0], [1, 0, 0, 0], [0, 0, 0, 0], [0, 0, 0, 0]], B=[[0, 0]] * 4,\n"
+        "             state=[alpha, alpha_dot, v, theta_dot], name='lqr')\n"
+        "linear_model(A=[[0, 1], [0, 0]], B=[[0, 0], [0, 0]], state=[alpha, alpha_dot], name='incomplete')\n"
+    )
+    report = check(path)
+    reference = linearise_upright(default_wip)
+    diagnosis = report.result("lqr").diagnosis
+    for i in (1, 2, 3):
+        quoted = diagnosis.split(f"B[{i}][0] = 0 where Pinocchio's is ")[1].split(";")[0]
+        assert float(quoted) == pytest.approx(reference.B[i, 0], rel=1e-5)  # quoted to 6 digits
+    quoted = diagnosis.split("A[1][0] = 1 where Pinocchio's is ")[1].split(";")[0]
+    assert float(quoted) == pytest.approx(reference.A[1, 0], rel=1e-5)
+    assert "A[0]" not in diagnosis  # d/dt alpha = alpha_dot is right
+    incomplete = report.result("incomplete")
+    assert incomplete.verdict == "fails" and "B[1][0] = 0 where" in incomplete.diagnosis
 
 
 def test_nxtway_yaw_coefficient_is_the_true_yaw_inertia():
@@ -179,7 +209,7 @@ def test_console_entry_point_runs_a_file():
         cwd=ROOT,
     )  # fmt: skip
     assert result.returncode == 1, result.stderr
-    assert "2 hold, 1 fail" in result.stdout
+    assert "3 hold, 2 fail" in result.stdout
 
 
 def test_exact_linearization_agrees_with_the_engines_finite_differences(default_wip):

@@ -12,7 +12,7 @@ declared with linearized(). Whether theta is measured from the vertical
 (absolute) or from the body (relative) is left open: the check finds it.
 """
 
-from wip_pin.equations import define, dt, linearized, phi1, phi2, symbols, tau1, tau2
+from wip_pin.equations import define, dt, linear_model, linearized, phi1, phi2, symbols, tau1, tau2
 
 m, R, J_w, M, L, J_psi, J_phi, W, g = symbols(
     m="m_W", R="r", J_w="I_Wyy", M="m_b", L="b", J_psi="I_Byy", J_phi="I_Bzz", W="d", g="g"
@@ -27,3 +27,23 @@ F_phi = define("F_phi", W / (2 * R) * (tau2 - tau1))
 linearized(((2 * m + M) * R**2 + 2 * J_w) * dt(dt(theta)) + M * L * R * dt(dt(psi)), F_theta, name="theta equation")
 linearized(M * L * R * dt(dt(theta)) + (M * L**2 + J_psi) * dt(dt(psi)) - M * g * L * psi, F_psi, name="psi equation")
 linearized((m * W**2 / 2 + J_phi + J_w * W**2 / (2 * R**2)) * dt(dt(phi)), F_phi, name="phi equation")
+
+# The state-space model the NXTway-GS document derives from them (here with torque inputs): the pitch and
+# forward part, state (theta, psi, theta_dot, psi_dot), and the yaw part, state (phi, phi_dot).
+E11 = (2 * m + M) * R**2 + 2 * J_w
+E12 = M * L * R
+E22 = M * L**2 + J_psi
+det = E11 * E22 - E12**2
+linear_model(
+    A=[[0, 0, 1, 0], [0, 0, 0, 1], [0, -E12 * M * g * L / det, 0, 0], [0, E11 * M * g * L / det, 0, 0]],
+    B=[[0, 0], [0, 0], [(E22 + E12) / det, (E22 + E12) / det], [-(E11 + E12) / det, -(E11 + E12) / det]],
+    state=[theta, psi, dt(theta), dt(psi)],
+    name="state space (theta, psi)",
+)
+I_yaw = m * W**2 / 2 + J_phi + J_w * W**2 / (2 * R**2)
+linear_model(
+    A=[[0, 1], [0, 0]],
+    B=[[0, 0], [-W / (2 * R * I_yaw), W / (2 * R * I_yaw)]],
+    state=[phi, dt(phi)],
+    name="state space (phi)",
+)

@@ -27,7 +27,7 @@ from dataclasses import dataclass, field, replace
 
 from wip_pin.engine.model import WipModel, load_wip
 from wip_pin.equations.declarations import Statement, StatementError
-from wip_pin.equations.diagnosis import Diagnosis, diagnose, second_evaluation
+from wip_pin.equations.diagnosis import Diagnosis, diagnose, linear_model_row, second_evaluation
 from wip_pin.equations.evaluation import Evaluation, component_residual, evaluate_component
 from wip_pin.equations.linearization import sample_perturbations
 from wip_pin.equations.loader import LoadedFile
@@ -323,6 +323,11 @@ def _diagnose(result: StatementResult, main: Evaluation, second: Evaluation) -> 
             continue
         found: Diagnosis | None = diagnose(component, reading, statement.domain, main, second, units)
         label = f"{component.name}: " if component.name else ""
+        if statement.kind == "linear_model" and (found is None or not found.corrected):
+            # the entries of Pinocchio's row say more than an unrecognized missing term
+            row = statement.components.index(component)
+            texts.append(label + linear_model_row(statement, row, reading, main))
+            continue
         if found is None:
             texts.append(
                 label + "no single change of one term (a factor, a sign, a missing parameter term) explains it"

@@ -89,6 +89,10 @@ class Statement:
     domain: str
     components: list[Component]
     truth_fields: set[str] = field(default_factory=set)
+    #: For a linear model: (state z, inputs u, A, B) as expressions, for the diagnosis.
+    model: tuple | None = None
+    #: The statement declares torque inputs even where its terms have none (a linear model's zero B).
+    declares_inputs: bool = False
 
     @property
     def symbols(self) -> set[str]:
@@ -100,8 +104,8 @@ class Statement:
 
     @property
     def has_inputs(self) -> bool:
-        """Whether the user's terms contain the torques."""
-        return bool(self.symbols & {"tau1", "tau2"})
+        """Whether the user's terms contain the torques (or it declares them as its inputs)."""
+        return self.declares_inputs or bool(self.symbols & {"tau1", "tau2"})
 
 
 @dataclass
@@ -153,6 +157,8 @@ class FileCollector:
             raise DeclarationError(f"name={name!r}: a statement's name is a non-empty string")
         if any(s.id == ident for s in self.statements):
             raise DeclarationError(f"a statement named {ident!r} exists already: names are unique")
+        if all(not c.terms and c.truth is None for c in components):
+            raise DeclarationError("the statement is 0 = 0: there is nothing to check")
         self.statements.append(Statement(ident, kind, line, text, domain, components, **extra))
 
 
@@ -426,7 +432,12 @@ def linear_model(A, B, state: Sequence, inputs: Sequence | None = None, *, name:
         + ", ".join(to_text(s) for s in u)
         + "]"
     )
-    current_collector().add("linear_model", name, text, "upright", components)
+    A_e = [[_expr(v, "A") for v in row] for row in A_rows]
+    B_e = [[_expr(v, "B") for v in row] for row in B_rows]
+    inputs_torques = any(free_symbols(e) & {"tau1", "tau2"} for e in u)
+    current_collector().add(
+        "linear_model", name, text, "upright", components, model=(z, u, A_e, B_e), declares_inputs=inputs_torques
+    )
 
 
 def _shape(rows) -> str:

@@ -246,6 +246,8 @@ def diagnose(
         nice = nice_number(kappa)
         factor = float(nice) if nice is not None else kappa
         changed = _replace_term(component, k, _scaled(terms[k], factor) if factor != 0.0 else None)
+        if not changed.terms:
+            continue  # dropping the only term leaves 0 = 0, which says nothing
         ok = _holds_on_both(changed, reading, domain, main, second, exponents)
         if ok is None:
             continue
@@ -315,3 +317,46 @@ def _add_term(component: Component, side: str, term: Expr) -> Component:
     if side == "lhs":
         return replace(component, lhs=[*component.lhs, term])
     return replace(component, rhs=[*component.rhs, term])
+
+
+#: Largest relative misfit of a least-squares row for d/dt z_i to be a linear function of the state and inputs [-].
+LINEAR_FIT_TOLERANCE = 1e-9
+
+
+def linear_model_row(statement, i: int, reading: EquationReading, evaluation: Evaluation) -> str:
+    """Pinocchio's row i of (A, B) in the user's state and inputs, and the entries where the user's differ.
+
+    d/dt z_i, z and u at the perturbations about upright are first-order values
+    (the complex step), so the true row is the least-squares solution of
+    d/dt z_i = a z + b u over the samples, exact when z_i's rate is a linear
+    function of the declared state and inputs.
+    """
+    from wip_pin.equations.calculus import dt
+
+    z, u, A_rows, B_rows = statement.model
+    values = evaluation.values(reading, "upright")
+    n = evaluation.states
+
+    def first(expr: Expr) -> np.ndarray:
+        return np.imag(evaluate_term(expr, values, n)) / COMPLEX_STEP
+
+    X = np.column_stack([first(e) for e in (*z, *u)])
+    target = first(dt(z[i]))
+    coefficients, *_ = np.linalg.lstsq(X, target, rcond=None)
+    misfit = float(np.max(np.abs(X @ coefficients - target))) / max(float(np.max(np.abs(target))), 1e-300)
+    if misfit > LINEAR_FIT_TOLERANCE:
+        return (
+            f"d/dt {to_text(z[i])} is not a linear function of the declared state and inputs (misfit {misfit:.1e}): "
+            "the state misses a variable it depends on"
+        )
+    if np.linalg.matrix_rank(X) < X.shape[1]:
+        return "the declared state and inputs are not independent about upright: the row is not unique"
+    mine = [float(np.real(np.mean(np.asarray(values.evaluate(e))))) for e in (*A_rows[i], *B_rows[i])]
+    names = [f"A[{i}][{j}]" for j in range(len(z))] + [f"B[{i}][{k}]" for k in range(len(u))]
+    scale = max(float(np.max(np.abs(coefficients))), 1e-300)
+    differ = [
+        f"{name} = {m:.6g} where Pinocchio's is {c:.6g}"
+        for name, m, c in zip(names, mine, coefficients, strict=True)
+        if abs(m - c) > LINEAR_FIT_TOLERANCE * max(abs(c), scale)
+    ]
+    return "; ".join(differ) if differ else "every entry agrees with Pinocchio's row"
