@@ -292,3 +292,29 @@ def test_the_minimal_file_of_the_docs_runs(tmp_path):
     path.write_text(text.split("```python\n")[1].split("```")[0])
     report = check(path)
     assert [(r.id, r.verdict) for r in report.results] == [("rolling", "holds")]
+
+
+READINGS_FILE = """
+from wip_pin.equations import I_Wzz, define, dt, linearized, phi1, phi2, symbols, tau1, tau2
+m, R, J_w, M, L, J_psi, J_phi, W, g = symbols(
+    m="m_W", R="r", J_w="I_Wyy", M="m_b", L="b", J_psi="I_Byy", J_phi="I_Bzz", W="d", g="g"
+)
+phi = symbols(phi="theta")
+psi = -symbols(psi="alpha")  # pitch positive backward
+theta = define("theta", (phi1 + phi2) / 2 + psi)  # wheel angles relative to the body, made absolute
+linearized(((2 * m + M) * R**2 + 2 * J_w) * dt(dt(theta)) + M * L * R * dt(dt(psi)), tau1 + tau2, name="backward")
+yaw = 2 * m * W**2 + J_phi + 2 * J_w * W**2 / R**2 + 2 * I_Wzz  # W is half the track
+linearized(yaw * dt(dt(phi)), W / R * (tau1 - tau2), name="half track, wheel 1 right")
+"""
+
+
+def test_pitch_sign_wheel_order_and_track_readings(tmp_path):
+    path = tmp_path / "readings.py"
+    path.write_text(READINGS_FILE)
+    report = check(path)
+    backward = report.result("backward")
+    assert backward.verdict == "holds"
+    assert {(r.pitch, r.wheel_angles) for r in backward.holds_under} == {("backward", "relative")}
+    yaw = report.result("half track, wheel 1 right")
+    assert yaw.verdict == "holds"
+    assert {(r.track, r.wheel1) for r in yaw.holds_under} == {("half", "right")}
