@@ -140,6 +140,9 @@ def test_broken_file_reports_every_kind_of_error(capsys):
     doubled = report.result("rolling, doubled")
     assert doubled.verdict == "fails" and "off by a factor 1/2" in doubled.diagnosis
     assert report.result("pendulum, not an identity").verdict == "fails"
+    gravity = report.result("gravity as a number")
+    assert gravity.verdict == "holds" and gravity.dimensionally_consistent is False
+    assert gravity.units[0].terms[0] == "kg m"  # 9.81 does not scale like g
 
 
 def test_third_statement_raises_the_others_are_checked(tmp_path):

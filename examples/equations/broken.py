@@ -25,6 +25,7 @@ from wip_pin.equations import (
     phi2,
     psi,  # unknown symbol: wip_pin calls the pitch alpha (map it with symbols(psi="alpha"))
     r,
+    sin,
     sqrt,
     theta_dot,
     v,
@@ -68,3 +69,6 @@ mass_matrix([[1, 0, 0], [0, 1, 0], [0, 0, 1]], speeds=[alpha_dot, v, r * dt(phi)
 # statements that are checked and fail, with their diagnosis
 identity(v, 2 * r * dt(phi), name="rolling, doubled")
 identity(m_b * b * cos(alpha) * dt(alpha_dot), m_b * g * b * alpha, name="pendulum, not an identity")
+
+# holds on this robot (g = 9.81), but the number stands for a parameter: its units give it away
+identity(m_b * b * 9.81 * sin(alpha), m_b * g * b * sin(alpha), name="gravity as a number")

@@ -61,6 +61,14 @@ SECOND_ROBOT_STATES = 256
 #: ~1e-14; coincidences are then ruled out by the second robot).
 RECOGNITION_TOLERANCE = 1e-9
 
+#: Parameter products tried on the second robot per candidate factor, simplest first (a fitted number
+#: matches a few products on one robot by coincidence; the true one is among the simplest).
+MAX_MONOMIALS_TRIED = 40
+
+#: Range of the random factors of the second robot's parameters [-]: far enough from 1 that a coincidence
+#: on the first robot does not survive, close enough that the robot stays valid.
+PERTURBATION_RANGE = (0.8, 1.25)
+
 #: Candidate rational coefficients of a missing term or a factor.
 _RATIONALS = tuple(
     sorted(
@@ -91,7 +99,7 @@ def perturbed_parameters(params: WipParameters, seed: int = 20260101) -> WipPara
     """A second robot: every parameter of ``params`` scaled by its own random factor in (0.8, 1.25)."""
     rng = np.random.default_rng(seed)
     for _ in range(100):
-        f = rng.uniform(0.8, 1.25, 11)
+        f = rng.uniform(*PERTURBATION_RANGE, 11)
         ixx, iyy, izz = params.body_inertia
         try:
             candidate = WipParameters(
@@ -280,7 +288,7 @@ def diagnose(
         if np.max(np.abs(residual + c * f)) > HOLDS_TOLERANCE * max(np.max(np.sum(np.abs(arrays), axis=0)), 1e-300):
             continue  # not a constant times this factor
         sign = 1.0 if side == "lhs" else -1.0
-        for monomial in _parameter_monomials(parameters, sign * c)[:40]:
+        for monomial in _parameter_monomials(parameters, sign * c)[:MAX_MONOMIALS_TRIED]:
             new_term = (
                 mul(_rename(monomial, aliases), part) if not isinstance(part, Const) else _rename(monomial, aliases)
             )

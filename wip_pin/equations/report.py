@@ -70,6 +70,8 @@ def diagnosis_text(result: StatementResult) -> str:
     if result.error is not None:
         return f"{result.error.category}: {result.error.message}"
     if result.verdict == "holds":
+        if result.dimensionally_consistent is False:
+            return "holds on this robot, but its terms' units differ (a number written for a parameter?)"
         return "holds"
     return result.diagnosis
 

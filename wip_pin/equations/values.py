@@ -34,6 +34,12 @@ from wip_pin.paper.truth import Truth
 SPEED_LINEARITY_TOLERANCE = 1e-9
 
 
+#: Largest condition number of the map from the basis coordinates to the
+#: speeds for the speeds to count as independent [-]: dependent speeds give
+#: ~1e16 (rounding), independent ones of a physical robot well below 1e6.
+SPEED_CONDITION_LIMIT = 1e12
+
+
 class EvaluationError(ValueError):
     """A statement cannot be evaluated (a non-finite term, a speed that is not linear...)."""
 
@@ -195,7 +201,7 @@ class StateValues(Values):
         W = np.matmul(np.matmul(U, Pi @ self.ctx.P), basis)  # speeds from the basis coordinates
         metric = np.matmul(np.matmul(basis.T, self.truth.M), basis)
         condition = np.linalg.cond(W)
-        if not np.all(np.isfinite(condition)) or np.max(condition) > 1e12:
+        if not np.all(np.isfinite(condition)) or np.max(condition) > SPEED_CONDITION_LIMIT:
             what = "three independent speeds on D" if len(speeds) == 3 else "six independent speeds"
             raise EvaluationError(
                 "the speeds (" + ", ".join(to_text(s) for s in speeds) + f") are not {what} (they cannot give T)"
