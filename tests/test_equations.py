@@ -321,3 +321,22 @@ def test_pitch_sign_wheel_order_and_track_readings(tmp_path):
     yaw = report.result("half track, wheel 1 right")
     assert yaw.verdict == "holds"
     assert {(r.track, r.wheel1) for r in yaw.holds_under} == {("half", "right")}
+
+
+def test_reports_are_written_atomically(capsys, tmp_path, monkeypatch):
+    import errno
+    import os
+
+    def no_space(fd):
+        raise OSError(errno.ENOSPC, "No space left on device")
+
+    old = b"old contents\n"
+    targets = {option: tmp_path / f"report.{option}" for option in ("json", "markdown")}
+    for path in targets.values():
+        path.write_bytes(old)
+    monkeypatch.setattr(os, "fsync", no_space)
+    for option, path in targets.items():
+        argv = ["check", "--equations", str(EXAMPLES / "nxtway_gs.py"), "--states", "20", f"--{option}", str(path)]
+        code, _, err = run(capsys, *argv)
+        assert code == 2 and "No space left" in err and path.read_bytes() == old
+    assert sorted(os.listdir(tmp_path)) == sorted(p.name for p in targets.values())
