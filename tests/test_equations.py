@@ -122,7 +122,7 @@ def test_broken_file_reports_every_kind_of_error(capsys):
         line_of('pitch="up"'): ("declaration", "pitch='up'"),
         line_of("2 * ) * r**2"): ("syntax", "SyntaxError"),
         line_of("math.sin(tilt)"): ("declaration", "math.sin"),
-        line_of("k = 1 /"): ("exception", "ZeroDivisionError"),
+        line_of("k = rows[2][0]"): ("exception", "IndexError"),
         line_of("momenta(p2=f"): ("exception", "its definition at line"),
         line_of("alpha_dto"): ("unknown symbol", "did you mean alpha_dot"),
         line_of("mass_matrix([[1, 0, 0], [0, 1, 0]]"): ("declaration", "2 x 3, expected 3 x 3"),

@@ -45,8 +45,9 @@ def yaw_inertia(tilt):
 
 f = yaw_inertia(alpha)
 
-# a Python division by zero
-k = 1 / (b.__class__ is None)
+# a plain Python error: an index out of range
+rows = [[1, 0], [0, 1]]
+k = rows[2][0]
 
 # uses a name whose definition failed above
 momenta(p2=f * theta_dot)

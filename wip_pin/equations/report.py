@@ -172,8 +172,14 @@ def report_to_table(report: EquationsReport) -> str:
     for r in report.results:
         if r.corrected:
             lines += ["", f"{r.id} (line {r.line}), corrected: {r.corrected}"]
-        if r.error is not None and r.error.traceback:
-            lines += ["", f"{report.path}, line {r.line}: {r.error.message}", r.error.traceback]
+    errors = [r for r in report.results if r.error is not None]
+    if errors:
+        lines += ["", "Statements that could not be checked:"]
+    for r in errors:
+        assert r.error is not None
+        lines.append(f"{report.path}:{r.line}: {r.error.category}: {r.error.message}")
+        if r.error.traceback:
+            lines.append(r.error.traceback)
     lines += ["", _conventions_text(report), summary_line(report)]
     return "\n".join(lines) + "\n"
 
