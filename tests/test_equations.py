@@ -340,3 +340,40 @@ def test_reports_are_written_atomically(capsys, tmp_path, monkeypatch):
         code, _, err = run(capsys, *argv)
         assert code == 2 and "No space left" in err and path.read_bytes() == old
     assert sorted(os.listdir(tmp_path)) == sorted(p.name for p in targets.values())
+
+
+PRINTED_FILE = """
+from wip_pin.equations import *
+from wip_pin.equations import accelerations, conventions, define, dt, identity
+
+conventions(track="full", wheel_angles="absolute", torque="reaction")
+h = define("h", (m_b + 2 * m_W) * r**2 + 2 * I_Wyy)
+f = define("f", 2 * I_Wzz + I_Bzz * cos(alpha) ** 2 + m_W * d**2 / 2 + (I_Bxx + m_b * b**2) * sin(alpha) ** 2
+           + d**2 / (2 * r**2) * I_Wyy)
+u1 = define("u1", r * (tau1 + tau2) / 2)
+identity(dt(p1), m_b * r * b * sin(alpha) * p2**2 / f**2 + u1, name="eqn:6")
+u2 = define("u2", r * (tau2 - tau1) / d)
+identity(dt(p2), -m_b * b * r * sin(alpha) * p2 * (p1 - r * m_b * b * cos(alpha) * alpha_dot) / (f * h) + u2,
+         name="eqn:7")
+identity(dt(p2), -m_b * b * r * sin(alpha) * p2 * (p1 + m_b * b * cos(alpha) * alpha_dot) / (f * h)
+         + d * (tau2 - tau1) / (2 * r), name="momentum_dyn2")
+identity(p2, (2 * I_Wzz + I_Bzz * cos(alpha) ** 2 + 2 * m_W * d**2 + (I_Bxx + m_b * b**2) * sin(alpha) ** 2
+              + d**2 / (2 * r**2) * I_Wyy) * theta_dot, name="I_theta")
+"""
+
+
+def test_the_papers_printed_slips_are_found_one_by_one(tmp_path):
+    """Each statement carries one of the paper's printed slips (docs/errata.md); the check finds each alone."""
+    path = tmp_path / "printed.py"
+    path.write_text(PRINTED_FILE)
+    report = check(path)
+    expected = {
+        "eqn:6": "u1 is off by a factor 2/r",  # errata: u_1 = tau1 + tau2, not r (tau1 + tau2) / 2
+        "eqn:7": "u2 is off by a factor d**2/(2*r**2)",  # errata: u_2 = d (tau2 - tau1) / (2 r)
+        "momentum_dyn2": "is off by a factor -r",  # errata: [p1 - r m_b b cos(alpha) alpha_dot]
+        "I_theta": "2*m_W*d**2*theta_dot is off by a factor 1/4",  # errata: m_W d^2 / 2
+    }
+    for name, text in expected.items():
+        result = report.result(name)
+        assert result.verdict == "fails" and text in result.diagnosis, (name, result.diagnosis)
+        assert result.corrected is not None and result.corrected_max_rel_residual < 1e-9

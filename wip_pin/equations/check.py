@@ -27,7 +27,13 @@ from dataclasses import dataclass, field, replace
 
 from wip_pin.engine.model import WipModel, load_wip
 from wip_pin.equations.declarations import Statement, StatementError
-from wip_pin.equations.diagnosis import Diagnosis, diagnose, linear_model_row, second_evaluation
+from wip_pin.equations.diagnosis import (
+    NO_SINGLE_CHANGE,
+    Diagnosis,
+    diagnose,
+    linear_model_row,
+    second_evaluation,
+)
 from wip_pin.equations.evaluation import Evaluation, component_residual, evaluate_component
 from wip_pin.equations.linearization import sample_perturbations
 from wip_pin.equations.loader import LoadedFile
@@ -78,6 +84,8 @@ class StatementResult:
     corrected_max_rel_residual: float | None = None
     #: Units (mass, length, time exponents) of each component, which set its scale.
     exponents: list = field(default_factory=list)
+    #: The reading the diagnosis was made under.
+    diagnosis_reading: EquationReading | None = None
 
     @property
     def id(self) -> str:
@@ -310,11 +318,37 @@ def _check_statement(result: StatementResult, conventions, main, unit_base, scal
         result.readings[reading] = computed[key]
 
 
+#: Readings a failing statement's diagnosis tries, in the order of their residual [-]: the closest
+#: reading is usually the user's, but a slip can make another reading closer by accident.
+DIAGNOSIS_READINGS = 3
+
+
 def _diagnose(result: StatementResult, main: Evaluation, second: Evaluation) -> None:
+    """The diagnosis under the closest readings (the first that corrects every failing component wins)."""
     statement = result.statement
     assert statement is not None
-    reading = result.best_reading
-    assert reading is not None
+    tried: list[EquationReading] = []
+    for reading in sorted(result.allowed, key=lambda r: result.readings[r]):
+        if any(representative(reading, result.fields) == representative(t, result.fields) for t in tried):
+            continue
+        tried.append(reading)
+        texts, corrected, worst = _diagnose_under(result, reading, main, second)
+        if len(tried) == 1 or (corrected and len(corrected) == len(texts)):
+            result.diagnosis = "; ".join(texts)
+            result.diagnosis_reading = reading
+            result.corrected, result.corrected_max_rel_residual = None, None
+            if corrected and len(corrected) == len(texts):
+                result.corrected = "; ".join(corrected)
+                result.corrected_max_rel_residual = worst
+                return
+        if len(tried) == DIAGNOSIS_READINGS:
+            return
+
+
+def _diagnose_under(result: StatementResult, reading: EquationReading, main: Evaluation, second: Evaluation):
+    """(texts, corrected forms, their worst residual) of the failing components under one reading."""
+    statement = result.statement
+    assert statement is not None
     values = main.values(reading, statement.domain)
     texts, corrected, worst = [], [], 0.0
     for component, units in zip(statement.components, result.exponents, strict=True):
@@ -329,15 +363,10 @@ def _diagnose(result: StatementResult, main: Evaluation, second: Evaluation) -> 
             texts.append(label + linear_model_row(statement, row, reading, main))
             continue
         if found is None:
-            texts.append(
-                label + "no single change of one term (a factor, a sign, a missing parameter term) explains it"
-            )
+            texts.append(label + NO_SINGLE_CHANGE)
             continue
         texts.append(label + found.text)
         if found.corrected:
             corrected.append(found.corrected)
             worst = max(worst, found.residual)
-    result.diagnosis = "; ".join(texts)
-    if corrected and len(corrected) == len(texts):
-        result.corrected = "; ".join(corrected)
-        result.corrected_max_rel_residual = worst
+    return texts, corrected, worst

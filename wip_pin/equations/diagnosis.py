@@ -171,28 +171,48 @@ def _state_part(term: Expr) -> Expr:
     return mul(*state) if state else Const(1.0)
 
 
+def _monomial_table() -> tuple[np.ndarray, np.ndarray]:
+    """(exponents (K, P), complexity (K, 2)) of every product of at most three parameters, powers -2..2.
+
+    Ordered by the number of parameters, then the sum of |powers|.
+    """
+    rows = []
+    for size in (1, 2, 3):
+        for chosen in itertools.combinations(range(len(PARAMETERS)), size):
+            for powers in itertools.product((1, 2, -1, -2), repeat=size):
+                row = np.zeros(len(PARAMETERS), dtype=np.int8)
+                row[list(chosen)] = powers
+                rows.append(row)
+    table = np.array(rows)
+    complexity = np.column_stack([np.count_nonzero(table, axis=1), np.abs(table).sum(axis=1)])
+    order = np.lexsort((complexity[:, 1], complexity[:, 0]))
+    return table[order], complexity[order]
+
+
+#: Every candidate parameter product (about 12 000), built once: the diagnosis matches fitted numbers
+#: against all of them for each term it tries (a Python loop over them took seconds per statement).
+_MONOMIALS, _MONOMIAL_COMPLEXITY = _monomial_table()
+_RATIONAL_VALUES = np.array([float(sign * f) for f in _RATIONALS for sign in (1, -1)])
+_RATIONAL_FRACTIONS = [sign * f for f in _RATIONALS for sign in (1, -1)]
+
+
 def _parameter_monomials(parameters: dict[str, float], target: float) -> list[Expr]:
     """Products k * prod p_i^e_i (at most three parameters, |e_i| <= 2) equal to ``target``, simplest first."""
     if target == 0.0 or not math.isfinite(target):
         return []
-    names = [n for n in PARAMETERS if parameters.get(n, 0.0) > 0.0]
-    logs = np.array([math.log(parameters[n]) for n in names])
-    found: list[tuple[tuple, Expr]] = []
-    exponents = (1, 2, -1, -2)
-    for size in (1, 2, 3):
-        for chosen in itertools.combinations(range(len(names)), size):
-            for powers in itertools.product(exponents, repeat=size):
-                value = math.exp(float(sum(logs[i] * e for i, e in zip(chosen, powers, strict=True))))
-                ratio = target / value
-                k = nice_number(ratio)
-                if k is None or k == 0:
-                    continue
-                factors = [power(Sym(names[i]), Const(float(e))) for i, e in zip(chosen, powers, strict=True)]
-                expr = mul(Const(float(k)), *factors)
-                complexity = (size, sum(abs(e) for e in powers), k.denominator + abs(k.numerator))
-                found.append((complexity, expr))
-        if len(found) > 0 and size >= 2:
-            break
+    values = np.array([parameters.get(n, 0.0) for n in PARAMETERS])
+    if np.any(values <= 0.0):
+        return []
+    products = np.exp(_MONOMIALS @ np.log(values))
+    ratio = target / products  # (K,): the rational each product would need
+    close = np.abs(ratio[:, None] - _RATIONAL_VALUES[None, :]) <= RECOGNITION_TOLERANCE * np.abs(ratio[:, None])
+    rows, which = np.nonzero(close)
+    found = []
+    for row, q in zip(rows.tolist(), which.tolist(), strict=True):
+        k = _RATIONAL_FRACTIONS[q]
+        factors = [power(Sym(PARAMETERS[i]), Const(float(e))) for i, e in enumerate(_MONOMIALS[row]) if e != 0]
+        key = (*_MONOMIAL_COMPLEXITY[row].tolist(), k.denominator + abs(k.numerator))
+        found.append((key, mul(Const(float(k)), *factors)))
     found.sort(key=lambda item: item[0])
     return [expr for _, expr in found]
 
@@ -243,6 +263,8 @@ def diagnose(
     residual = np.sum(arrays, axis=0)
     terms = component.terms
     sides = ["lhs"] * len(component.lhs) + ["rhs"] * len(component.rhs)
+    aliases = _user_aliases(component)
+    parameters = {name: float(values[name]) for name in PARAMETERS}
     # 1. one term scaled (sign, spurious, factor); a lone measured symbol (v, alpha_ddot...) is tried last
     order = sorted(range(len(terms)), key=lambda k: isinstance(terms[k], Sym))
     for k in order:
@@ -257,6 +279,15 @@ def diagnose(
         if not changed.terms:
             continue  # dropping the only term leaves 0 = 0, which says nothing
         ok = _holds_on_both(changed, reading, domain, main, second, exponents)
+        if ok is None and nice is None:  # a factor with units: a missing r, a b for a b^2...
+            for monomial in _parameter_monomials(parameters, kappa)[:MAX_MONOMIALS_TRIED]:
+                monomial = _rename(monomial, aliases)
+                changed = _replace_term(component, k, mul(monomial, terms[k]))
+                ok = _holds_on_both(changed, reading, domain, main, second, exponents)
+                if ok is not None:
+                    text = f"{to_text(terms[k])} is off by a factor {to_text(monomial)}: it should be "
+                    text += to_text(mul(monomial, terms[k]))
+                    return Diagnosis(text, changed, _equation_text(changed), ok)
         if ok is None:
             continue
         term_text = to_text(terms[k])
@@ -269,12 +300,10 @@ def diagnose(
             text = f"{term_text} is off by a factor {shown}: it should be {to_text(_scaled(terms[k], factor))}"
         return Diagnosis(text, changed, _equation_text(changed), ok)
     # 2. one term missing
-    aliases = _user_aliases(component)
     candidates: dict[str, tuple[Expr, str]] = {"1": (Const(1.0), "lhs")}
     for term, side in zip(terms, sides, strict=True):
         part = _state_part(term)
         candidates.setdefault(to_text(part), (part, side))
-    parameters = {name: float(values[name]) for name in PARAMETERS}
     for part, side in candidates.values():
         try:
             f = evaluate_term(part, values, n)
@@ -300,10 +329,43 @@ def diagnose(
                 text = f"a term is missing: {to_text(new_term)}" + (f" ({hint})" if hint else "")
                 return Diagnosis(text, changed, _equation_text(changed), ok)
         return _unrecognized_missing(component, part, side, sign * c)
-    return None
+    return _closest_change(component, reading, domain, main, exponents, order, evaluated.user, residual)
+
+
+#: A hint names the closest one-term change only when it divides the residual by at least this [-].
+HINT_REDUCTION = 10.0
+
+NO_SINGLE_CHANGE = "no single change of one term (a factor, a sign, a missing parameter term) explains it"
+
+
+def _closest_change(component, reading, domain, main, exponents, order, arrays, residual) -> Diagnosis | None:
+    """The one-term factor that reduces the residual most, as a hint (not a correction), or None."""
+    before = residual_of(component, reading, domain, main, exponents)
+    best: tuple[float, int, float] | None = None
+    for k in order:
+        t = arrays[k]
+        norm = float(np.dot(t, t))
+        if norm == 0.0:
+            continue
+        kappa = 1.0 - float(np.dot(residual, t)) / norm
+        changed = _replace_term(component, k, _scaled(component.terms[k], kappa) if kappa != 0.0 else None)
+        if not changed.terms:
+            continue
+        after = residual_of(changed, reading, domain, main, exponents)
+        if best is None or after < best[0]:
+            best = (after, k, kappa)
+    if best is None or best[0] * HINT_REDUCTION > before:
+        return None
+    after, k, kappa = best
+    text = (
+        f"{NO_SINGLE_CHANGE}; the closest is {to_text(component.terms[k])} times {kappa:.4g}, which leaves a "
+        f"residual of {after:.1e} (from {before:.1e})"
+    )
+    return Diagnosis(text, component, "", float("nan"))
 
 
 def _unrecognized_missing(component: Component, part: Expr, side: str, c: float) -> Diagnosis:
+    """A missing term that is a constant times a state factor, the constant not recognized."""
     text = (
         f"a term c*{to_text(part)} is missing on the {'left' if side == 'lhs' else 'right'}-hand side, with c = "
         f"{c:.6g} on this robot (not a simple product of the parameters: no corrected form)"

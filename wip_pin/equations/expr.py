@@ -470,7 +470,7 @@ def _text(e: Expr) -> tuple[str, int]:
     if isinstance(e, Mul):
         coefficient, factors = split_coefficient(e)
         numerator, denominator = [], []
-        for f in factors:
+        for f in _merged_powers(factors):
             if isinstance(f, Pow) and _is_const(f.exponent, -1.0):
                 denominator.append(f.base)
             elif isinstance(f, Pow) and isinstance(f.exponent, Const) and f.exponent.value < 0:
@@ -515,6 +515,36 @@ def _text(e: Expr) -> tuple[str, int]:
                 out += " + " + text
         return out, _PRECEDENCE["add"]
     raise TypeError(f"unknown node {type(e).__name__}")  # pragma: no cover
+
+
+def _merged_powers(factors: list[Expr]) -> list[Expr]:
+    """Repeated factors of a product as one power, for the text only: r*b*r -> r**2*b (in order of first use)."""
+    order: list[str] = []
+    bases: dict[str, Expr] = {}
+    exponents: dict[str, float] = {}
+    others: list[tuple[int, Expr]] = []
+    for f in factors:
+        base, exponent = (
+            (f.base, f.exponent.value) if isinstance(f, Pow) and isinstance(f.exponent, Const) else (f, 1.0)
+        )
+        if not isinstance(base, (Sym, Named, Func)):
+            others.append((len(order), f))
+            order.append("")
+            continue
+        key = to_text(base)
+        if key not in bases:
+            bases[key] = base
+            exponents[key] = 0.0
+            order.append(key)
+        exponents[key] += exponent
+    out: list[Expr] = []
+    pending = dict(others)
+    for i, key in enumerate(order):
+        if key == "":
+            out.append(pending[i])
+        elif exponents[key] != 0.0:
+            out.append(bases[key] if exponents[key] == 1.0 else Pow(bases[key], Const(exponents[key])))
+    return out
 
 
 def to_text(expr: Expr) -> str:

@@ -17,7 +17,8 @@ JSON (``schema_version`` 1) follows the paper report's schema
         "holds_under": [str],                      # "track/wheel_angles/torque/pitch/wheel1"
         "readings": [{track, wheel_angles, torque, pitch, wheel1, "allowed": bool,
                       "verdict": "holds" | "fails", "max_rel_residual": float}],
-        "diagnosis": str, "corrected": str | null, "corrected_max_rel_residual": float | null,
+        "diagnosis": str, "diagnosis_reading": {reading fields} | null,   # the reading it was made under
+        "corrected": str | null, "corrected_max_rel_residual": float | null,
         "dimensionally_consistent": bool | null,
         "term_units": [{"component": str, "declared": str, "terms": [str]}],   # declared: the units
                                                    # the component is measured in (the truth's, else most terms')
@@ -103,6 +104,7 @@ def entry_to_dict(result: StatementResult) -> dict:
         if error is None
         else [],
         "diagnosis": diagnosis_text(result),
+        "diagnosis_reading": result.diagnosis_reading.as_dict() if result.diagnosis_reading is not None else None,
         "corrected": result.corrected,
         "corrected_max_rel_residual": _finite(result.corrected_max_rel_residual),
         "dimensionally_consistent": result.dimensionally_consistent,
@@ -291,7 +293,8 @@ def _statement_markdown(report: EquationsReport, r: StatementResult) -> list[str
     )
     lines.append(f"- Holds under: {holds_under_text(r)}.")
     if r.verdict == "fails":
-        lines.append(f"- Diagnosis (reading {best.name if best else '-'}): {r.diagnosis}.")
+        under = r.diagnosis_reading.name if r.diagnosis_reading is not None else "-"
+        lines.append(f"- Diagnosis (reading {under}): {r.diagnosis}.")
     units = []
     for u in r.units:
         label = f"{u.component}: " if u.component else ""
