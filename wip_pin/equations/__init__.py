@@ -79,8 +79,10 @@ class UnknownSymbolError(ImportError):
 
 
 def __getattr__(name: str):
-    if name.startswith("__"):
-        raise AttributeError(name)
+    # An ImportError, not an AttributeError: for ``from wip_pin.equations import psi`` Python replaces an
+    # AttributeError by its own "cannot import name", and the user would lose the closest names.
+    if name.startswith("_"):
+        raise AttributeError(name)  # probes of private and special names behave as usual
     raise UnknownSymbolError(unknown_symbol_message(name), name=name)
 
 
