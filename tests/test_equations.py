@@ -377,3 +377,20 @@ def test_the_papers_printed_slips_are_found_one_by_one(tmp_path):
         result = report.result(name)
         assert result.verdict == "fails" and text in result.diagnosis, (name, result.diagnosis)
         assert result.corrected is not None and result.corrected_max_rel_residual < 1e-9
+
+
+def test_constraints_declared_together_are_checked_for_defining_D(tmp_path):
+    path = tmp_path / "constraints.py"
+    path.write_text(
+        "from wip_pin.equations import constraints, cos, d, phi1_dot, phi2_dot, r, sin, theta, theta_dot, "
+        "x_dot, y_dot\n"
+        "rolling = x_dot * cos(theta) + y_dot * sin(theta) - r * (phi1_dot + phi2_dot) / 2\n"
+        "lateral = -x_dot * sin(theta) + y_dot * cos(theta)\n"
+        "yaw = theta_dot - r * (phi2_dot - phi1_dot) / d\n"
+        "constraints(rolling, lateral, yaw, name='complete')\n"
+        "constraints(rolling, yaw, 2 * rolling - yaw, name='incomplete')\n"
+    )
+    report = check(path)
+    assert all(r.verdict == "holds" for r in report.results)
+    assert "rank 3, they define D" in report.result("complete.1").notes
+    assert "rank 2 of the 3" in report.result("incomplete.3").notes and "missing" in report.result("incomplete.3").notes

@@ -25,6 +25,8 @@ from collections import Counter
 from collections.abc import Callable
 from dataclasses import dataclass, field, replace
 
+import numpy as np
+
 from wip_pin.engine.model import WipModel, load_wip
 from wip_pin.equations.declarations import Statement, StatementError
 from wip_pin.equations.diagnosis import (
@@ -86,6 +88,8 @@ class StatementResult:
     exponents: list = field(default_factory=list)
     #: The reading the diagnosis was made under.
     diagnosis_reading: EquationReading | None = None
+    #: Further remarks (for constraints: whether those declared together define D).
+    notes: str = ""
 
     @property
     def id(self) -> str:
@@ -283,6 +287,7 @@ def run_equations_check(
             result.error = StatementError(statement.line, "evaluation", str(exc), id=statement.id)
         if progress is not None:
             progress(done + 1, total)
+    _constraint_ranks(results, main)
     results.sort(key=lambda r: (r.line, r.id))
     return EquationsReport(
         path=loaded.path,
@@ -316,6 +321,45 @@ def _check_statement(result: StatementResult, conventions, main, unit_base, scal
                 worst = max(worst, component_residual(evaluate_component(component, values, main.states), scale))
             computed[key] = worst
         result.readings[reading] = computed[key]
+
+
+#: Largest singular value ratio below which a constraint counts as dependent on the others [-]
+#: (rounding: ~1e-15; independent constraints of a physical robot: well above 1e-6).
+CONSTRAINT_RANK_TOLERANCE = 1e-10
+
+#: Codimension of D for a two-wheeled robot: three independent rolling constraints.
+CONSTRAINT_CODIMENSION = 3
+
+
+def _constraint_ranks(results: list[StatementResult], main: Evaluation) -> None:
+    """For each constraints() call, whether its constraints define D: their rank in the rates is 3."""
+    groups: dict[int, list[StatementResult]] = {}
+    for r in results:
+        if r.statement is not None and r.statement.kind == "constraint" and r.error is None:
+            groups.setdefault(r.statement.line, []).append(r)
+    for members in groups.values():
+        reading = members[0].best_reading or members[0].allowed[0]
+        values = main.values(reading, "TQ")
+        exprs = [
+            c.terms[0] if len(c.terms) == 1 else sum(c.terms[1:], c.terms[0])
+            for m in members
+            for c in m.statement.components
+        ]  # type: ignore[union-attr]
+        jacobian = values.rate_jacobian(exprs)  # (N, k, 6)
+        singular = np.linalg.svd(jacobian, compute_uv=False)
+        rank = int(np.min(np.sum(singular > CONSTRAINT_RANK_TOLERANCE * singular[:, :1], axis=1)))
+        vanish = all(m.verdict == "holds" for m in members)
+        if rank == CONSTRAINT_CODIMENSION and vanish:
+            note = f"with the other constraints declared with it: rank {rank}, they define D"
+        elif vanish:
+            note = (
+                f"the constraints declared with it have rank {rank} of the {CONSTRAINT_CODIMENSION} that define D: "
+                + ("a constraint is missing" if rank < CONSTRAINT_CODIMENSION else "")
+            )
+        else:
+            note = f"the constraints declared with it have rank {rank}; not all of them vanish on D"
+        for m in members:
+            m.notes = note
 
 
 #: Readings a failing statement's diagnosis tries, in the order of their residual [-]: the closest

@@ -19,7 +19,7 @@ JSON (``schema_version`` 1) follows the paper report's schema
                       "verdict": "holds" | "fails", "max_rel_residual": float}],
         "diagnosis": str, "diagnosis_reading": {reading fields} | null,   # the reading it was made under
         "corrected": str | null, "corrected_max_rel_residual": float | null,
-        "dimensionally_consistent": bool | null,
+        "dimensionally_consistent": bool | null, "notes": str,   # constraints: whether they define D
         "term_units": [{"component": str, "declared": str, "terms": [str]}],   # declared: the units
                                                    # the component is measured in (the truth's, else most terms')
         "error": {"category": str, "message": str, "traceback": str} | null}]}
@@ -109,6 +109,7 @@ def entry_to_dict(result: StatementResult) -> dict:
         "corrected_max_rel_residual": _finite(result.corrected_max_rel_residual),
         "dimensionally_consistent": result.dimensionally_consistent,
         "term_units": [{"component": u.component, "declared": u.expected, "terms": u.terms} for u in result.units],
+        "notes": result.notes,
         "error": None
         if error is None
         else {"category": error.category, "message": error.message, "traceback": error.traceback},
@@ -303,6 +304,8 @@ def _statement_markdown(report: EquationsReport, r: StatementResult) -> list[str
     consistent = r.dimensionally_consistent
     verdict = "not measured" if consistent is None else ("consistent" if consistent else "**inconsistent**")
     lines.append(f"- Units: {verdict} — " + "; ".join(units) + ".")
+    if r.notes:
+        lines.append(f"- Notes: {r.notes}.")
     lines.append("")
     if r.corrected:
         lines += [

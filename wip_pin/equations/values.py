@@ -158,7 +158,7 @@ class StateValues(Values):
         """Pinocchio's T - V, V zero upright [J]."""
         return self.true_kinetic_energy() - self.truth.V
 
-    def _rate_jacobian(self, speeds: list[Expr]) -> np.ndarray:
+    def rate_jacobian(self, speeds: list[Expr]) -> np.ndarray:
         """U (N, n, 6): d speed_i / d (user's) rate_k, the speeds being linear in the rates."""
         n_states = len(self.truth.sample)
 
@@ -195,7 +195,7 @@ class StateValues(Values):
         key = id(speeds)
         if key in self._mass_matrices:
             return self._mass_matrices[key]
-        U = self._rate_jacobian(speeds)
+        U = self.rate_jacobian(speeds)
         Pi = _convention_matrix(self.reading)
         basis = self.truth.S_body if len(speeds) == 3 else np.eye(6)
         W = np.matmul(np.matmul(U, Pi @ self.ctx.P), basis)  # speeds from the basis coordinates
