@@ -285,6 +285,7 @@ def run_equations_check(
                 _diagnose(result, main, second)
         except EvaluationError as exc:
             result.error = StatementError(statement.line, "evaluation", str(exc), id=statement.id)
+            result.error.source = loaded.line_text(statement.line)
         if progress is not None:
             progress(done + 1, total)
     _constraint_ranks(results, main)

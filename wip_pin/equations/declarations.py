@@ -126,6 +126,8 @@ class StatementError:
     message: str
     traceback: str = ""
     id: str = ""
+    #: The text of its line in the file.
+    source: str = ""
 
 
 @dataclass

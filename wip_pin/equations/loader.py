@@ -59,6 +59,12 @@ class LoadedFile:
     errors: list[StatementError] = field(default_factory=list)
     conventions: dict[str, str] = field(default_factory=dict)
     conventions_line: int | None = None
+    source: str = ""
+
+    def line_text(self, line: int) -> str:
+        """The text of a line of the file (stripped), or ""."""
+        lines = self.source.splitlines()
+        return lines[line - 1].strip() if 0 < line <= len(lines) else ""
 
 
 def read_source(path: str) -> str:
@@ -219,4 +225,10 @@ def load_equation_file(path: str) -> LoadedFile:
             path, "declares no statement (call identity(), accelerations(), mass_matrix()... see docs/equations.md)"
         )
     collector.errors.sort(key=lambda e: e.line)
-    return LoadedFile(path, collector.statements, collector.errors, collector.conventions, collector.conventions_line)
+    lines = source.splitlines()
+    for error in collector.errors:
+        if 0 < error.line <= len(lines):
+            error.source = lines[error.line - 1].strip()
+    return LoadedFile(
+        path, collector.statements, collector.errors, collector.conventions, collector.conventions_line, source
+    )

@@ -183,6 +183,8 @@ def report_to_table(report: EquationsReport) -> str:
         lines.append(f"{report.path}:{r.line}: {r.error.category}: {r.error.message}")
         if r.error.traceback:
             lines.append(r.error.traceback)
+        elif r.error.source:
+            lines.append("    " + r.error.source)
     lines += ["", _conventions_text(report), summary_line(report)]
     return "\n".join(lines) + "\n"
 
@@ -284,6 +286,8 @@ def _statement_markdown(report: EquationsReport, r: StatementResult) -> list[str
         lines += [f"**Could not be checked** ({r.error.category}): {r.error.message}", ""]
         if r.error.traceback:
             lines += ["```", r.error.traceback, "```", ""]
+        elif r.error.source and s is None:
+            lines += ["```python", r.error.source, "```", ""]
         return lines
     domain = {"D": "on D", "TQ": "on TQ", "upright": "to first order about upright"}[s.domain]
     lines += [f"### `{r.id}` — line {r.line}, {s.kind} ({domain})", "", "```python", s.text, "```", ""]
