@@ -394,3 +394,16 @@ def test_constraints_declared_together_are_checked_for_defining_D(tmp_path):
     assert all(r.verdict == "holds" for r in report.results)
     assert "rank 3, they define D" in report.result("complete.1").notes
     assert "rank 2 of the 3" in report.result("incomplete.3").notes and "missing" in report.result("incomplete.3").notes
+
+
+@pytest.mark.parametrize("robot", ["default", "segway"])
+def test_examples_on_each_test_robot(robot):
+    from robots import ROBOTS
+
+    params = ROBOTS[robot]()
+    case2 = run_equations_check(load_equation_file(str(EXAMPLES / "paper_case2.py")), params, states=STATES, seed=3)
+    assert all(r.verdict == "holds" for r in case2.results)
+    nxtway = run_equations_check(load_equation_file(str(EXAMPLES / "nxtway_gs.py")), params, states=STATES, seed=3)
+    failing = {r.id for r in nxtway.results if r.verdict != "holds"}
+    assert failing == {"phi equation", "state space (phi)"}
+    assert nxtway.result("phi equation").diagnosis.startswith("a term is missing: 2*I_Wzz*phi_ddot")
