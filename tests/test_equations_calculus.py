@@ -102,3 +102,26 @@ def test_unsupported_operations_say_what_to_do(make, message):
 def test_symbols_refuses_unknown_names():
     with pytest.raises(DeclarationError, match="no symbol 'psii'"):
         symbols(psi="psii")
+
+
+@pytest.mark.parametrize("n", [1, 2, 3, 4])
+def test_inverse_by_cofactors_is_numpys_inverse(n, rng):
+    from wip_pin.equations import inverse
+
+    values = random_values(rng, 7)
+    entries = [[(alpha + i + 2 * j) ** (1 + (i * j) % 2) + 3 * (i == j) for j in range(n)] for i in range(n)]
+    numeric = np.array(
+        [[evaluate(e, values) if not isinstance(e, (int, float)) else e for e in row] for row in entries]
+    )
+    numeric = np.moveaxis(np.broadcast_to(numeric, (n, n, 7)) if numeric.ndim == 3 else numeric, -1, 0)
+    got = np.array([[evaluate(e, values) for e in row] for row in inverse(entries)])
+    np.testing.assert_allclose(np.moveaxis(got, -1, 0), np.linalg.inv(numeric), rtol=1e-10, atol=1e-12)
+
+
+def test_inverse_refuses_what_it_cannot_invert():
+    from wip_pin.equations import inverse
+
+    with pytest.raises(DeclarationError, match="square matrix"):
+        inverse([[alpha, b], [b]])
+    with pytest.raises(DeclarationError, match="square matrix"):
+        inverse([[alpha] * 5] * 5)

@@ -12,7 +12,7 @@ declared with linearized(). Whether theta is measured from the vertical
 (absolute) or from the body (relative) is left open: the check finds it.
 """
 
-from wip_pin.equations import define, dt, linear_model, linearized, phi1, phi2, symbols, tau1, tau2
+from wip_pin.equations import define, dt, inverse, linear_model, linearized, phi1, phi2, symbols, tau1, tau2
 
 m, R, J_w, M, L, J_psi, J_phi, W, g = symbols(
     m="m_W", R="r", J_w="I_Wyy", M="m_b", L="b", J_psi="I_Byy", J_phi="I_Bzz", W="d", g="g"
@@ -30,13 +30,13 @@ linearized((m * W**2 / 2 + J_phi + J_w * W**2 / (2 * R**2)) * dt(dt(phi)), F_phi
 
 # The state-space model the NXTway-GS document derives from them (here with torque inputs): the pitch and
 # forward part, state (theta, psi, theta_dot, psi_dot), and the yaw part, state (phi, phi_dot).
-E11 = (2 * m + M) * R**2 + 2 * J_w
-E12 = M * L * R
-E22 = M * L**2 + J_psi
-det = E11 * E22 - E12**2
+E = [[(2 * m + M) * R**2 + 2 * J_w, M * L * R], [M * L * R, M * L**2 + J_psi]]  # the mass matrix of (theta, psi)
+E_inv = inverse(E)
+gravity = M * g * L  # the psi equation's stiffness: E [theta_ddot, psi_ddot] = [0, M g L psi] + [F_theta, F_psi]
+drive = [E_inv[0][0] - E_inv[0][1], E_inv[1][0] - E_inv[1][1]]  # F_theta = tau1 + tau2 = -F_psi
 linear_model(
-    A=[[0, 0, 1, 0], [0, 0, 0, 1], [0, -E12 * M * g * L / det, 0, 0], [0, E11 * M * g * L / det, 0, 0]],
-    B=[[0, 0], [0, 0], [(E22 + E12) / det, (E22 + E12) / det], [-(E11 + E12) / det, -(E11 + E12) / det]],
+    A=[[0, 0, 1, 0], [0, 0, 0, 1], [0, E_inv[0][1] * gravity, 0, 0], [0, E_inv[1][1] * gravity, 0, 0]],
+    B=[[0, 0], [0, 0], [drive[0], drive[0]], [drive[1], drive[1]]],
     state=[theta, psi, dt(theta), dt(psi)],
     name="state space (theta, psi)",
 )

@@ -4,7 +4,8 @@ from __future__ import annotations
 
 import difflib
 
-from wip_pin.equations.expr import Sym, function
+from wip_pin.equations.declarations import DeclarationError, define
+from wip_pin.equations.expr import Expr, Sym, as_expr, function
 from wip_pin.equations.symbols import SYMBOLS
 
 # parameters (floats for the robot checked)
@@ -65,3 +66,41 @@ def unknown_symbol_message(name: str) -> str:
         f"wip_pin.equations has no symbol {name!r}: {hint}map your own names onto wip_pin's with "
         f'symbols({name}="...") (the symbols are listed in docs/equations.md)'
     )
+
+
+#: Largest matrix inverse() writes out by cofactors (the expressions grow as n!).
+MAX_INVERSE_SIZE = 4
+
+
+def _determinant(rows: list[list]) -> Expr:
+    n = len(rows)
+    if n == 1:
+        return as_expr(rows[0][0])
+    total: Expr = as_expr(0)
+    for j in range(n):
+        minor = [row[:j] + row[j + 1 :] for row in rows[1:]]
+        term = as_expr(rows[0][j]) * _determinant(minor)
+        total = total + term if j % 2 == 0 else total - term
+    return total
+
+
+def inverse(matrix) -> list[list[Expr]]:
+    """The inverse of a small square matrix of expressions (n <= 4), by cofactors: exact, as expressions.
+
+    For deriving a state-space model from a mass matrix, e.g. ``inverse(M)`` in
+    x_ddot = M^-1 (F - K x); ``numpy.linalg.inv`` cannot invert expressions.
+    """
+    rows = [list(row) for row in matrix]
+    n = len(rows)
+    if n == 0 or n > MAX_INVERSE_SIZE or any(len(row) != n for row in rows):
+        raise DeclarationError(f"inverse(): a square matrix of size 1 to {MAX_INVERSE_SIZE} is expected")
+    det = define("det", _determinant(rows)) if n > 1 else as_expr(rows[0][0])
+    if n == 1:
+        return [[1 / det]]
+    out: list[list[Expr]] = [[as_expr(0)] * n for _ in range(n)]
+    for i in range(n):
+        for j in range(n):
+            minor = [row[:j] + row[j + 1 :] for k, row in enumerate(rows) if k != i]
+            cofactor = _determinant(minor) if (i + j) % 2 == 0 else -_determinant(minor)
+            out[j][i] = cofactor / det
+    return out
