@@ -37,6 +37,7 @@ from wip_pin.equations.diagnosis import (
     second_evaluation,
 )
 from wip_pin.equations.evaluation import Evaluation, component_residual, evaluate_component
+from wip_pin.equations.expr import add
 from wip_pin.equations.linearization import sample_perturbations
 from wip_pin.equations.loader import LoadedFile
 from wip_pin.equations.readings import (
@@ -48,7 +49,7 @@ from wip_pin.equations.readings import (
     representative,
 )
 from wip_pin.equations.symbols import fields_of
-from wip_pin.equations.values import EvaluationError
+from wip_pin.equations.values import EvaluationError, StateValues
 from wip_pin.exceptions import StateError
 from wip_pin.paper.check import UNIT_STATES, ZERO_TERM_FRACTION, check_sizes
 from wip_pin.paper.entry import HOLDS_TOLERANCE
@@ -341,11 +342,8 @@ def _constraint_ranks(results: list[StatementResult], main: Evaluation) -> None:
     for members in groups.values():
         reading = members[0].best_reading or members[0].allowed[0]
         values = main.values(reading, "TQ")
-        exprs = [
-            c.terms[0] if len(c.terms) == 1 else sum(c.terms[1:], c.terms[0])
-            for m in members
-            for c in m.statement.components
-        ]  # type: ignore[union-attr]
+        assert isinstance(values, StateValues)
+        exprs = [add(*c.terms) for m in members if m.statement is not None for c in m.statement.components]
         jacobian = values.rate_jacobian(exprs)  # (N, k, 6)
         singular = np.linalg.svd(jacobian, compute_uv=False)
         rank = int(np.min(np.sum(singular > CONSTRAINT_RANK_TOLERANCE * singular[:, :1], axis=1)))
