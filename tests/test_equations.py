@@ -407,3 +407,26 @@ def test_examples_on_each_test_robot(robot):
     failing = {r.id for r in nxtway.results if r.verdict != "holds"}
     assert failing == {"phi equation", "state space (phi)"}
     assert nxtway.result("phi equation").diagnosis.startswith("a term is missing: 2*I_Wzz*phi_ddot")
+
+
+def test_statements_declared_by_a_helper_or_a_loop_are_told_apart(tmp_path):
+    path = tmp_path / "helper.py"
+    path.write_text(
+        "from wip_pin.equations import identity, r, v, phi1_dot, phi2_dot\n"
+        "def rolling(scale):\n"
+        "    identity(scale * v, scale * r * (phi1_dot + phi2_dot) / 2)\n"
+        "rolling(1)\n"
+        "for k in (1, 2):\n"
+        "    identity(k * v, k * r * (phi1_dot + phi2_dot) / 2)\n"
+        "identity(v, 2 * v, name='named')\n"
+        "identity(v, v, name='named')\n"
+    )
+    report = check(path)
+    assert [(r.id, r.line, r.verdict) for r in report.results] == [
+        ("identity@4", 4, "holds"),
+        ("identity@5", 5, "holds"),
+        ("identity@5#2", 5, "holds"),
+        ("named", 7, "fails"),
+        ("error@8", 8, "error"),
+    ]
+    assert "exists already" in report.results[-1].error.message

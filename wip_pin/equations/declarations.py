@@ -142,14 +142,17 @@ class FileCollector:
     current_line: int = 0
 
     def line_of_call(self) -> int:
-        """The line of the user's file that is running (innermost user frame)."""
+        """The first line of the top-level statement of the user's file that is running.
+
+        A declaration made by a helper function of the file is reported at the
+        helper's call, which tells two calls apart; outside a loaded file (an
+        interactive session), the line of the innermost caller.
+        """
+        if self.current_line:
+            return self.current_line
         frame = inspect.currentframe()
-        while frame is not None:
-            if frame.f_code.co_filename == self.path:
-                # a top-level call spanning lines is reported at the first line of its statement
-                return self.current_line if frame.f_code.co_name == "<module>" else frame.f_lineno
-            frame = frame.f_back
-        return self.current_line
+        caller = frame.f_back.f_back if frame is not None and frame.f_back is not None else None
+        return caller.f_lineno if caller is not None else 0
 
     def add(self, kind: str, name: str | None, text: str, domain: str, components: list[Component], **extra) -> None:
         """Register a statement at the current line."""
@@ -157,7 +160,13 @@ class FileCollector:
         ident = name if name else f"{kind}@{line}"
         if name is not None and (not isinstance(name, str) or not name.strip()):
             raise DeclarationError(f"name={name!r}: a statement's name is a non-empty string")
-        if any(s.id == ident for s in self.statements):
+        taken = {s.id for s in self.statements}
+        if name is None:  # a helper function declaring from one line, called twice: number the repeats
+            base, count = ident, 1
+            while ident in taken:
+                count += 1
+                ident = f"{base}#{count}"
+        elif ident in taken:
             raise DeclarationError(f"a statement named {ident!r} exists already: names are unique")
         if all(not c.terms and c.truth is None for c in components):
             raise DeclarationError("the statement is 0 = 0: there is nothing to check")
