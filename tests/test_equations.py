@@ -430,3 +430,19 @@ def test_statements_declared_by_a_helper_or_a_loop_are_told_apart(tmp_path):
         ("error@8", 8, "error"),
     ]
     assert "exists already" in report.results[-1].error.message
+
+
+def test_linearized_claims_are_first_order_and_need_their_value_at_upright(tmp_path):
+    path = tmp_path / "first_order.py"
+    path.write_text(
+        "from wip_pin.equations import alpha, b, cos, g, linearized, m_b, sin\n"
+        "linearized(m_b * g * b * cos(alpha), m_b * g * b, name='cos is 1')\n"
+        "linearized(m_b * g * b * sin(alpha), m_b * g * b * alpha, name='sin is alpha')\n"
+        "linearized(m_b * g * b * cos(alpha), 0, name='not zero at upright')\n"
+        "linearized(m_b * g * b * sin(alpha), 2 * m_b * g * b * alpha, name='slope doubled')\n"
+    )
+    report = check(path)
+    assert [r.verdict for r in report.results] == ["holds", "holds", "fails", "fails"]
+    doubled = report.result("slope doubled").diagnosis  # either side's term, by 2 or 1/2, is one change
+    assert "m_b*g*b*sin(alpha) is off by a factor 2" in doubled or "alpha is off by a factor 1/2" in doubled
+    assert "does not hold at upright rest itself" in report.result("not zero at upright").diagnosis

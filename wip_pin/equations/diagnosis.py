@@ -47,7 +47,7 @@ from wip_pin.equations.readings import EquationReading
 from wip_pin.equations.symbols import PARAMETERS, SYMBOLS
 from wip_pin.equations.values import EvaluationError
 from wip_pin.exceptions import WipError
-from wip_pin.paper.entry import HOLDS_TOLERANCE
+from wip_pin.paper.entry import HOLDS_TOLERANCE, component_max_residual
 from wip_pin.paper.truth import sample_states
 from wip_pin.paper.units import characteristic_scale
 from wip_pin.robot.parameters import WipParameters
@@ -329,6 +329,12 @@ def diagnose(
                 text = f"a term is missing: {to_text(new_term)}" + (f" ({hint})" if hint else "")
                 return Diagnosis(text, changed, _equation_text(changed), ok)
         return _unrecognized_missing(component, part, side, sign * c)
+    if evaluated.constant is not None:
+        scale = characteristic_scale(exponents, *main.scales)
+        if component_max_residual(evaluated.constant, scale) >= HOLDS_TOLERANCE:
+            at_upright = float(np.max(np.abs(np.sum(evaluated.constant, axis=0))))
+            text = f"it does not hold at upright rest itself: its terms there add up to {at_upright:.6g}, not 0"
+            return Diagnosis(text, component, "", float("nan"))
     return _closest_change(component, reading, domain, main, exponents, order, evaluated.user, residual)
 
 
