@@ -446,3 +446,21 @@ def test_linearized_claims_are_first_order_and_need_their_value_at_upright(tmp_p
     doubled = report.result("slope doubled").diagnosis  # either side's term, by 2 or 1/2, is one change
     assert "m_b*g*b*sin(alpha) is off by a factor 2" in doubled or "alpha is off by a factor 1/2" in doubled
     assert "does not hold at upright rest itself" in report.result("not zero at upright").diagnosis
+
+
+def test_a_robot_the_symbols_cannot_describe_is_refused(capsys, tmp_path):
+    text = wip_pin.build_urdf(wip_pin.WipParameters.default())
+    body = '<origin xyz="0 0 0.2" rpy="0 0 0"/>\n      <mass value="1.5"/>'
+    assert text.count(body) == 1
+    urdf = tmp_path / "offset.urdf"
+    urdf.write_text(text.replace(body, body.replace('xyz="0 0 0.2"', 'xyz="0.02 0 0.2"')))  # COM off the axis
+    code, _, err = run(capsys, "check", "--equations", str(EXAMPLES / "nxtway_gs.py"), "--urdf", str(urdf))
+    assert code == 2 and "WipParameters expresses" in err and len(err.strip().splitlines()) == 1
+
+
+def test_a_urdf_of_an_expressible_robot_is_checked(capsys, tmp_path):
+    urdf = tmp_path / "wip.urdf"
+    urdf.write_text(wip_pin.build_urdf(wip_pin.WipParameters.default()))
+    code, out, _ = run(capsys, "check", "--equations", str(EXAMPLES / "paper_case2.py"), "--urdf", str(urdf),
+                       "--states", "100", "--quiet")  # fmt: skip
+    assert code == 0 and "15 hold, 0 fail" in out
