@@ -216,14 +216,18 @@ def test_console_entry_point_runs_a_file():
 
 
 def test_exact_linearization_agrees_with_the_engines_finite_differences(default_wip):
+    """The first-order nu_dot of the check against the LQR's finite-difference (A, B) (a second computation)."""
+    from wip_pin.engine.coordinates import V_PITCH
     from wip_pin.equations.linearization import LinearTruth, sample_perturbations
     from wip_pin.simulation.control import linearise_upright
 
-    A, B = LinearTruth(default_wip, sample_perturbations(4, 0)).state_matrices()
+    truth = LinearTruth(default_wip, sample_perturbations(64, 0))
     reference = linearise_upright(default_wip)
+    sample = truth.sample
+    state = np.column_stack([sample.dq[:, V_PITCH], sample.nu])  # (alpha, alpha_dot, v, theta_dot)
+    expected = (state @ reference.A.T + sample.tau @ reference.B.T)[:, 1:]
     # central differences with step 1e-5: truncation ~1e-8 relative (LINEARISATION_STEP's comment)
-    assert np.abs(A - reference.A).max() < 1e-6 * np.abs(reference.A).max()
-    assert np.abs(B - reference.B).max() < 1e-6 * np.abs(reference.B).max()
+    assert np.abs(truth.nu_dot("random") - expected).max() < 1e-6 * np.abs(expected).max()
 
 
 HESSIAN_FILE = """

@@ -117,19 +117,6 @@ class LinearTruth:
         rhs = (self.generalized_force(torque) - self.sample.dq @ self.dg.T) @ self.S
         return np.linalg.solve(self.K0, rhs.T).T
 
-    def state_matrices(self, torque: str = "random") -> tuple[np.ndarray, np.ndarray]:
-        """(A, B) of x = (alpha, alpha_dot, v, theta_dot), u = (tau_left, tau_right) (the engine's LQR state)."""
-        K_inv_ST = np.linalg.solve(self.K0, self.S.T)
-        A = np.zeros((4, 4))
-        A[0, 1] = 1.0
-        A[1:, 0] = -(K_inv_ST @ self.dg)[:, V_PITCH]
-        B_force = self.B.copy()
-        if torque == "random-no-reaction":
-            B_force[V_PITCH, :] += 1.0
-        B = np.zeros((4, 2))
-        B[1:, :] = K_inv_ST @ B_force
-        return A, B
-
 
 def upright_values(truth: LinearTruth, reading: EquationReading) -> UprightValues:
     """Every symbol at ``i h`` times its first-order value under ``reading`` (parameters real)."""
