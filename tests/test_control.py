@@ -142,9 +142,9 @@ def test_controller_clips_each_motor(default_wip):
     controller = design_lqr(default_wip, limit, SpeedProfile.constant(0.3, -0.2))
     nu_small = np.array([0.001, 0.3, -0.2])
     expected = -controller.gains @ np.array([0.001, nu_small[0], 0.0, 0.0])
-    assert np.max(np.abs(controller.torque(0.0, 0.001, nu_small) - expected)) < TORQUE_ROUNDING
+    assert np.max(np.abs(np.array(controller.torque(0.0, 0.001, *nu_small)) - expected)) < TORQUE_ROUNDING
     for alpha in (-1.0, 1.0):
-        tau = controller.torque(0.0, alpha, np.array([5.0 * alpha, 0.0, 3.0]))
+        tau = np.array(controller.torque(0.0, alpha, 5.0 * alpha, 0.0, 3.0))
         assert np.all(np.abs(tau) <= limit) and np.max(np.abs(tau)) == limit
 
 

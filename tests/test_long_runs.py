@@ -229,8 +229,9 @@ class OverflowingTorque:
 
     name = "overflow"
 
-    def torque(self, t, alpha, nu):
-        return np.full(2, OVERFLOWING_TORQUE if t > 0.01 else 0.0)
+    def torque(self, t, alpha, alpha_dot, forward_velocity, yaw_rate):
+        value = OVERFLOWING_TORQUE if t > 0.01 else 0.0
+        return (value, value)
 
     def describe(self):
         return {"name": self.name}

@@ -13,15 +13,11 @@ from wip_pin.engine.dynamics import compute_momentum_rates, compute_nonholonomic
 from wip_pin.robot.parameters import disc_inertia
 from wip_pin.simulation.control import LqrController, SpeedProfile, ZeroTorque, compute_torque_limit, design_lqr
 from wip_pin.simulation.invariants import MomentumEvaluator, compute_run_invariants
-from wip_pin.simulation.simulate import (
-    STATE_NAMES,
-    InitialState,
-    PinocchioReducedSystem,
-    SimulationError,
-    SimulationOptions,
-    build_time_grid,
-    simulate,
-)
+from wip_pin.engine.dynamics import compute_motor_power
+from wip_pin.simulation.closed_loop import ClosedLoop
+from wip_pin.simulation.integrators import build_time_grid
+from wip_pin.simulation.simulate import SimulationError, SimulationOptions, simulate
+from wip_pin.simulation.system import STATE_NAMES, InitialState, PinocchioMotion, PinocchioReducedSystem
 from wip_pin.simulation.trajectory import load_trajectory, save_trajectory
 
 #: Rounding-level agreement of two evaluations of the same formula [-]
@@ -121,9 +117,8 @@ def random_simulation_state(wip, rng):
 
 def test_configuration_matches_wip_configuration(wip, rng):
     system = PinocchioReducedSystem(wip)
-    for _ in range(50):
-        state = rng.uniform(-10, 10, size=len(STATE_NAMES))
-        q = system.configuration(state)
+    states = rng.uniform(-10, 10, size=(50, len(STATE_NAMES)))
+    for state, q in zip(states, system.configurations(states), strict=True):
         expected = wip.configuration(*state[:6])
         assert np.max(np.abs(q - expected)) < ROUNDING
         assert abs(q[2] ** 2 + q[3] ** 2 - 1.0) < ROUNDING
@@ -132,20 +127,45 @@ def test_configuration_matches_wip_configuration(wip, rng):
 def test_reconstruction_matches_pinocchio_rates(wip, rng):
     """(x, y, theta, alpha, phi)_dot of the state = P(q) v from wip_pin.engine.coordinates, a second derivation."""
     system = PinocchioReducedSystem(wip)
+    motion = PinocchioMotion(wip)
     for _ in range(50):
         state, q, v, tau = random_simulation_state(wip, rng)
-        derivative = system.derivative(state, tau)
+        derivative = system.derivative(state.tolist(), *tau.tolist(), motion)
         expected = rates_from_velocity(wip.layout, q, v)
-        assert relative_difference(derivative[:6], expected) < ROUNDING
+        assert relative_difference(np.array(derivative[:6]), expected) < ROUNDING
+        assert np.max(np.abs(motion.q - wip.configuration(*state[:6]))) < ROUNDING
+        assert relative_difference(motion.v, v) < ROUNDING
 
 
 def test_accelerations_match_the_constrained_dynamics(wip, rng):
     system = PinocchioReducedSystem(wip)
+    motion = PinocchioMotion(wip)
     for _ in range(50):
         state, q, v, tau = random_simulation_state(wip, rng)
-        derivative = system.derivative(state, tau)
+        derivative = system.derivative(state.tolist(), *tau.tolist(), motion)
         expected = wip_pin.compute_constrained_dynamics(wip, q, v, tau).nu_dot
-        assert relative_difference(derivative[6:], expected) < ROUNDING
+        assert relative_difference(np.array(derivative[6:]), expected) < ROUNDING
+
+
+def test_closed_loop_field_is_the_engine_functions_put_together(wip, rng):
+    """The field against a slow reference: the controller, the projection, P(q) v, the motor power, p_dot."""
+    controller = design_lqr(wip, compute_torque_limit(wip), SpeedProfile((0.0, 1.0), (0.0, 0.4), (0.0, 0.3)))
+    field = ClosedLoop(wip, PinocchioReducedSystem(wip), controller)
+    for _ in range(30):
+        state, q, v, _ = random_simulation_state(wip, rng)
+        t = float(rng.uniform(0.0, 1.5))
+        tau = np.array(controller.torque(t, state[3], *state[6:9]))
+        expected = np.concatenate(
+            [
+                rates_from_velocity(wip.layout, q, v),
+                wip_pin.compute_constrained_dynamics(wip, q, v, tau).nu_dot,
+                [compute_motor_power(wip, v, tau)],
+                compute_momentum_rates(wip, q, v, tau),
+            ]
+        )
+        y = [*state.tolist(), *rng.normal(size=3).tolist()]  # the quadratures do not feed back
+        assert relative_difference(np.array(field(t, y)), expected) < ROUNDING
+    assert field.evaluations == 30
 
 
 def test_lean_momenta_match_the_core_functions(wip, rng):
@@ -310,40 +330,36 @@ class MomentumFormSystem:
     """
 
     name = "momentum_form"
+    state_names = ("x", "y", "theta", "alpha", "phi_left", "phi_right", "alpha_dot", "p1", "p2")
 
     def __init__(self, wip):
         self.inner = PinocchioReducedSystem(wip)
         self.momentum = MomentumEvaluator(wip)
         self.S = wip.reduced_dynamics.S
         self.wip = wip
+        self.data = wip.model.createData()
 
     def _nu(self, state):
-        q = self.configuration(state)
-        coupling = self.momentum.G_T @ pin.crba(self.wip.model, self.wip.data, q) @ self.S  # (2, 3)
-        rhs = state[7:9] - coupling[:, 0] * state[6]
+        q = self.wip.configuration(*state[:6])
+        coupling = self.momentum.G_T @ pin.crba(self.wip.model, self.data, q) @ self.S  # (2, 3)
+        rhs = np.array(state[7:9]) - coupling[:, 0] * state[6]
         v_and_yaw = np.linalg.solve(coupling[:, 1:], rhs)
         return q, np.array([state[6], v_and_yaw[0], v_and_yaw[1]])
 
     def initial_state(self, initial):
         s = self.inner.initial_state(initial)
-        q = self.inner.configuration(s)
-        p = self.momentum.momenta(q, self.S @ s[6:])
-        return np.concatenate([s[:7], p])
+        q = self.wip.configuration(*s[:6])
+        p = self.momentum.momenta(q, self.S @ np.array(s[6:]))
+        return [*s[:7], *p.tolist()]
 
-    def derivative(self, state, tau):
+    def body_state(self, state):
+        return (state[3], *self._nu(state)[1].tolist())
+
+    def derivative(self, state, tau_left, tau_right, motion):
         q, nu = self._nu(state)
-        inner = self.inner.derivative(np.concatenate([state[:6], nu]), tau)
-        p_dot = self.momentum.rates(q, self.S @ nu, tau)
-        return np.concatenate([inner[:7], p_dot])
-
-    def pitch(self, state):
-        return float(state[3])
-
-    def reduced_velocity(self, state):
-        return self._nu(state)[1]
-
-    def configuration(self, state, out=None):
-        return self.inner.configuration(np.concatenate([state[:6], [0.0, 0.0, 0.0]]), out)
+        inner = self.inner.derivative([*state[:6], *nu.tolist()], tau_left, tau_right, motion)
+        p_dot = self.momentum.rates(q, self.S @ nu, np.array([tau_left, tau_right]))
+        return [*inner[:7], *p_dot.tolist()]
 
 
 def test_a_second_right_hand_side_plugs_in_and_agrees(swinging_wip):
@@ -362,8 +378,8 @@ class NanAfter:
     def __init__(self, t):
         self.t = t
 
-    def torque(self, t, alpha, nu):
-        return np.full(2, np.nan) if t > self.t else np.zeros(2)
+    def torque(self, t, alpha, alpha_dot, forward_velocity, yaw_rate):
+        return (math.nan, math.nan) if t > self.t else (0.0, 0.0)
 
     def describe(self):
         return {"name": self.name}
@@ -405,3 +421,44 @@ def test_bad_options_raise_wip_errors_naming_the_field(make, field):
 def test_bad_initial_states_are_refused(default_wip, initial, field):
     with pytest.raises(wip_pin.StateError, match=field):
         simulate(default_wip, initial, SimulationOptions(1.0))
+
+
+#: An off-axis wheel centre of mass [m]: gravity then pairs with the rolling
+#: generator, by m_wheel g 0.01 ~ 0.02 N m on the default robot.
+WHEEL_COM_OFFSET = 0.01
+
+
+def test_momentum_rates_keep_gravity_where_its_pairing_does_not_vanish(default_wip, rng):
+    """Symmetric robot: G^T g = 0; off-axis wheel centre of mass: it is not, and both rates match the engine's."""
+    text = wip_pin.build_urdf(wip_pin.WipParameters.default())
+    marker = '<link name="left_wheel">\n    <inertial>\n      <origin xyz="0 0 0" rpy="0 0 0"/>'
+    assert marker in text
+    unbalanced = wip_pin.load_wip(text.replace(marker, marker.replace('xyz="0 0 0"', f'xyz="{WHEEL_COM_OFFSET} 0 0"')))
+    for wip, vanishes in ((default_wip, True), (unbalanced, False)):
+        evaluator = MomentumEvaluator(wip)
+        assert evaluator.gravity_pairing_vanishes is vanishes
+        gravity_pairing = 0.0
+        for _ in range(30):
+            q, v, tau = random_state(wip, rng)
+            assert relative_difference(evaluator.rates(q, v, tau), compute_momentum_rates(wip, q, v, tau)) < ROUNDING
+            gravity = pin.computeGeneralizedGravity(wip.model, wip.model.createData(), q)
+            gravity_pairing = max(gravity_pairing, float(np.max(np.abs(evaluator.G_T @ gravity))))
+        assert (gravity_pairing < ROUNDING) is vanishes
+
+
+def test_any_controller_with_the_protocol_runs_and_its_torques_are_stored(wip):
+    class Proportional:
+        name = "proportional"
+
+        def torque(self, t, alpha, alpha_dot, forward_velocity, yaw_rate):
+            return (2.0 * alpha + 0.1 * alpha_dot, 2.0 * alpha - 0.1 * yaw_rate)
+
+        def describe(self):
+            return {"name": self.name}
+
+    controller = Proportional()
+    run = simulate(wip, InitialState(alpha=0.05), SimulationOptions(0.2, dt=1e-3), controller)
+    assert run.metadata["controller"] == {"name": "proportional"}
+    for k in (0, len(run) // 2, len(run) - 1):
+        expected = controller.torque(run.time[k], run.q_paper[k, 3], *run.nu[k])
+        assert np.array_equal(run.tau[k], expected)

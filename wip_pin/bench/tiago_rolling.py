@@ -16,7 +16,8 @@ orthonormal basis of their span (SVD): A (k x nv), A v = 0.
 :class:`wip_pin.engine.dynamics.ReducedDynamics` for such a model: when A does not
 depend on q and the drift A_dot v vanishes (a planar root joint with the
 wheels on the base, as on TIAGo's differential-drive base), the constrained
-dynamics is one ``pin.forwardDynamics`` KKT solve with the constant A.
+dynamics is one KKT solve with the constant A
+(:func:`wip_pin.engine.kkt.compute_constrained_accelerations`).
 :func:`compute_projected_accelerations` is the second path, the explicit
 projection S^T M S nu_dot = S^T (tau - h) on an orthonormal basis S of
 ker A.
@@ -30,6 +31,7 @@ from pathlib import Path
 import numpy as np
 import pinocchio as pin
 
+from wip_pin.engine.kkt import compute_constrained_accelerations
 from wip_pin.exceptions import ConstraintError, UrdfError
 
 #: Singular values of the stacked contact rows below this fraction of the
@@ -182,14 +184,12 @@ class RollingDynamics:
         """Joint acceleration (nv,) at (q, v in ker A, generalized force tau).
 
         The KKT solve reads M and h from data: ``crba`` and
-        ``nonLinearEffects`` compute just those (the q, v overload of
-        ``forwardDynamics`` runs ``computeAllTerms``; see
-        :class:`wip_pin.engine.dynamics.ReducedDynamics`).
+        ``nonLinearEffects`` compute just those.
         """
         model, data = self.model, self.data
         pin.crba(model, data, q)
         pin.nonLinearEffects(model, data, q, v)
-        return pin.forwardDynamics(model, data, tau, self.A, self._zero_drift, 0.0)
+        return compute_constrained_accelerations(model, data, tau, self.A, self._zero_drift)
 
 
 def example_robot_data_dir() -> Path:

@@ -84,10 +84,6 @@ def relative_wheel_angle(alpha: float, phi_absolute: float) -> float:
     return phi_absolute - alpha
 
 
-def _wrap(angle: float) -> float:
-    return math.atan2(math.sin(angle), math.cos(angle))
-
-
 def _check_coordinates(**values: float) -> None:
     """Raise :class:`StateError` naming the first coordinate that is not a finite real number."""
     for name, value in values.items():
@@ -95,6 +91,41 @@ def _check_coordinates(**values: float) -> None:
             raise StateError(name, value, "a real number [m or rad]")
         if not math.isfinite(float(value)):
             raise StateError(name, value, "a finite number [m or rad]")
+
+
+def build_configurations(
+    layout: CoordinateLayout, coordinates: np.ndarray, wheel_angles: str = "relative"
+) -> np.ndarray:
+    """Pinocchio configurations from the paper's coordinates, one state per row.
+
+    Args:
+        layout: The model's coordinate layout.
+        coordinates: (N, 6) rows (x [m], y [m], theta, alpha, phi1, phi2 [rad]);
+            phi1 is the left wheel. Angles are any real numbers.
+        wheel_angles: ``relative`` or ``absolute`` (see module docstring).
+
+    Returns:
+        q (N, nq), with every cos/sin pair on the unit circle (numpy's cos
+        and sin, which equal ``math.cos``/``math.sin`` to the last bit).
+
+    Raises:
+        ChoiceError: For an unknown ``wheel_angles`` convention.
+    """
+    check_wheel_angles(wheel_angles)
+    coordinates = np.asarray(coordinates, dtype=float).reshape(-1, 6)
+    alpha = coordinates[:, 3]
+    q = np.empty((coordinates.shape[0], layout.nq))
+    q[:, Q_X], q[:, Q_Y] = coordinates[:, 0], coordinates[:, 1]
+    q[:, Q_COS_THETA], q[:, Q_SIN_THETA] = np.cos(coordinates[:, 2]), np.sin(coordinates[:, 2])
+    q[:, Q_ALPHA] = alpha
+    for k, (index, size) in enumerate(zip(layout.wheel_q, layout.wheel_nq, strict=True)):
+        angle = coordinates[:, 4 + k]
+        relative = relative_wheel_angle(alpha, angle) if wheel_angles == "absolute" else angle
+        if size == 2:
+            q[:, index], q[:, index + 1] = np.cos(relative), np.sin(relative)
+        else:
+            q[:, index] = relative
+    return q
 
 
 def build_configuration(
@@ -107,7 +138,7 @@ def build_configuration(
     phi_right: float = 0.0,
     wheel_angles: str = "relative",
 ) -> np.ndarray:
-    """Pinocchio configuration from the paper's coordinates.
+    """Pinocchio configuration from the paper's coordinates: :func:`build_configurations` of one state.
 
     Args:
         layout: The model's coordinate layout.
@@ -132,35 +163,39 @@ def build_configuration(
         finite = False
     if not finite:
         _check_coordinates(x=x, y=y, theta=theta, alpha=alpha, phi_left=phi_left, phi_right=phi_right)
+    return build_configurations(layout, np.array([[x, y, theta, alpha, phi_left, phi_right]]), wheel_angles)[0]
+
+
+def paper_configurations(layout: CoordinateLayout, q: np.ndarray, wheel_angles: str = "relative") -> np.ndarray:
+    """The paper's (x, y, theta, alpha, phi1, phi2) of every row of q (N, nq) -> (N, 6).
+
+    Angles (theta and the wheel angles) are wrapped to (-pi, pi]. The angles
+    come from ``math.atan2`` mapped over the columns: numpy's vectorised
+    arctan2 differs from it in the last bit for some inputs, and a trajectory
+    file's q_paper is read back against this map.
+    """
     check_wheel_angles(wheel_angles)
-    q = np.zeros(layout.nq)
-    q[Q_X], q[Q_Y] = x, y
-    q[Q_COS_THETA], q[Q_SIN_THETA] = math.cos(theta), math.sin(theta)
-    q[Q_ALPHA] = alpha
-    for angle, index, size in zip((phi_left, phi_right), layout.wheel_q, layout.wheel_nq, strict=True):
-        relative = relative_wheel_angle(alpha, angle) if wheel_angles == "absolute" else angle
-        if size == 2:
-            q[index], q[index + 1] = math.cos(relative), math.sin(relative)
-        else:
-            q[index] = relative
-    return q
+    atan2, sin, cos = math.atan2, math.sin, math.cos
+    q = np.asarray(q, dtype=float).reshape(-1, layout.nq)
+    columns = q.T.tolist()
+    out = np.empty((q.shape[0], 6))
+    out[:, 0], out[:, 1], out[:, 3] = q[:, Q_X], q[:, Q_Y], q[:, Q_ALPHA]
+    out[:, 2] = list(map(atan2, columns[Q_SIN_THETA], columns[Q_COS_THETA]))
+    alpha = columns[Q_ALPHA]
+    for k, (index, size) in enumerate(zip(layout.wheel_q, layout.wheel_nq, strict=True)):
+        relative = list(map(atan2, columns[index + 1], columns[index])) if size == 2 else columns[index]
+        if wheel_angles == "absolute":
+            relative = list(map(absolute_wheel_angle, alpha, relative))
+        out[:, 4 + k] = list(map(atan2, map(sin, relative), map(cos, relative)))
+    return out
 
 
 def paper_configuration(layout: CoordinateLayout, q: np.ndarray, wheel_angles: str = "relative") -> np.ndarray:
-    """The paper's (x, y, theta, alpha, phi1, phi2) from a Pinocchio q.
+    """The paper's (x, y, theta, alpha, phi1, phi2) from a Pinocchio q: :func:`paper_configurations` of one row.
 
     Angles (theta and the wheel angles) are wrapped to (-pi, pi].
     """
-    check_wheel_angles(wheel_angles)
-    alpha = float(q[Q_ALPHA])
-    out = np.empty(6)
-    out[0], out[1] = q[Q_X], q[Q_Y]
-    out[2] = math.atan2(q[Q_SIN_THETA], q[Q_COS_THETA])
-    out[3] = alpha
-    for k, (index, size) in enumerate(zip(layout.wheel_q, layout.wheel_nq, strict=True)):
-        relative = math.atan2(q[index + 1], q[index]) if size == 2 else float(q[index])
-        out[4 + k] = _wrap(absolute_wheel_angle(alpha, relative)) if wheel_angles == "absolute" else _wrap(relative)
-    return out
+    return paper_configurations(layout, q, wheel_angles)[0]
 
 
 def rates_matrix(layout: CoordinateLayout, q: np.ndarray, wheel_angles: str = "relative") -> np.ndarray:

@@ -15,15 +15,15 @@ Projection on D (v = S nu, a = S nu_dot + S_dot nu):
 
     S^T M S nu_dot = S^T (B tau - h - M S_dot nu).
 
-The second, independent path is Pinocchio's own KKT solve
-(``pin.forwardDynamics`` with J = A and the drift A_dot v).
+The second, independent path is the KKT solve with J = A and the drift
+A_dot v (:mod:`wip_pin.engine.kkt`).
 """
 
 from __future__ import annotations
 
 import array
 import math
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -36,6 +36,7 @@ from wip_pin.engine.constraints import (
     selection_matrix,
 )
 from wip_pin.engine.coordinates import Q_ALPHA
+from wip_pin.engine.kkt import compute_constrained_accelerations
 from wip_pin.engine.model import WipModel
 from wip_pin.exceptions import ConstraintError, StateError
 
@@ -138,11 +139,13 @@ def compute_constrained_dynamics(
 
 
 def compute_kkt_dynamics(wip: WipModel, q: np.ndarray, v: np.ndarray, tau: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Accelerations and constraint forces from Pinocchio's KKT solve.
+    """Accelerations and constraint forces from the KKT system, a second path beside the projection.
 
-    ``pin.forwardDynamics(model, data, q, v, B tau, A, A_dot v, 0)``: an
-    independent second path (Cholesky of M and of the Delassus matrix),
-    undamped because A has full row rank.
+    M and h from ``pin.crba`` and ``pin.nonLinearEffects``, the drift A_dot v
+    from :func:`compute_constraint_drift`, then
+    :func:`wip_pin.engine.kkt.compute_constrained_accelerations` (Pinocchio's
+    KKT solve: Cholesky of M and of the Delassus matrix). The multipliers
+    solve A A^T lambda = A (M a + h - B tau).
 
     Returns:
         (a (nv,), lambda (3,)) with the sign convention of
@@ -154,8 +157,12 @@ def compute_kkt_dynamics(wip: WipModel, q: np.ndarray, v: np.ndarray, tau: np.nd
     A = compute_constraint_matrix(wip, q)
     drift = compute_constraint_drift(wip, q, v)
     generalized_tau = wip.actuation_matrix() @ np.asarray(tau, dtype=float)
-    a = pin.forwardDynamics(model, data, q, v, generalized_tau, A, drift, 0.0)
-    return np.array(a), np.array(data.lambda_c)
+    M = pin.crba(model, data, q)
+    h = pin.nonLinearEffects(model, data, q, v)
+    a = compute_constrained_accelerations(model, data, generalized_tau, A, drift)
+    M = np.triu(M) + np.triu(M, 1).T
+    multipliers = np.linalg.solve(A @ A.T, A @ (M @ a + h - generalized_tau))
+    return a, multipliers
 
 
 def compute_reduced_mass_matrix(
@@ -233,20 +240,15 @@ class ReducedDynamics:
 
     For loops (simulation, sweeps). In Pinocchio's velocity coordinates the
     rolling constraints of a WIP do not depend on q, so A and S are constant
-    and the drift A_dot v vanishes: the constrained dynamics is Pinocchio's
-    KKT solve with J = A and zero drift (Cholesky of M, then of the Delassus
-    matrix A M^-1 A^T), and nu_dot = E a picks (alpha_ddot, v_dot,
-    theta_ddot) out of the joint acceleration a = S nu_dot. The solve reads
-    only M and h = nle(q, S nu): they come from ``pin.crba`` and
-    ``pin.nonLinearEffects``, then ``pin.forwardDynamics(model, data, B tau,
-    A, 0, 0)`` (the overload that takes them from data); the overload with q
-    and v runs ``computeAllTerms`` (Jacobians, centre of mass, energies as
-    well) and costs 1.8 pin.aba where this costs 1.5 (tests compare both).
-    The projection S^T M S nu_dot = S^T (B tau - h) written in Python costs
-    3.5 (two Pinocchio calls, the 3 x 3 products and solve; see
-    ``docs/performance.md``). The constancy is not assumed: the constructor
-    checks A(q) and the drift at sample states and refuses the model
-    otherwise; tests compare this evaluator with the projection
+    and the drift A_dot v vanishes: the constrained dynamics is the KKT
+    solve with J = A and zero drift
+    (:func:`wip_pin.engine.kkt.compute_constrained_accelerations`), which
+    reads M and h = nle(q, S nu) from this evaluator's own Pinocchio data
+    after ``pin.crba`` and ``pin.nonLinearEffects``, and nu_dot = E a picks
+    (alpha_ddot, v_dot, theta_ddot) out of the joint acceleration a = S
+    nu_dot. The constancy is not assumed: the constructor checks A(q) and
+    the drift at sample states and refuses the model otherwise; tests
+    compare this evaluator with the projection
     :func:`compute_constrained_dynamics`.
 
     Args:
@@ -266,7 +268,9 @@ class ReducedDynamics:
 
     def __init__(self, wip: WipModel, samples: int = 6, seed: int = 0):
         self.wip = wip
-        self.model, self.data = wip.model, wip.data
+        self.model = wip.model
+        #: This evaluator's own Pinocchio data.
+        self.data = wip.model.createData()
         q0 = wip.configuration()
         A0 = compute_constraint_matrix(wip, q0)
         rng = np.random.default_rng(seed)
@@ -285,64 +289,39 @@ class ReducedDynamics:
                 )
         self.A = np.ascontiguousarray(A0)
         self.S = compute_distribution_basis(wip, q0, "body")
-        self.S_T = np.ascontiguousarray(self.S.T)
-        self.S_T_B = self.S_T @ wip.actuation_matrix()
         # nu = E v with E a selection matrix: the indices it picks
         E = selection_matrix(wip, "body")
         self._nu_index = np.array([int(np.flatnonzero(row)[0]) for row in E])
-        self._nu_slots = tuple(int(i) for i in self._nu_index)
-        self._wheel_slots = tuple(int(i) for i in wip.layout.wheel_v)
-        #: Pinocchio velocity S nu of the last evaluation (a reused buffer: copy it to keep it).
-        self.velocity = np.zeros(wip.model.nv)
-        # reused buffers of the hot path (Pinocchio copies its inputs' values); those written
-        # float by float are numpy views of array.array buffers, whose items take floats directly
+        # buffers of the evaluation, private to this evaluator (Pinocchio copies its inputs'
+        # values); those written float by float are numpy views of array.array buffers
         self._q_values = array.array("d", q0.tolist())
         self._q = np.frombuffer(self._q_values)
         self._nu_values = array.array("d", bytes(8 * 3))
         self._nu = np.frombuffer(self._nu_values)
-        self._tau_values = array.array("d", bytes(8 * 2))
-        self._tau = np.frombuffer(self._tau_values)
-        self._generalized_torque = np.zeros(wip.model.nv)
-        left, right = self._wheel_slots
-        # B tau as one slice assignment when the wheels are adjacent, in order
-        self._wheel_slice = slice(left, left + 2) if right == left + 1 else None
-        self._zero_drift = np.zeros(A0.shape[0])
         lo, hi = wip.clear_tilt_range()
         self._clear_tilt = (lo + CLEAR_TILT_MARGIN, hi - CLEAR_TILT_MARGIN)
         self.accelerations = self._bind_accelerations()
 
-    def _bind_accelerations(self) -> Callable[[np.ndarray, np.ndarray, np.ndarray], np.ndarray]:
-        """The evaluator as a closure over its constants and buffers.
+    def _bind_accelerations(self) -> Callable[[np.ndarray, np.ndarray, Sequence[float]], np.ndarray]:
+        """The evaluator as a closure over its constants and buffers (local names: no attribute look-ups)."""
+        model, data, S_dot, A, nu_index = self.model, self.data, self.S.dot, self.A, self._nu_index
+        velocity = np.zeros(model.nv)
+        generalized_torque = np.zeros(model.nv)  # B tau: the motors act on the wheel joints only
+        left, right = (int(i) for i in self.wip.layout.wheel_v)
+        if abs(right - left) != 1:  # nv = 6 leaves the wheels the last two slots, in either order
+            raise ConstraintError(f"the wheel joints are not adjacent in v (slots {left}, {right})")
+        wheel_torques = generalized_torque[left :: right - left][:2]  # a view, written in place
+        zero_drift = np.zeros(A.shape[0])
+        crba, nonlinear_effects, solve = pin.crba, pin.nonLinearEffects, compute_constrained_accelerations
 
-        A plain function with local names: the attribute look-ups and the
-        bound-method call of a method cost 0.1-0.2 us, 5 % of a call.
-        """
-        model, data, S_dot, v = self.model, self.data, self.S.dot, self.velocity
-        A, zero_drift, nu_index = self.A, self._zero_drift, self._nu_index
-        generalized, wheel_slice, (left, right) = self._generalized_torque, self._wheel_slice, self._wheel_slots
-        # B tau: a view of the two wheel slots when they are adjacent, in order
-        wheel_torques = generalized[wheel_slice if wheel_slice is not None else slice(left, left + 2)]
-        crba, nonlinear_effects, forward_dynamics = pin.crba, pin.nonLinearEffects, pin.forwardDynamics
-
-        def accelerations(q: np.ndarray, nu: np.ndarray, tau: np.ndarray) -> np.ndarray:
+        def accelerations(q: np.ndarray, nu: np.ndarray, tau: Sequence[float]) -> np.ndarray:
             """nu_dot (3,) at configuration q, reduced velocity nu (3,), torques tau (2,)."""
-            S_dot(nu, out=v)  # the method form: 0.14 us less than np.dot
-            wheel_torques[...] = tau  # into a view: 0.1 us less than a slice assignment
-            crba(model, data, q)  # the KKT solve's M and h (see the class docstring)
-            nonlinear_effects(model, data, q, v)
-            return forward_dynamics(model, data, generalized, A, zero_drift, 0.0)[nu_index]
-
-        def accelerations_apart(q: np.ndarray, nu: np.ndarray, tau: np.ndarray) -> np.ndarray:
-            """The same for wheel joints that are not adjacent in v."""
-            S_dot(nu, out=v)
-            generalized[left] = tau[0]
-            generalized[right] = tau[1]
+            wheel_torques[...] = tau
+            S_dot(nu, out=velocity)
             crba(model, data, q)
-            nonlinear_effects(model, data, q, v)
-            return forward_dynamics(model, data, generalized, A, zero_drift, 0.0)[nu_index]
+            nonlinear_effects(model, data, q, velocity)
+            return solve(model, data, generalized_torque, A, zero_drift)[nu_index]
 
-        if wheel_slice is None:
-            return accelerations_apart
         return accelerations
 
     def float_accelerations(
@@ -354,19 +333,12 @@ class ReducedDynamics:
         tau_left: float,
         tau_right: float,
     ) -> list[float]:
-        """:attr:`accelerations` with nu and tau as Python floats: [alpha_ddot, v_dot, theta_ddot], unvalidated.
-
-        The floats go into numpy views of ``array.array`` buffers (no array
-        built per call); v = S nu is left in :attr:`velocity`.
-        """
+        """:attr:`accelerations` with nu and tau as Python floats: [alpha_ddot, v_dot, theta_ddot], unvalidated."""
         nu = self._nu_values
         nu[0] = alpha_dot
         nu[1] = forward_velocity
         nu[2] = yaw_rate
-        tau = self._tau_values
-        tau[0] = tau_left
-        tau[1] = tau_right
-        return self.accelerations(q, self._nu, self._tau).tolist()
+        return self.accelerations(q, self._nu, (tau_left, tau_right)).tolist()
 
     def body_accelerations(
         self,
@@ -429,9 +401,8 @@ class ReducedDynamics:
         return (alpha_ddot, v_dot, theta_ddot)
 
     def configuration_at_pitch(self, alpha: float) -> np.ndarray:
-        """A configuration at the origin, heading 0, wheels 0, pitch alpha (reused buffer)."""
-        self._q[Q_ALPHA] = alpha
-        return self._q
+        """A configuration at the origin, heading 0, wheels 0, pitch alpha (a fresh array)."""
+        return self.wip.configuration(alpha=alpha)
 
 
 def body_state(

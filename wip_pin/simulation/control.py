@@ -22,8 +22,8 @@ term at alpha = 0), so a closed-loop equilibrium has tau = -K (x - x_ref) =
 whenever the (v, theta_dot) block of K is invertible. That holds whatever
 the errors in the controller's model, which only change K.
 
-A controller is any object with a ``name``, ``torque(t, alpha, nu)`` and
-``describe()`` (see :class:`Controller`). It is evaluated in continuous time
+A controller is any object with a ``name``, ``torque(t, alpha, alpha_dot,
+v, theta_dot)`` on floats and ``describe()`` (see :class:`Controller`). It is evaluated in continuous time
 at every integrator stage (state feedback with no sampling or delay).
 """
 
@@ -63,12 +63,27 @@ LQR_INPUT = ("tau_left", "tau_right")
 
 
 class Controller(Protocol):
-    """What the simulator needs of a controller."""
+    """What the simulator needs of a controller: one torque law on Python floats.
+
+    The law is written once, as :meth:`torque`: the simulator calls it at
+    every integrator stage and again at every sample of the trajectory, so
+    the stored torques are the ones the run was integrated with.
+    """
 
     name: str
 
-    def torque(self, t: float, alpha: float, nu: np.ndarray) -> np.ndarray:
-        """Motor torques (tau_left, tau_right) [N m] at time t [s], pitch alpha [rad], nu (3,)."""
+    def torque(
+        self, t: float, alpha: float, alpha_dot: float, forward_velocity: float, yaw_rate: float
+    ) -> tuple[float, float]:
+        """Motor torques (tau_left, tau_right) [N m].
+
+        Args:
+            t: Time [s].
+            alpha: Pitch [rad].
+            alpha_dot: Pitch rate [rad/s].
+            forward_velocity: v [m/s].
+            yaw_rate: theta_dot [rad/s].
+        """
         ...
 
     def describe(self) -> dict[str, Any]:
@@ -81,68 +96,34 @@ class ZeroTorque:
 
     name = "none"
 
-    def torque(self, t: float, alpha: float, nu: np.ndarray) -> np.ndarray:
-        """(0, 0) [N m], a fresh array."""
-        return np.zeros(2)
-
-    def torque_values(
+    def torque(
         self, t: float, alpha: float, alpha_dot: float, forward_velocity: float, yaw_rate: float
     ) -> tuple[float, float]:
-        """(0.0, 0.0) [N m]: :meth:`torque` on Python floats (see :func:`torque_function`)."""
+        """(0.0, 0.0) [N m]."""
         return (0.0, 0.0)
-
-    def torques(self, times: np.ndarray, alpha: np.ndarray, nu: np.ndarray) -> np.ndarray:
-        """Zeros (N, 2) [N m] (see :func:`sample_torques`)."""
-        return np.zeros((len(times), 2))
 
     def describe(self) -> dict[str, Any]:
         """Metadata: the controller's name."""
         return {"name": self.name}
 
 
-TorqueValues = Callable[[float, float, float, float, float], tuple[float, float]]
-
-
-def torque_function(controller: Controller) -> TorqueValues:
-    """The controller as (t, alpha, alpha_dot, v, theta_dot) -> (tau_left, tau_right) on Python floats [N m].
-
-    The controller's own ``torque_values`` when it has one (the built-in
-    controllers: the same arithmetic as their ``torque``, without building
-    arrays in the simulator's hot loop); otherwise ``torque`` on a fresh nu
-    array, so any :class:`Controller` works.
-    """
-    fast = getattr(controller, "torque_values", None)
-    if callable(fast):
-        return fast
-
-    def values(
-        t: float, alpha: float, alpha_dot: float, forward_velocity: float, yaw_rate: float
-    ) -> tuple[float, float]:
-        left, right = np.asarray(
-            controller.torque(t, alpha, np.array([alpha_dot, forward_velocity, yaw_rate])), dtype=float
-        )
-        return float(left), float(right)
-
-    return values
-
-
 def sample_torques(controller: Controller, times: np.ndarray, alpha: np.ndarray, nu: np.ndarray) -> np.ndarray:
-    """The controller's torques at every sample (N, 2) [N m].
+    """The controller's torques at every sample (N, 2) [N m]: its law, sample by sample.
 
-    Its vectorised ``torques`` when it has one (:class:`LqrController`,
-    :class:`ZeroTorque`), else :func:`torque_function` sample by sample.
+    Args:
+        controller: The torque law.
+        times: (N,) sample times [s].
+        alpha: (N,) pitch [rad].
+        nu: (N, 3) reduced velocities (alpha_dot, v, theta_dot).
     """
-    vectorised = getattr(controller, "torques", None)
-    if callable(vectorised):
-        return np.asarray(vectorised(times, alpha, nu), dtype=float).reshape(len(times), 2)
-    torque = torque_function(controller)
+    torque = controller.torque
     rows = [
         torque(t, a, *row)
         for t, a, row in zip(
             np.asarray(times).tolist(), np.asarray(alpha).tolist(), np.asarray(nu).tolist(), strict=True
         )
     ]
-    return np.array(rows, dtype=float).reshape(len(times), 2)
+    return np.array(rows, dtype=float).reshape(len(rows), 2)
 
 
 @dataclass(frozen=True)
@@ -181,10 +162,10 @@ class SpeedProfile:
     def at(self, t: float) -> tuple[float, float]:
         """(v_ref [m/s], theta_dot_ref [rad/s]) at time t [s].
 
-        The arithmetic of ``np.interp`` (held before the first knot and after
-        the last, slope (f[j+1] - f[j]) / (t[j+1] - t[j]) times (t - t[j])
-        plus f[j] in between) on Python floats: the same values, without two
-        numpy calls in the controller's hot loop (tests compare both).
+        Linear interpolation between the knots, held before the first knot
+        and after the last: the arithmetic of ``np.interp`` (slope (f[j+1] -
+        f[j]) / (t[j+1] - t[j]) times (t - t[j]) plus f[j]) on Python floats,
+        as the controller is evaluated at every integrator stage.
         """
         times = self.times
         if t <= times[0] or len(times) == 1:
@@ -202,7 +183,7 @@ class SpeedProfile:
         )
 
     def sample(self, times: np.ndarray) -> np.ndarray:
-        """(N, 2) references at the given times [s]."""
+        """(N, 2) references at the given times [s] (``np.interp``, the values of :meth:`at`)."""
         return np.column_stack(
             [np.interp(times, self._t, self._v), np.interp(times, self._t, self._w)]  # type: ignore[attr-defined]
         )
@@ -224,7 +205,7 @@ def compute_hold_torque(wip: WipModel, alpha: float = TORQUE_LIMIT_HOLD_TILT) ->
     it works for any URDF robot, not only those of :class:`WipParameters`.
     """
     q = wip.configuration(alpha=alpha)
-    gravity = pin.computeGeneralizedGravity(wip.model, wip.data, q)
+    gravity = pin.computeGeneralizedGravity(wip.model, wip.model.createData(), q)
     return abs(float(gravity[V_PITCH]))
 
 
@@ -259,7 +240,7 @@ def pinocchio_reduced_accelerations(wip: WipModel) -> ReducedAccelerations:
     evaluator = wip.reduced_dynamics
 
     def accelerations(alpha: float, nu: np.ndarray, tau: np.ndarray) -> np.ndarray:
-        q = evaluator.configuration_at_pitch(alpha)
+        q = wip.configuration(alpha=alpha)
         return np.array(evaluator.accelerations(q, np.asarray(nu, dtype=float), np.asarray(tau, dtype=float)))
 
     return accelerations
@@ -395,55 +376,17 @@ class LqrController:
         self.model_source = model_source
         self._k = [float(x) for x in gains.ravel()]
 
-    def with_reference(self, reference: SpeedProfile) -> LqrController:
-        """The same gains and limit with another reference."""
-        return LqrController(self.gains, self.torque_limit, reference, self.linear_model, self.model_source)
-
-    def unsaturated_torque(self, t: float, alpha: float, nu: np.ndarray) -> tuple[float, float]:
-        """-K (x - x_ref) before clipping [N m]."""
-        return self.torque_values(t, alpha, float(nu[0]), float(nu[1]), float(nu[2]), math.inf)
-
-    def torque_values(
-        self,
-        t: float,
-        alpha: float,
-        alpha_dot: float,
-        forward_velocity: float,
-        yaw_rate: float,
-        limit: float | None = None,
+    def torque(
+        self, t: float, alpha: float, alpha_dot: float, forward_velocity: float, yaw_rate: float
     ) -> tuple[float, float]:
-        """-K (x - x_ref) clipped to +-limit (default the controller's) [N m], on Python floats.
-
-        The arithmetic of :meth:`torque`, without arrays (the simulator's hot loop).
-        """
+        """-K (x - x_ref(t)), each motor clipped to +-torque_limit [N m]."""
         v_ref, w_ref = self.reference.at(t)
         k0, k1, k2, k3, k4, k5, k6, k7 = self._k
         e2, e3 = forward_velocity - v_ref, yaw_rate - w_ref
         left = -(k0 * alpha + k1 * alpha_dot + k2 * e2 + k3 * e3)
         right = -(k4 * alpha + k5 * alpha_dot + k6 * e2 + k7 * e3)
-        if limit is None:
-            limit = self.torque_limit
-        return (min(max(left, -limit), limit), min(max(right, -limit), limit))
-
-    def torques(self, times: np.ndarray, alpha: np.ndarray, nu: np.ndarray) -> np.ndarray:
-        """:meth:`torque` at every sample (N,), (N,), (N, 3) -> (N, 2) [N m], vectorised.
-
-        The same operations in the same order on arrays (the reference by
-        ``np.interp``, which :meth:`SpeedProfile.at` reproduces), so every
-        value equals :meth:`torque`'s (tests compare them).
-        """
-        reference = self.reference.sample(np.asarray(times, dtype=float))
-        k0, k1, k2, k3, k4, k5, k6, k7 = self._k
-        alpha_dot = nu[:, 0]
-        e2, e3 = nu[:, 1] - reference[:, 0], nu[:, 2] - reference[:, 1]
-        left = -(k0 * alpha + k1 * alpha_dot + k2 * e2 + k3 * e3)
-        right = -(k4 * alpha + k5 * alpha_dot + k6 * e2 + k7 * e3)
         limit = self.torque_limit
-        return np.minimum(np.maximum(np.column_stack([left, right]), -limit), limit)
-
-    def torque(self, t: float, alpha: float, nu: np.ndarray) -> np.ndarray:
-        """Clipped (tau_left, tau_right) [N m]."""
-        return np.array(self.torque_values(t, alpha, float(nu[0]), float(nu[1]), float(nu[2])))
+        return (min(max(left, -limit), limit), min(max(right, -limit), limit))
 
     def closed_loop_poles(self) -> np.ndarray:
         """Eigenvalues of A - B K of the design model [1/s] (empty without one)."""

@@ -61,21 +61,22 @@ class MomentumEvaluator:
     once; then p = G^T M v and p_dot = G^T (C^T v - g + B tau), the
     formulas of :func:`compute_nonholonomic_momenta` and
     :func:`compute_momentum_rates` without rebuilding the constraints at
-    every call (tests compare both). The gravity term is left out when its
-    pairing G^T g vanishes at sample configurations
-    (:attr:`gravity_pairing_vanishes`).
+    every call. The gravity term is left out when its pairing G^T g
+    vanishes at sample configurations (:attr:`gravity_pairing_vanishes`).
+    It owns its Pinocchio data.
 
     Args:
         wip: The loaded model.
     """
 
     def __init__(self, wip: WipModel, samples: int = 6, seed: int = 0):
-        self.reduced_dynamics = wip.reduced_dynamics  # refuses a model whose constraints depend on q
-        self.model, self.data = wip.model, wip.data
+        _ = wip.reduced_dynamics  # refuses a model whose constraints depend on q
+        self.model = wip.model
+        self.data = wip.model.createData()
+        #: The generators ((xi_1)_Q, (xi_2)_Q) (nv, 2).
         self.G = compute_group_generators(wip, wip.configuration())
         self.G_T = np.ascontiguousarray(self.G.T)
-        self.G_T_B = self.G_T @ wip.actuation_matrix()
-        self._wheel_v = tuple(int(i) for i in wip.layout.wheel_v)
+        self._G_T_B = tuple(tuple(float(c) for c in row) for row in self.G_T @ wip.actuation_matrix())
         #: True when G^T g vanishes (checked at sample configurations): the
         #: potential is invariant under the symmetry group, as it is when the
         #: wheels' centres of mass lie on their axes, and the rates omit it.
@@ -96,16 +97,23 @@ class MomentumEvaluator:
         """(p1, p2) [kg m^2/s]."""
         return self.G_T @ (pin.crba(self.model, self.data, q) @ v)
 
-    def rates(self, q: np.ndarray, v: np.ndarray, tau: np.ndarray) -> np.ndarray:
-        """(p1_dot, p2_dot) [kg m^2/s^2] along the constrained motion through (q, v) at torques tau."""
-        C = pin.computeCoriolisMatrix(self.model, self.data, q, v)
-        force = np.dot(v, C)  # C^T v
+    def float_rates(self, q: np.ndarray, v: np.ndarray, tau_left: float, tau_right: float) -> tuple[float, float]:
+        """(p1_dot, p2_dot) [kg m^2/s^2] along the constrained motion through (q, v) at torques [N m].
+
+        p_dot = G^T (C^T v - g + B tau) with Pinocchio's Coriolis matrix C
+        (see :func:`wip_pin.engine.dynamics.compute_momentum_rates`).
+        """
+        model, data = self.model, self.data
+        force = np.dot(v, pin.computeCoriolisMatrix(model, data, q, v))  # C^T v
         if not self.gravity_pairing_vanishes:
-            force -= pin.computeGeneralizedGravity(self.model, self.data, q)
-        left, right = self._wheel_v
-        force[left] += tau[0]  # + B tau
-        force[right] += tau[1]
-        return np.dot(self.G_T, force)
+            force -= pin.computeGeneralizedGravity(model, data, q)
+        p1_dot, p2_dot = np.dot(self.G_T, force).tolist()
+        (b11, b12), (b21, b22) = self._G_T_B
+        return (p1_dot + (b11 * tau_left + b12 * tau_right), p2_dot + (b21 * tau_left + b22 * tau_right))
+
+    def rates(self, q: np.ndarray, v: np.ndarray, tau: np.ndarray) -> np.ndarray:
+        """:meth:`float_rates` with tau (2,) [N m], as an array (2,)."""
+        return np.array(self.float_rates(q, np.asarray(v, dtype=float), float(tau[0]), float(tau[1])))
 
     def bound(self, q: np.ndarray, v: np.ndarray) -> float:
         """max_i ||xi_i||_M ||v||_M [kg m^2/s]: Cauchy-Schwarz bound of |p_i|, the natural momentum scale."""

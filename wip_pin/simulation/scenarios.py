@@ -56,10 +56,10 @@ from wip_pin.simulation.simulate import (
     DEFAULT_DT,
     DEFAULT_RTOL,
     InitialState,
-    ReducedSystem,
     SimulationOptions,
     simulate,
 )
+from wip_pin.simulation.system import ReducedSystem
 from wip_pin.simulation.trajectory import Trajectory
 
 #: |alpha| below which the body counts as upright [rad] (0.57 degree).

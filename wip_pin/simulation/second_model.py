@@ -13,6 +13,7 @@ Pinocchio model are right.
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -20,6 +21,7 @@ import numpy as np
 from wip_pin.engine.model import WipModel
 from wip_pin.exceptions import NotExpressibleError
 from wip_pin.paper.corrected_systems import Case2Constants, case2_momenta, case2_rates, case2_velocities
+from wip_pin.simulation.system import InitialState, PinocchioMotion
 from wip_pin.simulation.trajectory import Trajectory
 
 #: State of :class:`CorrectedCase2System`.
@@ -30,7 +32,7 @@ class CorrectedCase2System:
     """The corrected Case II equations as a simulator right-hand side (see the module docstring).
 
     State :data:`CASE2_STATE_NAMES` (wheel angles relative to the body). The
-    plug-in boundary is :class:`wip_pin.simulation.simulate.ReducedSystem`.
+    plug-in boundary is :class:`wip_pin.simulation.system.ReducedSystem`.
 
     Raises:
         NotExpressibleError: For a robot WipParameters cannot express (the
@@ -38,6 +40,7 @@ class CorrectedCase2System:
     """
 
     name = "corrected_case2"
+    state_names = CASE2_STATE_NAMES
 
     def __init__(self, wip: WipModel):
         if wip.params is None:
@@ -48,32 +51,43 @@ class CorrectedCase2System:
         self.k = Case2Constants.from_parameters(wip.params)
         self.half_track_over_r = self.k.d / (2.0 * self.k.r)
 
-    def initial_state(self, initial) -> np.ndarray:
+    def initial_state(self, initial: InitialState) -> list[float]:
         """s0: the initial body velocity turned into momenta (momentum_1, momentum_2 corrected)."""
         p1, p2 = case2_momenta(self.k, initial.alpha, initial.alpha_dot, initial.forward_velocity, initial.yaw_rate)
-        return np.array(
-            [
-                initial.x,
-                initial.y,
-                initial.theta,
-                initial.alpha,
-                initial.phi_left,
-                initial.phi_right,
-                initial.alpha_dot,
-                p1,
-                p2,
-            ],
-            dtype=float,
-        )
+        return [
+            float(initial.x),
+            float(initial.y),
+            float(initial.theta),
+            float(initial.alpha),
+            float(initial.phi_left),
+            float(initial.phi_right),
+            float(initial.alpha_dot),
+            float(p1),
+            float(p2),
+        ]
 
-    def derivative(self, state: np.ndarray, tau: np.ndarray) -> np.ndarray:
-        """(x_dot, y_dot, theta_dot, alpha_dot, phi_rel_dots, alpha_ddot, p1_dot, p2_dot)."""
-        x, y, theta, alpha, _, _, alpha_dot, p1, p2 = state
+    def body_state(self, state: Sequence[float]) -> tuple[float, float, float, float]:
+        """(alpha, alpha_dot, v, theta_dot), v and theta_dot from the momenta."""
+        alpha, alpha_dot = state[3], state[6]
+        forward, yaw_rate, _ = case2_velocities(self.k, alpha, alpha_dot, state[7], state[8])
+        return (alpha, alpha_dot, float(forward), float(yaw_rate))
+
+    def derivative(
+        self, state: Sequence[float], tau_left: float, tau_right: float, motion: PinocchioMotion
+    ) -> list[float]:
+        """(x_dot, y_dot, theta_dot, alpha_dot, phi_rel_dots, alpha_ddot, p1_dot, p2_dot).
+
+        Writes the state's Pinocchio q and v = S nu into ``motion`` (for the
+        closed loop's quadratures; the derivative itself calls no Pinocchio).
+        """
+        x, y, theta, alpha, phi_left, phi_right, alpha_dot, p1, p2 = state
         forward, yaw_rate, phi_dot = case2_velocities(self.k, alpha, alpha_dot, p1, p2)
-        alpha_ddot, p1_dot, p2_dot = case2_rates(self.k, alpha, alpha_dot, p1, p2, tau[0], tau[1])
+        alpha_ddot, p1_dot, p2_dot = case2_rates(self.k, alpha, alpha_dot, p1, p2, tau_left, tau_right)
+        motion.write(x, y, theta, alpha, phi_left, phi_right, alpha_dot, float(forward), float(yaw_rate))
         spread = self.half_track_over_r * yaw_rate
-        return np.array(
-            [
+        return [
+            float(value)
+            for value in (
                 forward * math.cos(theta),
                 forward * math.sin(theta),
                 yaw_rate,
@@ -83,26 +97,8 @@ class CorrectedCase2System:
                 alpha_ddot,
                 p1_dot,
                 p2_dot,
-            ]
-        )
-
-    def pitch(self, state: np.ndarray) -> float:
-        """Alpha [rad]."""
-        return float(state[3])
-
-    def reduced_velocity(self, state: np.ndarray) -> np.ndarray:
-        """Nu = (alpha_dot, v, theta_dot)."""
-        forward, yaw_rate, _ = case2_velocities(self.k, state[3], state[6], state[7], state[8])
-        return np.array([state[6], forward, yaw_rate], dtype=float)
-
-    def configuration(self, state: np.ndarray, out: np.ndarray | None = None) -> np.ndarray:
-        """Pinocchio q of the state."""
-        x, y, theta, alpha, phi_left, phi_right = (float(v) for v in state[:6])
-        q = self.wip.configuration(x=x, y=y, theta=theta, alpha=alpha, phi_left=phi_left, phi_right=phi_right)
-        if out is not None:
-            out[:] = q
-            return out
-        return q
+            )
+        ]
 
 
 @dataclass(frozen=True)

@@ -1,0 +1,66 @@
+"""The constrained accelerations: Pinocchio's KKT solve against the projection onto D."""
+
+import numpy as np
+import pinocchio as pin
+import pytest
+from robots import random_state, relative_difference
+
+from wip_pin.engine import kkt
+from wip_pin.engine.constraints import compute_constraint_drift, compute_constraint_matrix
+from wip_pin.engine.dynamics import compute_constrained_dynamics, compute_kkt_dynamics
+
+#: The KKT solve and the projection are two factorisations of one linear
+#: system: they agree to the rounding of the 6 x 6 solves [-].
+KKT_AGREEMENT = 1e-12
+
+
+def _solves(wip, rng):
+    data = wip.model.createData()
+    for _ in range(50):
+        q, v, tau = random_state(wip, rng)
+        A = compute_constraint_matrix(wip, q)
+        drift = compute_constraint_drift(wip, q, v)
+        generalized = wip.actuation_matrix() @ tau
+        pin.crba(wip.model, data, q)
+        pin.nonLinearEffects(wip.model, data, q, v)
+        yield data, generalized, A, drift
+
+
+def test_the_kkt_solve_equals_the_projection(wip, rng):
+    assert kkt.KKT_BACKEND == "pinocchio"  # pin 4.1 has the call: the comparison below is not trivial
+    for data, tau, A, drift in _solves(wip, rng):
+        solved = kkt.compute_constrained_accelerations(wip.model, data, tau, A, drift)
+        projected = kkt.compute_projected_accelerations(wip.model, data, tau, A, drift)
+        assert relative_difference(solved, projected) < KKT_AGREEMENT
+        assert np.max(np.abs(A @ solved + drift)) < KKT_AGREEMENT * (np.max(np.abs(solved)) + 1.0)
+
+
+def test_without_pinocchios_call_the_projection_runs(wip, rng, monkeypatch):
+    monkeypatch.setattr(kkt, "_KKT", None)
+    for data, tau, A, drift in _solves(wip, rng):
+        with_projection = kkt.compute_constrained_accelerations(wip.model, data, tau, A, drift)
+        assert np.array_equal(with_projection, kkt.compute_projected_accelerations(wip.model, data, tau, A, drift))
+
+
+@pytest.mark.parametrize("backend", ["pinocchio", "projection"])
+def test_kkt_dynamics_equal_the_constrained_dynamics_by_either_backend(wip, rng, monkeypatch, backend):
+    if backend == "projection":
+        monkeypatch.setattr(kkt, "_KKT", None)
+    for _ in range(20):
+        q, v, tau = random_state(wip, rng)
+        a, multipliers = compute_kkt_dynamics(wip, q, v, tau)
+        projected = compute_constrained_dynamics(wip, q, v, tau)
+        assert relative_difference(a, projected.a) < KKT_AGREEMENT
+        assert relative_difference(multipliers, projected.multipliers) < KKT_AGREEMENT
+
+
+def test_pinocchios_kkt_call_lives_in_one_module():
+    from pathlib import Path
+
+    import wip_pin
+
+    package = Path(wip_pin.__file__).parent
+    callers = sorted(
+        str(path.relative_to(package)) for path in package.rglob("*.py") if "forwardDynamics" in path.read_text()
+    )
+    assert callers == ["engine/kkt.py"]

@@ -1,0 +1,111 @@
+r"""Constrained accelerations from M and h: the one place that calls Pinocchio's KKT solve.
+
+Given the mass matrix M and the bias h already in ``data`` (``pin.crba`` and
+``pin.nonLinearEffects`` at the same q, v), the joint acceleration a of
+
+    M a + h = tau + J^T lambda,        J a = -gamma
+
+(gamma = J_dot v, the constraint drift) is computed by
+:func:`compute_constrained_accelerations`. It calls
+``pin.forwardDynamics(model, data, tau, J, gamma, 0)``, the overload that
+reads M and h from data (Cholesky of M, then of the Delassus matrix
+J M^-1 J^T). pin 4.x declares that function ``PINOCCHIO_UNSUPPORTED``
+(``include/pinocchio/algorithm/contact-dynamics.hpp`` in the wheel), so it
+may disappear: then :func:`compute_projected_accelerations` runs instead,
+automatically. That is the reference: with S a basis of ker J and a_p =
+-J^+ gamma a particular solution of J a = -gamma, a = S nu_dot + a_p where
+
+    S^T M S nu_dot = S^T (tau - h) - S^T M a_p
+
+(the projection onto D = ker J, with S_dot nu = a_p). The tests hold both
+equal. The damping is 0: the constraint Jacobians given here have full row
+rank, and a damping biases the accelerations (1e-10 gives about 1e-8).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+
+import numpy as np
+import pinocchio as pin
+
+
+def _symmetric_mass_matrix(data: pin.Data) -> np.ndarray:
+    """M from data, symmetric (crba fills its upper triangle)."""
+    M = np.array(data.M)
+    return np.triu(M) + np.triu(M, 1).T
+
+
+def compute_projected_accelerations(
+    model: pin.Model, data: pin.Data, tau: np.ndarray, J: np.ndarray, gamma: np.ndarray
+) -> np.ndarray:
+    r"""The joint acceleration a (nv,) by projection onto ker J, from M and h in ``data`` (see the module docstring).
+
+    Args:
+        model: The Pinocchio model.
+        data: Its data, holding M (``pin.crba``) and h (``pin.nonLinearEffects``).
+        tau: Generalized force (nv,).
+        J: Constraint Jacobian (m, nv), full row rank.
+        gamma: Drift J_dot v (m,), so that J a = -gamma.
+    """
+    M = _symmetric_mass_matrix(data)
+    h = np.asarray(data.nle)
+    J = np.asarray(J, dtype=float)
+    _, _, vt = np.linalg.svd(J)
+    S = vt[J.shape[0] :].T  # orthonormal basis of ker J (J has full row rank)
+    particular = -np.linalg.pinv(J) @ np.asarray(gamma, dtype=float)
+    nu_dot = np.linalg.solve(S.T @ M @ S, S.T @ (np.asarray(tau, dtype=float) - h) - S.T @ (M @ particular))
+    return S @ nu_dot + particular
+
+
+def _pinocchio_kkt() -> Callable[..., np.ndarray] | None:
+    """Pinocchio's ``forwardDynamics(model, data, tau, J, gamma, damping)``, or None if this pin has none."""
+    forward_dynamics = getattr(pin, "forwardDynamics", None)
+    if forward_dynamics is None:
+        return None
+    model = pin.Model()
+    model.addJoint(0, pin.JointModelPX(), pin.SE3.Identity(), "probe")
+    model.appendBodyToJoint(1, pin.Inertia.FromSphere(1.0, 0.1), pin.SE3.Identity())
+    data = model.createData()
+    q, v = pin.neutral(model), np.zeros(1)
+    pin.crba(model, data, q)
+    pin.nonLinearEffects(model, data, q, v)
+    try:
+        forward_dynamics(model, data, np.zeros(1), np.zeros((0, 1)), np.zeros(0), 0.0)
+    except Exception:  # the overload is gone or its signature changed: # noqa: BLE001
+        return None
+    return forward_dynamics
+
+
+_KKT = _pinocchio_kkt()
+
+#: Which solve :func:`compute_constrained_accelerations` runs: ``pinocchio``
+#: (the KKT ``forwardDynamics``) or ``projection`` (this pin has no usable one).
+KKT_BACKEND = "pinocchio" if _KKT is not None else "projection"
+
+
+def compute_constrained_accelerations(
+    model: pin.Model, data: pin.Data, tau: np.ndarray, J: np.ndarray, gamma: np.ndarray
+) -> np.ndarray:
+    """The joint acceleration a (nv,) of the constrained dynamics, from M and h already in ``data``.
+
+    Pinocchio's KKT solve when this pin has it, else
+    :func:`compute_projected_accelerations` (see the module docstring).
+
+    Args:
+        model: The Pinocchio model.
+        data: Its data, holding M (``pin.crba``) and h (``pin.nonLinearEffects``).
+        tau: Generalized force (nv,).
+        J: Constraint Jacobian (m, nv), full row rank.
+        gamma: Drift J_dot v (m,), so that J a = -gamma.
+    """
+    if _KKT is None:
+        return compute_projected_accelerations(model, data, tau, J, gamma)
+    return _KKT(model, data, tau, J, gamma, 0.0)
+
+
+__all__ = [
+    "KKT_BACKEND",
+    "compute_constrained_accelerations",
+    "compute_projected_accelerations",
+]
