@@ -163,8 +163,7 @@ def test_closed_loop_field_is_the_engine_functions_put_together(wip, rng):
                 compute_momentum_rates(wip, q, v, tau),
             ]
         )
-        y = [*state.tolist(), *rng.normal(size=3).tolist()]  # the quadratures do not feed back
-        assert relative_difference(np.array(field(t, y)), expected) < ROUNDING
+        assert relative_difference(np.array(field(t, state.tolist())), expected) < ROUNDING
     assert field.evaluations == 30
 
 

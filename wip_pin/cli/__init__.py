@@ -9,15 +9,16 @@ not hold), 2 bad input (one-line error, no traceback), 130 interrupted.
 from __future__ import annotations
 
 import argparse
-import importlib
 import signal
 import sys
 from collections.abc import Sequence
 
+from wip_pin.cli import bench, check, dynamics, params, replay, simulate, urdf
 from wip_pin.exceptions import WipError
+from wip_pin.version import __version__
 
 #: Subcommand modules, in the order ``--help`` lists them.
-SUBCOMMANDS = ("check", "params", "urdf", "dynamics", "simulate", "replay", "bench")
+SUBCOMMANDS = (check, params, urdf, dynamics, simulate, replay, bench)
 
 
 class OneLineErrorParser(argparse.ArgumentParser):
@@ -32,8 +33,6 @@ class OneLineErrorParser(argparse.ArgumentParser):
 
 def get_argument_parser() -> argparse.ArgumentParser:
     """The parser of ``wip-pin`` with every available subcommand."""
-    from wip_pin import __version__
-
     parser = OneLineErrorParser(
         prog="wip-pin",
         description=(
@@ -44,13 +43,7 @@ def get_argument_parser() -> argparse.ArgumentParser:
     )
     parser.add_argument("--version", action="version", version=f"wip-pin {__version__}")
     subparsers = parser.add_subparsers(dest="command", metavar="COMMAND", required=True)
-    for name in SUBCOMMANDS:
-        try:
-            module = importlib.import_module(f"{__name__}.{name}")
-        except ModuleNotFoundError as exc:
-            if exc.name == f"{__name__}.{name}":
-                continue  # subcommand not part of this build
-            raise
+    for module in SUBCOMMANDS:
         module.add_parser(subparsers)
     return parser
 

@@ -8,16 +8,15 @@ import sys
 import time
 import warnings
 import webbrowser
+from typing import TYPE_CHECKING
 
 from wip_pin.cli.common import add_robot_options, check_output_path, load_robot
 from wip_pin.exceptions import StateError
 from wip_pin.simulation.trajectory import load_trajectory
-from wip_pin.viewer.export import DEFAULT_EXPORT_FPS, check_speed, export_html
-from wip_pin.viewer.live import DEFAULT_LIVE_FPS, LiveViewer
-from wip_pin.viewer.robot_check import load_trajectory_robot
-from wip_pin.viewer.sampling import check_frame_rate
-from wip_pin.viewer.scene import SceneOptions
-from wip_pin.viewer.server import LOOPBACK_HOST, RemoteViewerWarning, check_host
+from wip_pin.viewer.defaults import DEFAULT_EXPORT_FPS, DEFAULT_LIVE_FPS, LOOPBACK_HOST
+
+if TYPE_CHECKING:
+    from wip_pin.viewer.scene import SceneOptions
 
 #: Default time to wait for a browser before playing anyway [s].
 DEFAULT_WAIT = 30.0
@@ -84,6 +83,10 @@ def add_parser(subparsers) -> None:
 
 
 def _check_options(args: argparse.Namespace) -> SceneOptions:
+    from wip_pin.viewer.export import check_speed  # the viewer imports meshcat: only when replaying
+    from wip_pin.viewer.sampling import check_frame_rate
+    from wip_pin.viewer.scene import SceneOptions
+
     if args.html is not None:
         defaults = {"host": LOOPBACK_HOST, "port": None, "allow_remote": False, "keep": False, "wait": DEFAULT_WAIT}
         given = [f"--{name.replace('_', '-')}" for name, default in defaults.items() if getattr(args, name) != default]
@@ -98,6 +101,9 @@ def _check_options(args: argparse.Namespace) -> SceneOptions:
 
 
 def run(args: argparse.Namespace) -> int:
+    from wip_pin.viewer.export import export_html
+    from wip_pin.viewer.robot_check import load_trajectory_robot
+
     options = _check_options(args)
     trajectory = load_trajectory(args.trajectory)
     given = load_robot(args) if (args.params or args.urdf) else None
@@ -130,6 +136,9 @@ def _progress_printer(stream):
 
 
 def _run_live(args, trajectory, wip, options: SceneOptions) -> int:
+    from wip_pin.viewer.live import LiveViewer
+    from wip_pin.viewer.server import RemoteViewerWarning, check_host
+
     remote = check_host(args.host, args.allow_remote)
     if remote:
         print(

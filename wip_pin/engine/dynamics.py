@@ -298,15 +298,18 @@ class ReducedDynamics:
         self._q = np.frombuffer(self._q_values)
         self._nu_values = array.array("d", bytes(8 * 3))
         self._nu = np.frombuffer(self._nu_values)
+        self._velocity = np.zeros(wip.model.nv)
+        self._S_dot = self.S.dot
         lo, hi = wip.clear_tilt_range()
         self._clear_tilt = (lo + CLEAR_TILT_MARGIN, hi - CLEAR_TILT_MARGIN)
         self.accelerations = self._bind_accelerations()
 
     def _bind_accelerations(self) -> Callable[[np.ndarray, np.ndarray, Sequence[float]], np.ndarray]:
-        """The evaluator as a closure over its constants and buffers (local names: no attribute look-ups)."""
+        """The evaluators as closures over their constants and buffers (local names: no attribute look-ups)."""
         model, data, S_dot, A, nu_index = self.model, self.data, self.S.dot, self.A, self._nu_index
         velocity = np.zeros(model.nv)
-        generalized_torque = np.zeros(model.nv)  # B tau: the motors act on the wheel joints only
+        torque_values = array.array("d", bytes(8 * model.nv))
+        generalized_torque = np.frombuffer(torque_values)  # B tau: the motors act on the wheel joints only
         left, right = (int(i) for i in self.wip.layout.wheel_v)
         if abs(right - left) != 1:  # nv = 6 leaves the wheels the last two slots, in either order
             raise ConstraintError(f"the wheel joints are not adjacent in v (slots {left}, {right})")
@@ -314,15 +317,32 @@ class ReducedDynamics:
         zero_drift = np.zeros(A.shape[0])
         crba, nonlinear_effects, solve = pin.crba, pin.nonLinearEffects, compute_constrained_accelerations
 
+        def accelerations_at(q: np.ndarray, v: np.ndarray) -> np.ndarray:
+            """nu_dot (3,) at q, Pinocchio velocity v = S nu, with B tau already in ``generalized_torque``."""
+            crba(model, data, q)
+            nonlinear_effects(model, data, q, v)
+            return solve(model, data, generalized_torque, A, zero_drift)[nu_index]
+
         def accelerations(q: np.ndarray, nu: np.ndarray, tau: Sequence[float]) -> np.ndarray:
             """nu_dot (3,) at configuration q, reduced velocity nu (3,), torques tau (2,)."""
             wheel_torques[...] = tau
             S_dot(nu, out=velocity)
-            crba(model, data, q)
-            nonlinear_effects(model, data, q, velocity)
-            return solve(model, data, generalized_torque, A, zero_drift)[nu_index]
+            return accelerations_at(q, velocity)
 
+        def velocity_accelerations(q: np.ndarray, v: np.ndarray, tau_left: float, tau_right: float) -> list[float]:
+            """[alpha_ddot, v_dot, theta_ddot] at q and a velocity v = S nu (nv,) in D, torques as floats."""
+            torque_values[left] = tau_left
+            torque_values[right] = tau_right
+            return accelerations_at(q, v).tolist()
+
+        self.velocity_accelerations = velocity_accelerations
         return accelerations
+
+    #: velocity_accelerations(q, v, tau_left, tau_right) -> [alpha_ddot, v_dot, theta_ddot]: the
+    #: evaluator given the Pinocchio velocity v = S nu (nv,) instead of nu, torques as floats [N m]
+    #: (a caller that has v already, as the simulator does, saves computing it twice). No
+    #: validation; v must lie in D.
+    velocity_accelerations: Callable[[np.ndarray, np.ndarray, float, float], list[float]]
 
     def float_accelerations(
         self,
@@ -338,7 +358,9 @@ class ReducedDynamics:
         nu[0] = alpha_dot
         nu[1] = forward_velocity
         nu[2] = yaw_rate
-        return self.accelerations(q, self._nu, (tau_left, tau_right)).tolist()
+        v = self._velocity
+        self._S_dot(self._nu, out=v)
+        return self.velocity_accelerations(q, v, tau_left, tau_right)
 
     def body_accelerations(
         self,

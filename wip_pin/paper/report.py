@@ -34,12 +34,12 @@ from __future__ import annotations
 import json
 import math
 
-from wip_pin import __version__
 from wip_pin.engine.coordinates import WHEEL_ANGLE_CONVENTIONS
 from wip_pin.paper import PAPER_TITLE
 from wip_pin.paper.check import CheckReport, EntryResult
 from wip_pin.paper.entry import HOLDS_TOLERANCE, SECTIONS
 from wip_pin.paper.readings import ALL_READINGS, TORQUE_READINGS, Reading
+from wip_pin.version import __version__
 
 SCHEMA_VERSION = 1
 

@@ -30,12 +30,15 @@ import math
 import xml.etree.ElementTree as ET
 from dataclasses import dataclass
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
-import yourdfpy
 
 from wip_pin.exceptions import NotExpressibleError, ParameterError, UrdfError
 from wip_pin.robot.parameters import WipParameters, check_parameter_values
+
+if TYPE_CHECKING:
+    import yourdfpy
 
 #: Geometric slack when comparing positions and axes read from a URDF [m] or
 #: [-]: a micrometre, well above the rounding of numbers written with six
@@ -184,6 +187,8 @@ def _parse_xml(label: str, data: bytes) -> ET.Element:
 
 
 def _load_yourdfpy(label: str, data: bytes) -> yourdfpy.URDF:
+    import yourdfpy  # imports trimesh (about 2 s): only when a URDF is read
+
     try:
         return yourdfpy.URDF.load(io.BytesIO(data), build_scene_graph=False, load_meshes=False)
     except Exception as exc:  # yourdfpy raises KeyError, ValueError, TypeError... on bad URDF

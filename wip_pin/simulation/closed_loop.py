@@ -51,15 +51,17 @@ class ClosedLoop:
         self._motion = PinocchioMotion(wip)
         self._wheel_v = tuple(int(i) for i in wip.layout.wheel_v)
 
-    def __call__(self, t: float, y: Sequence[float]) -> list[float]:
-        """dy/dt at (t, y), reading the system's states y[:size] only.
+    def __call__(self, t: float, state: Sequence[float]) -> list[float]:
+        """dy/dt (size + 3 floats) at time t [s] and the system's state (size floats).
+
+        The quadratures do not feed back, so the integrators pass the
+        system's states only.
 
         Raises:
             SimulationError: When the derivative is not finite.
         """
         self.evaluations += 1
         system, motion = self.system, self._motion
-        state = y[: self.size]
         tau_left, tau_right = self.controller.torque(t, *system.body_state(state))
         out = system.derivative(state, tau_left, tau_right, motion)
         p1_dot, p2_dot = self._momentum.float_rates(motion.q, motion.v, tau_left, tau_right)

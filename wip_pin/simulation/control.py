@@ -37,7 +37,6 @@ from typing import Any, Protocol
 
 import numpy as np
 import pinocchio as pin
-import scipy.linalg
 
 from wip_pin.engine.coordinates import V_PITCH
 from wip_pin.engine.model import WipModel
@@ -416,6 +415,8 @@ def compute_lqr_gains(linear_model: LinearModel, Q: np.ndarray, R: np.ndarray) -
         StateError: When the Riccati solution is not finite (the linear model
             is not stabilisable).
     """
+    import scipy.linalg  # only to design a controller
+
     A, B = linear_model.A, linear_model.B
     try:
         P = scipy.linalg.solve_continuous_are(A, B, Q, R)

@@ -7,9 +7,9 @@ for RK4 a sign change of the clearance over a step is bracketed and bisected
 (:func:`integrate_rk4`), for the adaptive integrator it is a terminal event.
 Both return the samples up to the contact and the :class:`GroundContact`.
 
-The field is f(t, y) -> dy/dt on lists of Python floats
-(:class:`wip_pin.simulation.closed_loop.ClosedLoop`); the integrated vector
-is y = (s, quadratures), and the field reads only the system's ``size``
+The field is f(t, s) -> dy/dt on lists of Python floats
+(:class:`wip_pin.simulation.closed_loop.ClosedLoop`): the integrated vector
+is y = (s, quadratures), and the field is given only the system's ``size``
 states s (the quadratures do not feed back).
 """
 
@@ -21,7 +21,6 @@ from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
-import scipy.integrate
 
 from wip_pin.exceptions import SimulationError
 
@@ -44,7 +43,7 @@ PROGRESS_EVERY = 256
 #: Progress updates of one RK4 run (at most).
 RK4_PROGRESS_UPDATES = 200
 
-#: dy/dt = f(t, y) on lists of floats.
+#: dy/dt = f(t, s) on lists of floats, s the first ``size`` entries of y.
 Field = Callable[[float, Sequence[float]], list[float]]
 
 
@@ -189,6 +188,7 @@ def integrate_adaptive(
     ground: Ground,
     y0: Sequence[float],
     times: np.ndarray,
+    size: int,
     rtol: float,
     atol: float,
     progress: Callable[[float], None] | None = None,
@@ -199,6 +199,8 @@ def integrate_adaptive(
         SimulationError: When solve_ivp fails (step size underflow...) or
             returns non-finite states.
     """
+    import scipy.integrate  # only for the adaptive integrator
+
     counter = [0]
 
     def rhs(t: float, y: np.ndarray) -> np.ndarray:
@@ -206,7 +208,7 @@ def integrate_adaptive(
             counter[0] += 1
             if counter[0] % PROGRESS_EVERY == 0:
                 progress(t)
-        return np.array(f(t, y.tolist()))
+        return np.array(f(t, y[:size].tolist()))
 
     def event(t: float, y: np.ndarray) -> float:
         return ground.clearance(y.tolist())

@@ -33,7 +33,6 @@ from typing import Any
 
 import numpy as np
 import pinocchio as pin
-import scipy.integrate
 
 from wip_pin.engine.dynamics import compute_group_generators, compute_motor_power
 from wip_pin.engine.model import WipModel
@@ -221,6 +220,8 @@ def integrate_samples(time: np.ndarray, values: np.ndarray) -> np.ndarray:
     Returns:
         Same shape as ``values``, zero at the first sample.
     """
+    import scipy.integrate  # only for a trajectory read back from a file
+
     values = np.asarray(values, dtype=float)
     if time.shape[0] < 2:
         return np.zeros_like(values)

@@ -145,7 +145,9 @@ def simulate(
     if options.integrator == "rk4":
         times, ys, contact = integrate_rk4(closed_loop, ground, y0, grid, size, progress)
     else:
-        times, ys, contact = integrate_adaptive(closed_loop, ground, y0, grid, options.rtol, options.atol, progress)
+        times, ys, contact = integrate_adaptive(
+            closed_loop, ground, y0, grid, size, options.rtol, options.atol, progress
+        )
     states = ys[:, :size]
     quadratures = RunQuadratures(ys[:, size].copy(), ys[:, size + 1 :].copy())
     integration_time = time.perf_counter() - started

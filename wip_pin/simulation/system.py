@@ -208,9 +208,7 @@ class PinocchioReducedSystem:
         """(reconstruction, nu_dot): see the module docstring."""
         x, y, theta, alpha, phi_left, phi_right, alpha_dot, forward_velocity, yaw_rate = state
         c, s, v = motion.write(x, y, theta, alpha, phi_left, phi_right, alpha_dot, forward_velocity, yaw_rate)
-        alpha_ddot, v_dot, theta_ddot = self.dynamics.float_accelerations(
-            motion.q, alpha_dot, forward_velocity, yaw_rate, tau_left, tau_right
-        )
+        alpha_ddot, v_dot, theta_ddot = self.dynamics.velocity_accelerations(motion.q, motion.v, tau_left, tau_right)
         forward, lateral = v[V_FORWARD], v[V_LATERAL]
         left, right = self._wheel_v
         return [

@@ -20,20 +20,59 @@ midpoint's trail, the wheel contact points, the centre of mass and velocity
 arrows (see :class:`SceneOptions`), framed by the camera.
 """
 
+import importlib
 import warnings
+from typing import TYPE_CHECKING, Any
 
-with warnings.catch_warnings():
-    # meshcat 0.3.2 imports pyzmq's deprecated zmq.eventloop.ioloop: its
-    # business, not our users'.
-    warnings.filterwarnings("ignore", message="zmq.eventloop.ioloop is deprecated", category=DeprecationWarning)
-    import meshcat  # noqa: F401
+# meshcat 0.3.2 imports pyzmq's deprecated zmq.eventloop.ioloop: its business,
+# not our users'. The viewer's modules import meshcat on first use.
+warnings.filterwarnings("ignore", message="zmq.eventloop.ioloop is deprecated", category=DeprecationWarning)
 
-from wip_pin.viewer.errors import HostError, ViewerError
-from wip_pin.viewer.export import DEFAULT_EXPORT_FPS, build_html, build_scene, export_html
-from wip_pin.viewer.live import DEFAULT_LIVE_FPS, LiveViewer, PlaybackReport
-from wip_pin.viewer.robot_check import load_trajectory_robot
-from wip_pin.viewer.scene import ReplayScene, SceneOptions, build_visual_model
-from wip_pin.viewer.server import LOOPBACK_HOST, MeshcatServer, RemoteViewerWarning, check_host
+#: Where each public name lives (loaded on first use, PEP 562: importing the
+#: package, or its meshcat-free modules such as :mod:`wip_pin.viewer.defaults`,
+#: does not import meshcat).
+_EXPORTS = {
+    "HostError": "wip_pin.viewer.errors",
+    "ViewerError": "wip_pin.viewer.errors",
+    "DEFAULT_EXPORT_FPS": "wip_pin.viewer.export",
+    "build_html": "wip_pin.viewer.export",
+    "build_scene": "wip_pin.viewer.export",
+    "export_html": "wip_pin.viewer.export",
+    "DEFAULT_LIVE_FPS": "wip_pin.viewer.live",
+    "LiveViewer": "wip_pin.viewer.live",
+    "PlaybackReport": "wip_pin.viewer.live",
+    "load_trajectory_robot": "wip_pin.viewer.robot_check",
+    "ReplayScene": "wip_pin.viewer.scene",
+    "SceneOptions": "wip_pin.viewer.scene",
+    "build_visual_model": "wip_pin.viewer.scene",
+    "LOOPBACK_HOST": "wip_pin.viewer.server",
+    "MeshcatServer": "wip_pin.viewer.server",
+    "RemoteViewerWarning": "wip_pin.viewer.server",
+    "check_host": "wip_pin.viewer.server",
+}
+
+if TYPE_CHECKING:
+    from wip_pin.viewer.errors import HostError, ViewerError
+    from wip_pin.viewer.export import DEFAULT_EXPORT_FPS, build_html, build_scene, export_html
+    from wip_pin.viewer.live import DEFAULT_LIVE_FPS, LiveViewer, PlaybackReport
+    from wip_pin.viewer.robot_check import load_trajectory_robot
+    from wip_pin.viewer.scene import ReplayScene, SceneOptions, build_visual_model
+    from wip_pin.viewer.server import LOOPBACK_HOST, MeshcatServer, RemoteViewerWarning, check_host
+
+
+def __getattr__(name: str) -> Any:
+    """Import a public name's module on first use."""
+    module = _EXPORTS.get(name)
+    if module is None:
+        raise AttributeError(f"module 'wip_pin.viewer' has no attribute {name!r}")
+    value = getattr(importlib.import_module(module), name)
+    globals()[name] = value
+    return value
+
+
+def __dir__() -> list[str]:
+    return sorted([*globals(), *_EXPORTS])
+
 
 __all__ = [
     "DEFAULT_EXPORT_FPS",

@@ -18,12 +18,11 @@ from wip_pin.atomic import atomic_output
 from wip_pin.engine.model import WipModel, load_wip
 from wip_pin.exceptions import StateError
 from wip_pin.simulation.trajectory import Trajectory
+from wip_pin.viewer.defaults import DEFAULT_EXPORT_FPS
 from wip_pin.viewer.recording import RecordingWindow, build_static_html
 from wip_pin.viewer.scene import ReplayScene, SceneOptions
 from wip_pin.viewer.tracks import SetAnimationAfterScene
 
-#: Default frame rate of an exported animation [frames/s].
-DEFAULT_EXPORT_FPS = 30.0
 #: Fastest and slowest playback speeds accepted [-].
 MAX_SPEED = 100.0
 MIN_SPEED = 0.01

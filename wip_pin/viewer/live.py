@@ -22,14 +22,13 @@ import numpy as np
 
 from wip_pin.engine.model import WipModel
 from wip_pin.simulation.trajectory import Trajectory
+from wip_pin.viewer.defaults import DEFAULT_LIVE_FPS
 from wip_pin.viewer.export import check_speed, load_replay_robot
 from wip_pin.viewer.sampling import MAX_FPS, check_frame_rate
 from wip_pin.viewer.scene import ReplayScene, SceneOptions
 from wip_pin.viewer.server import LOOPBACK_HOST, MeshcatServer, ServerWindow
 from wip_pin.viewer.tracks import ANIMATION_NODE, SetAnimationAfterScene
 
-#: Default frame rate of the live viewer, in frames per second of wall time.
-DEFAULT_LIVE_FPS = 30.0
 #: How often :meth:`LiveViewer.wait_for_browser` asks the server [s].
 BROWSER_POLL_PERIOD = 0.1
 

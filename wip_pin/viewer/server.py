@@ -30,11 +30,10 @@ import warnings
 import zmq
 from meshcat.visualizer import ViewerWindow
 
+from wip_pin.viewer.defaults import LOOPBACK_HOST
 from wip_pin.viewer.errors import HostError, ViewerError
 from wip_pin.viewer.server_process import CLIENTS_REQUEST
 
-#: The default, and the only address accepted without ``allow_remote``.
-LOOPBACK_HOST = "127.0.0.1"
 #: How long the server may take to listen: importing tornado, zmq and
 #: meshcat takes about 1 s, more on a loaded 2-core machine [s].
 START_TIMEOUT = 30.0
