@@ -9,13 +9,12 @@ from robots import ROBOTS, random_state, relative_difference
 
 import wip_pin
 from wip_pin.engine.coordinates import rates_from_velocity
-from wip_pin.engine.dynamics import compute_momentum_rates, compute_nonholonomic_momenta
+from wip_pin.engine.dynamics import compute_momentum_rates, compute_motor_power, compute_nonholonomic_momenta
 from wip_pin.robot.parameters import disc_inertia
-from wip_pin.simulation.control import LqrController, SpeedProfile, ZeroTorque, compute_torque_limit, design_lqr
-from wip_pin.simulation.invariants import MomentumEvaluator, compute_run_invariants
-from wip_pin.engine.dynamics import compute_motor_power
 from wip_pin.simulation.closed_loop import ClosedLoop
+from wip_pin.simulation.control import LqrController, SpeedProfile, ZeroTorque, compute_torque_limit, design_lqr
 from wip_pin.simulation.integrators import build_time_grid
+from wip_pin.simulation.invariants import MomentumEvaluator, compute_run_invariants
 from wip_pin.simulation.simulate import SimulationError, SimulationOptions, simulate
 from wip_pin.simulation.system import STATE_NAMES, InitialState, PinocchioMotion, PinocchioReducedSystem
 from wip_pin.simulation.trajectory import load_trajectory, save_trajectory

@@ -30,13 +30,16 @@ v, so S_dot nu = -[A; E]^{-1} [A_dot S nu; 0].
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
 import pinocchio as pin
 
 from wip_pin.engine.coordinates import V_FORWARD, V_PITCH, V_YAW, check_wheel_angles
-from wip_pin.engine.model import WipModel
 from wip_pin.exceptions import ChoiceError, ConstraintError
+
+if TYPE_CHECKING:  # the model is an argument only: no import of the layer that builds it
+    from wip_pin.engine.model import WipModel
 
 #: Largest |lateral row difference| (relative to the row norm) accepted for
 #: the two wheels to share one lateral constraint [-]. They agree to rounding

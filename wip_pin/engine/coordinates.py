@@ -120,7 +120,7 @@ def build_configurations(
     q[:, Q_ALPHA] = alpha
     for k, (index, size) in enumerate(zip(layout.wheel_q, layout.wheel_nq, strict=True)):
         angle = coordinates[:, 4 + k]
-        relative = relative_wheel_angle(alpha, angle) if wheel_angles == "absolute" else angle
+        relative = angle - alpha if wheel_angles == "absolute" else angle  # relative_wheel_angle, row-wise
         if size == 2:
             q[:, index], q[:, index + 1] = np.cos(relative), np.sin(relative)
         else:

@@ -25,6 +25,7 @@ import array
 import math
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
 import pinocchio as pin
@@ -37,8 +38,10 @@ from wip_pin.engine.constraints import (
 )
 from wip_pin.engine.coordinates import Q_ALPHA
 from wip_pin.engine.kkt import compute_constrained_accelerations
-from wip_pin.engine.model import WipModel
 from wip_pin.exceptions import ConstraintError, StateError
+
+if TYPE_CHECKING:  # the model is an argument only: no import of the layer that builds it
+    from wip_pin.engine.model import WipModel
 
 #: Largest constraint residual |A v| / (|v| + 1) accepted for a velocity said
 #: to lie in D [-]. Velocities built as S nu satisfy A v = 0 to rounding
@@ -264,7 +267,7 @@ class ReducedDynamics:
     #: accelerations(q, nu, tau) -> nu_dot (3,) at configuration q (nq,), reduced velocity
     #: nu (3,) [rad/s, m/s, rad/s] and torques tau (2,) [N m]: [rad/s^2, m/s^2, rad/s^2].
     #: No validation (use :meth:`WipModel.reduced_accelerations` for checked floats).
-    accelerations: Callable[[np.ndarray, np.ndarray, np.ndarray], np.ndarray]
+    accelerations: Callable[[np.ndarray, np.ndarray, Sequence[float]], np.ndarray]
 
     def __init__(self, wip: WipModel, samples: int = 6, seed: int = 0):
         self.wip = wip

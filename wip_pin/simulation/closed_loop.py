@@ -47,8 +47,13 @@ class ClosedLoop:
         self.controller = controller
         self.size = len(system.state_names)
         self.evaluations = 0
-        self._momentum = MomentumEvaluator(wip)
-        self._motion = PinocchioMotion(wip)
+        motion = PinocchioMotion(wip)
+        # bound once: the field runs 40,000 times in a 10 s run at 1 kHz
+        self._torque = controller.torque
+        self._body_state = system.body_state
+        self._derivative = system.derivative
+        self._momentum_rates = MomentumEvaluator(wip).float_rates
+        self._motion, self._q, self._v, self._v_values = motion, motion.q, motion.v, motion.v_values
         self._wheel_v = tuple(int(i) for i in wip.layout.wheel_v)
 
     def __call__(self, t: float, state: Sequence[float]) -> list[float]:
@@ -61,11 +66,10 @@ class ClosedLoop:
             SimulationError: When the derivative is not finite.
         """
         self.evaluations += 1
-        system, motion = self.system, self._motion
-        tau_left, tau_right = self.controller.torque(t, *system.body_state(state))
-        out = system.derivative(state, tau_left, tau_right, motion)
-        p1_dot, p2_dot = self._momentum.float_rates(motion.q, motion.v, tau_left, tau_right)
-        v = motion.v_values
+        tau_left, tau_right = self._torque(t, *self._body_state(state))
+        out = self._derivative(state, tau_left, tau_right, self._motion)
+        p1_dot, p2_dot = self._momentum_rates(self._q, self._v, tau_left, tau_right)
+        v = self._v_values
         left, right = self._wheel_v
         out.append(tau_left * v[left] + tau_right * v[right])  # compute_motor_power
         out.append(p1_dot)

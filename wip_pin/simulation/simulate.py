@@ -130,7 +130,8 @@ def simulate(
     """
     initial.check(wip)
     controller = controller if controller is not None else ZeroTorque()
-    system = system if system is not None else PinocchioReducedSystem(wip)
+    if system is None:
+        system = PinocchioReducedSystem(wip)
     size = len(system.state_names)
     closed_loop = ClosedLoop(wip, system, controller)
     lo, hi = wip.clear_tilt_range()

@@ -158,8 +158,11 @@ class ReducedSystem(Protocol):
     """
 
     name: str
-    #: Names of the state's entries, in order.
-    state_names: tuple[str, ...]
+
+    @property
+    def state_names(self) -> tuple[str, ...]:
+        """Names of the state's entries, in order."""
+        ...
 
     def initial_state(self, initial: InitialState) -> list[float]:
         """The integrated state at the start of the run."""
