@@ -15,7 +15,7 @@ from pathlib import Path
 import numpy as np
 import pinocchio as pin
 import pytest
-from robots import relative_difference
+from helpers.robots import relative_difference
 
 import wip_pin
 from wip_pin.bench.suite import GROUPS

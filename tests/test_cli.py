@@ -101,12 +101,39 @@ def test_argparse_errors_exit_2(capsys):
     assert info.value.code == 2
 
 
-def test_console_entry_point_help():
-    """`python -m wip_pin COMMAND --help` works for every subcommand."""
+def test_every_subcommand_has_help(capsys):
+    """``wip-pin COMMAND --help`` for every subcommand, in this process."""
     from wip_pin.cli import get_argument_parser
 
     commands = get_argument_parser()._subparsers._group_actions[0].choices
+    assert len(commands) == 7
     for command in commands:
-        result = subprocess.run([sys.executable, "-m", "wip_pin", command, "--help"], capture_output=True, text=True)
-        assert result.returncode == 0, result.stderr
-        assert "usage: wip-pin" in result.stdout
+        with pytest.raises(SystemExit) as info:
+            main([command, "--help"])
+        assert info.value.code == 0
+        out, _ = capsys.readouterr()
+        assert out.startswith(f"usage: wip-pin {command}")
+
+
+#: Packages that ``import wip_pin`` and ``wip-pin --help`` must not load:
+#: each costs up to seconds and is imported where it is used.
+HEAVY_PACKAGES = ("yourdfpy", "trimesh", "matplotlib", "meshcat", "scipy")
+
+
+def test_the_entry_point_and_its_help_load_no_heavy_package():
+    """One real interpreter: ``python -m wip_pin --help`` works, and neither it nor ``import wip_pin`` loads them."""
+    probe = (
+        "import runpy, sys\n"
+        "import wip_pin\n"
+        f"after_import = [m for m in {HEAVY_PACKAGES!r} if m in sys.modules]\n"
+        "sys.argv = ['wip-pin', '--help']\n"
+        "try:\n"
+        "    runpy.run_module('wip_pin', run_name='__main__')\n"
+        "except SystemExit as exc:\n"
+        "    assert exc.code == 0, exc.code\n"
+        f"print(after_import, [m for m in {HEAVY_PACKAGES!r} if m in sys.modules])\n"
+    )
+    result = subprocess.run([sys.executable, "-c", probe], capture_output=True, text=True)
+    assert result.returncode == 0, result.stderr
+    assert "usage: wip-pin" in result.stdout
+    assert result.stdout.splitlines()[-1] == "[] []"

@@ -3,7 +3,7 @@
 import numpy as np
 import pinocchio as pin
 import pytest
-from robots import random_state
+from helpers.robots import random_state
 
 import wip_pin
 from wip_pin.engine.constraints import compute_contact_rows

@@ -5,7 +5,7 @@ import math
 import numpy as np
 import pytest
 import scipy.linalg
-from robots import ROBOTS, relative_difference
+from helpers.robots import ROBOTS, relative_difference
 
 import wip_pin
 from wip_pin.engine.coordinates import V_FORWARD, V_PITCH, V_YAW

@@ -3,7 +3,7 @@
 import dataclasses
 
 import pytest
-from robots import segway_parameters
+from helpers.robots import segway_parameters
 
 import wip_pin
 from wip_pin.cli import main

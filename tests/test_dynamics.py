@@ -3,7 +3,7 @@
 import numpy as np
 import pinocchio as pin
 import pytest
-from robots import random_state, relative_difference
+from helpers.robots import random_state, relative_difference
 
 import wip_pin
 from wip_pin.engine.dynamics import body_state

@@ -3,7 +3,7 @@
 import numpy as np
 import pinocchio as pin
 import pytest
-from robots import random_state, relative_difference
+from helpers.robots import random_state, relative_difference
 
 from wip_pin.engine import kkt
 from wip_pin.engine.constraints import compute_constraint_drift, compute_constraint_matrix

@@ -25,9 +25,9 @@ import math
 
 import numpy as np
 import pytest
-from robots import ROBOTS
-from test_nonsymmetric_robots import COM_OFFSET, with_com_offset
-from test_simulate import swinging_parameters
+from helpers.robots import ROBOTS
+from helpers.swinging import swinging_parameters
+from helpers.urdf_edits import COM_OFFSET, with_com_offset
 
 import wip_pin
 from wip_pin.cli import main

@@ -2,7 +2,7 @@
 
 import numpy as np
 import pinocchio as pin
-from robots import random_state
+from helpers.robots import random_state
 
 #: Agreement of two Pinocchio algorithms on the same quantity [-] (rounding).
 ALGORITHM_AGREEMENT = 1e-12

@@ -2,7 +2,7 @@
 Case I and Case II systems reproduce Pinocchio's dynamics."""
 
 import pytest
-from robots import random_state, relative_difference, segway_parameters
+from helpers.robots import random_state, relative_difference, segway_parameters
 
 import wip_pin
 from wip_pin.engine.dynamics import compute_momentum_rates

@@ -3,7 +3,7 @@
 import numpy as np
 import pinocchio as pin
 import pytest
-from robots import relative_difference
+from helpers.robots import relative_difference
 
 import wip_pin
 from wip_pin.engine.coordinates import V_FORWARD, V_LATERAL, V_YAW

@@ -3,7 +3,7 @@
 import math
 
 import pytest
-from robots import segway_parameters
+from helpers.robots import segway_parameters
 
 import wip_pin
 from wip_pin.robot.parameters import box_inertia, disc_inertia

@@ -21,17 +21,12 @@ import math
 
 import numpy as np
 import pinocchio as pin
-from hypothesis import HealthCheck, given, settings
+from helpers.urdf_edits import with_com_offset, with_products_of_inertia, with_unequal_wheels
+from hypothesis import given
 from hypothesis import strategies as st
-from test_nonsymmetric_robots import with_com_offset, with_products_of_inertia, with_unequal_wheels
 
 import wip_pin
 from wip_pin.robot.parameters import box_inertia, disc_inertia
-
-#: Examples per property: the four properties take ~10 s at this count here (each passed 3000
-#: examples when the tolerances were set).
-EXAMPLES = 400
-SETTINGS = settings(max_examples=EXAMPLES, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 
 #: Projection vs KKT solve (and vs the fast evaluator) [-]: measured worst
 #: 1.3e-13 over 400 random robots (cond(M) up to 1e6); 1e-10 as in
@@ -149,7 +144,6 @@ def robot_states(draw):
     return (wip, *draw(states(wip)))
 
 
-@SETTINGS
 @given(robot_states())
 def test_projection_agrees_with_the_kkt_solve_and_the_fast_evaluator(case):
     wip, q, v, nu, tau = case
@@ -169,7 +163,6 @@ def test_projection_agrees_with_the_kkt_solve_and_the_fast_evaluator(case):
     assert_agree(fast, projected.nu_dot, acceleration_scale, KKT_AGREEMENT)
 
 
-@SETTINGS
 @given(robot_states())
 def test_the_bases_span_the_kernel_of_the_constraints(case):
     wip, q, _, nu, _ = case
@@ -184,7 +177,6 @@ def test_the_bases_span_the_kernel_of_the_constraints(case):
         assert float(np.max(np.abs(contact))) <= ROLLING_TOLERANCE * (float(np.linalg.norm(v)) + 1.0)
 
 
-@SETTINGS
 @given(robot_states())
 def test_the_reduced_mass_matrix_is_symmetric_positive_definite(case):
     wip, q, v, nu, _ = case
@@ -198,7 +190,6 @@ def test_the_reduced_mass_matrix_is_symmetric_positive_definite(case):
     assert abs(0.5 * nu @ Mr @ nu - kinetic) <= KINETIC_ENERGY_TOLERANCE * max(kinetic, np.finfo(float).tiny)
 
 
-@SETTINGS
 @given(robot_states())
 def test_energy_rate_equals_motor_power(case):
     """dE/dt = motor power: the constraint forces do no work (any robot, any torque)."""

@@ -5,12 +5,12 @@ import math
 import numpy as np
 import pinocchio as pin
 import pytest
-from robots import ROBOTS, random_state, relative_difference
+from helpers.robots import ROBOTS, random_state, relative_difference
+from helpers.swinging import swinging_parameters
 
 import wip_pin
 from wip_pin.engine.coordinates import rates_from_velocity
 from wip_pin.engine.dynamics import compute_momentum_rates, compute_motor_power, compute_nonholonomic_momenta
-from wip_pin.robot.parameters import disc_inertia
 from wip_pin.simulation.closed_loop import ClosedLoop
 from wip_pin.simulation.control import LqrController, SpeedProfile, ZeroTorque, compute_torque_limit, design_lqr
 from wip_pin.simulation.integrators import build_time_grid
@@ -84,21 +84,6 @@ CONTACT_TIME_AGREEMENT = 1e-9
 #: (both adaptive at rtol 1e-11) over a 2 s swing, relative [-]: the
 #: integrator tolerance (measured 4e-10 and 5e-12).
 PLUGIN_AGREEMENT = 1e-8
-
-
-def swinging_parameters(params: wip_pin.WipParameters) -> wip_pin.WipParameters:
-    """The robot with wheels so large that its body swings freely through the bottom.
-
-    No real robot can run 20 s unpowered without falling over; with wheels
-    1.2 times the body's reach, the ground never interferes and the body
-    swings like a pendulum on its rolling axle: the energy test needs a
-    motion that lasts.
-    """
-    bx, _, bz = params.body_box_size
-    reach = math.hypot(0.5 * bx, params.com_distance + 0.5 * bz)
-    radius = 1.2 * reach
-    axial, diametral = disc_inertia(params.wheel_mass, radius, 0.1 * radius)
-    return params.with_values(wheel_radius=radius, wheel_inertia_axial=axial, wheel_inertia_diametral=diametral)
 
 
 @pytest.fixture(params=sorted(ROBOTS))

@@ -5,7 +5,7 @@ from pathlib import Path
 import numpy as np
 import pinocchio as pin
 import pytest
-from robots import ROBOTS
+from helpers.robots import ROBOTS
 
 import wip_pin
 from wip_pin.engine.model import build_root_model

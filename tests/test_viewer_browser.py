@@ -24,9 +24,9 @@ import signal
 import numpy as np
 import pinocchio as pin
 import pytest
-from browser import launch_chromium, open_page, screenshot
-from test_viewer_cli import EXIT_TIMEOUT, ReplayCommand, check_loopback_only, is_gone, url_port, wait_until
-from test_viewer_trajectories import rolling_pose, rolling_trajectory
+from helpers.browser import launch_chromium, open_page, screenshot
+from helpers.viewer_motions import rolling_pose, rolling_trajectory
+from helpers.viewer_processes import EXIT_TIMEOUT, ReplayCommand, check_loopback_only, is_gone, url_port, wait_until
 
 from wip_pin.simulation.trajectory import save_trajectory
 from wip_pin.viewer import build_visual_model, export_html

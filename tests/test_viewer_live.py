@@ -5,8 +5,8 @@ from __future__ import annotations
 import os
 
 import pytest
-from test_viewer_cli import EXIT_TIMEOUT, check_loopback_only, is_gone, server_processes, wait_until
-from test_viewer_trajectories import rolling_trajectory
+from helpers.viewer_motions import rolling_trajectory
+from helpers.viewer_processes import EXIT_TIMEOUT, check_loopback_only, is_gone, server_processes, wait_until
 
 from wip_pin.viewer import HostError, LiveViewer, MeshcatServer, ViewerError, check_host
 from wip_pin.viewer.server import RemoteViewerWarning

@@ -15,9 +15,9 @@ import numpy as np
 import pinocchio as pin
 import pytest
 import umsgpack
+from helpers.robots import segway_parameters
+from helpers.viewer_motions import rolling_pose, rolling_trajectory
 from pinocchio.visualize import MeshcatVisualizer
-from robots import segway_parameters
-from test_viewer_trajectories import rolling_pose, rolling_trajectory
 
 import wip_pin
 from wip_pin.engine.constraints import compute_contact_kinematics
