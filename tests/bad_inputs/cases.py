@@ -726,7 +726,7 @@ def _savez_like(path: Path, contents: dict[str, np.ndarray], **changes) -> None:
 
 def make_trajectory_files(directory: Path) -> None:
     """Write the ``TRAJ/`` files into ``directory``: one real short run and its broken variants."""
-    from robots import segway_parameters
+    from helpers.robots import segway_parameters
 
     wip = wip_pin.load_wip(wip_pin.WipParameters.default())
     trajectory = wip_pin.simulate(

@@ -187,7 +187,7 @@ def _parse_xml(label: str, data: bytes) -> ET.Element:
 
 
 def _load_yourdfpy(label: str, data: bytes) -> yourdfpy.URDF:
-    import yourdfpy  # imports trimesh (about 2 s): only when a URDF is read
+    import yourdfpy  # it imports trimesh, slow to load: only when a URDF is read
 
     try:
         return yourdfpy.URDF.load(io.BytesIO(data), build_scene_graph=False, load_meshes=False)
