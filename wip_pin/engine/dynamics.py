@@ -320,23 +320,23 @@ class ReducedDynamics:
         zero_drift = np.zeros(A.shape[0])
         crba, nonlinear_effects, solve = pin.crba, pin.nonLinearEffects, compute_constrained_accelerations
 
-        def accelerations_at(q: np.ndarray, v: np.ndarray) -> np.ndarray:
-            """nu_dot (3,) at q, Pinocchio velocity v = S nu, with B tau already in ``generalized_torque``."""
-            crba(model, data, q)
-            nonlinear_effects(model, data, q, v)
-            return solve(model, data, generalized_torque, A, zero_drift)[nu_index]
-
+        # the same three steps in both closures, written out: a shared inner function would add a
+        # Python call to every evaluation
         def accelerations(q: np.ndarray, nu: np.ndarray, tau: Sequence[float]) -> np.ndarray:
             """nu_dot (3,) at configuration q, reduced velocity nu (3,), torques tau (2,)."""
             wheel_torques[...] = tau
             S_dot(nu, out=velocity)
-            return accelerations_at(q, velocity)
+            crba(model, data, q)
+            nonlinear_effects(model, data, q, velocity)
+            return solve(model, data, generalized_torque, A, zero_drift)[nu_index]
 
         def velocity_accelerations(q: np.ndarray, v: np.ndarray, tau_left: float, tau_right: float) -> list[float]:
             """[alpha_ddot, v_dot, theta_ddot] at q and a velocity v = S nu (nv,) in D, torques as floats."""
             torque_values[left] = tau_left
             torque_values[right] = tau_right
-            return accelerations_at(q, v).tolist()
+            crba(model, data, q)
+            nonlinear_effects(model, data, q, v)
+            return solve(model, data, generalized_torque, A, zero_drift)[nu_index].tolist()
 
         self.velocity_accelerations = velocity_accelerations
         return accelerations
@@ -406,9 +406,13 @@ class ReducedDynamics:
                 tau_right=tau_right,
             )
         self._q_values[Q_ALPHA] = alpha
-        alpha_ddot, v_dot, theta_ddot = self.float_accelerations(
-            self._q, alpha_dot, forward_velocity, yaw_rate, tau_left, tau_right
-        )
+        nu = self._nu_values  # float_accelerations, written out (one call less per evaluation)
+        nu[0] = alpha_dot
+        nu[1] = forward_velocity
+        nu[2] = yaw_rate
+        v = self._velocity
+        self._S_dot(self._nu, out=v)
+        alpha_ddot, v_dot, theta_ddot = self.velocity_accelerations(self._q, v, tau_left, tau_right)
         if not math.isfinite(alpha_ddot + v_dot + theta_ddot):  # finite inputs so large the dynamics overflow
             state = {
                 "alpha_dot": alpha_dot,
