@@ -10,7 +10,7 @@ against a baseline timed in the same process, in the same rounds:
 figure                 measured                                           target
 =====================  =================================================  ==============
 reduced dynamics       ``WipModel.reduced_accelerations`` and the         <= 2.5x pin.aba
-                       simulator's ``ReducedDynamics.float_accelerations``
+                       simulator's ``ReducedDynamics.velocity_accelerations``
                        vs ``pin.aba`` on the same 6-DoF model (floor: the
                        evaluator's own Pinocchio calls)
 check throughput       ``run_check`` (every entry and reading, the        >= 20,000 states/s
@@ -193,7 +193,7 @@ def bench_reduced_dynamics(wip: WipModel, quick: bool = False) -> list[BenchRow]
             "aba": lambda: pin.aba(model, data, q, v, generalized),
             "pinocchio_calls": pinocchio_calls,
             "accelerations": lambda: evaluator.accelerations(q, nu, tau),
-            "float_accelerations": lambda: evaluator.float_accelerations(q, *BENCH_NU, *BENCH_TAU),
+            "velocity_accelerations": lambda: evaluator.velocity_accelerations(q, v, *BENCH_TAU),
             "reduced_accelerations": lambda: wip.reduced_accelerations(*scalars),
         },
         rounds=3 if quick else 15,
@@ -204,7 +204,7 @@ def bench_reduced_dynamics(wip: WipModel, quick: bool = False) -> list[BenchRow]
     rows = []
     for name, label in (
         ("reduced_accelerations", "reduced dynamics: WipModel.reduced_accelerations (validated floats)"),
-        ("float_accelerations", "reduced dynamics: ReducedDynamics.float_accelerations (the simulator's)"),
+        ("velocity_accelerations", "reduced dynamics: ReducedDynamics.velocity_accelerations (the simulator's)"),
         ("accelerations", "reduced dynamics: ReducedDynamics.accelerations (q, nu, tau arrays)"),
     ):
         ratio = comparison.ratio(name, "aba")
