@@ -68,7 +68,7 @@ class ConstrainedDynamics:
     basis: str
 
 
-def check_vectors(wip: WipModel, **vectors) -> None:
+def check_vectors(wip: WipModel, **vectors: object) -> None:
     """Raise :class:`StateError` unless each named vector has the size it must have.
 
     Names: ``q`` (nq), ``v`` (nv), ``tau`` (2 motor torques). Pinocchio's own
@@ -267,7 +267,7 @@ class ReducedDynamics:
     #: accelerations(q, nu, tau) -> nu_dot (3,) at configuration q (nq,), reduced velocity
     #: nu (3,) [rad/s, m/s, rad/s] and torques tau (2,) [N m]: [rad/s^2, m/s^2, rad/s^2].
     #: No validation (use :meth:`WipModel.reduced_accelerations` for checked floats).
-    accelerations: Callable[[np.ndarray, np.ndarray, Sequence[float]], np.ndarray]
+    accelerations: Callable[[np.ndarray, np.ndarray, Sequence[float] | np.ndarray], np.ndarray]
 
     def __init__(self, wip: WipModel, samples: int = 6, seed: int = 0):
         self.wip = wip
@@ -307,7 +307,7 @@ class ReducedDynamics:
         self._clear_tilt = (lo + CLEAR_TILT_MARGIN, hi - CLEAR_TILT_MARGIN)
         self.accelerations = self._bind_accelerations()
 
-    def _bind_accelerations(self) -> Callable[[np.ndarray, np.ndarray, Sequence[float]], np.ndarray]:
+    def _bind_accelerations(self) -> Callable[[np.ndarray, np.ndarray, Sequence[float] | np.ndarray], np.ndarray]:
         """The evaluators as closures over their constants and buffers (local names: no attribute look-ups)."""
         model, data, S_dot, A, nu_index = self.model, self.data, self.S.dot, self.A, self._nu_index
         velocity = np.zeros(model.nv)
@@ -322,7 +322,7 @@ class ReducedDynamics:
 
         # the same three steps in both closures, written out: a shared inner function would add a
         # Python call to every evaluation
-        def accelerations(q: np.ndarray, nu: np.ndarray, tau: Sequence[float]) -> np.ndarray:
+        def accelerations(q: np.ndarray, nu: np.ndarray, tau: Sequence[float] | np.ndarray) -> np.ndarray:
             """nu_dot (3,) at configuration q, reduced velocity nu (3,), torques tau (2,)."""
             wheel_torques[...] = tau
             S_dot(nu, out=velocity)

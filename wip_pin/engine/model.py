@@ -24,6 +24,7 @@ import xml.etree.ElementTree as ET
 from collections.abc import Iterator
 from dataclasses import dataclass
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
 import pinocchio as pin
@@ -39,6 +40,9 @@ from wip_pin.robot.urdf_reader import (
     read_urdf_text,
 )
 from wip_pin.robot.urdf_writer import build_urdf
+
+if TYPE_CHECKING:
+    from wip_pin.engine.dynamics import ReducedDynamics
 
 #: Names of the root joints in the Pinocchio model.
 PLANAR_JOINT = "root_planar"
@@ -240,7 +244,7 @@ class WipModel:
         )
         self._outline = structure.body_outline - structure.axle_midpoint
         self._com = structure.body.com - structure.axle_midpoint
-        self._reduced_dynamics = None
+        self._reduced_dynamics: ReducedDynamics | None = None
 
     def __repr__(self) -> str:
         return f"WipModel(source={self.source!r}, nq={self.model.nq}, nv={self.model.nv})"
@@ -371,7 +375,7 @@ class WipModel:
     # -- dynamics shortcuts -------------------------------------------------
 
     @property
-    def reduced_dynamics(self):
+    def reduced_dynamics(self) -> ReducedDynamics:
         """The model's :class:`wip_pin.engine.dynamics.ReducedDynamics` evaluator (built once)."""
         if self._reduced_dynamics is None:
             from wip_pin.engine.dynamics import ReducedDynamics
