@@ -107,7 +107,7 @@ def test_benchmark_script_runs_its_group():
     )
     assert result.returncode == 0, result.stderr
     assert "reduced dynamics: WipModel.reduced_accelerations" in result.stdout
-    assert "pin.forwardDynamics" in result.stdout
+    assert "floor: the evaluator's Pinocchio calls" in result.stdout
 
 
 def test_interleaved_timing_reports_every_round():

@@ -175,7 +175,7 @@ def test_html_plays_from_file_with_no_other_request_and_its_controls_work(html_p
 
 
 def test_missing_chromium_fails_with_the_install_hint(monkeypatch, tmp_path):
-    import browser as browser_module
+    from helpers import browser as browser_module
 
     monkeypatch.setattr(browser_module, "CHROMIUM", tmp_path / "chromium")
     with pytest.raises(pytest.fail.Exception, match="apt-get install -y chromium"):

@@ -143,7 +143,7 @@ def test_a_file_written_for_another_robot_is_refused(capsys, tmp_path, run_file)
 
 def test_allow_remote_warns_and_passes_the_host(capsys, monkeypatch, run_file):
     """The CLI's plumbing for --allow-remote, without opening a port to the network."""
-    import wip_pin.cli.replay as replay
+    import wip_pin.viewer.live as live
 
     calls = []
 
@@ -168,7 +168,7 @@ def test_allow_remote_warns_and_passes_the_host(capsys, monkeypatch, run_file):
         def play(self, **kwargs):
             return PlaybackReport(frames=31, shown=31, dropped=0, wall_time=1.0, duration=1.0, speed=1.0)
 
-    monkeypatch.setattr(replay, "LiveViewer", FakeViewer)
+    monkeypatch.setattr(live, "LiveViewer", FakeViewer)  # what the command imports when it runs
     code, out, err = run_cli(capsys, str(run_file), "--host", "0.0.0.0", "--allow-remote", "--no-open", "--wait", "0")
     assert code == 0 and calls == [("0.0.0.0", None, True), "closed"]
     assert "warning" in err and "other machines" in err
