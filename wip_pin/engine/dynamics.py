@@ -306,6 +306,7 @@ class ReducedDynamics:
         lo, hi = wip.clear_tilt_range()
         self._clear_tilt = (lo + CLEAR_TILT_MARGIN, hi - CLEAR_TILT_MARGIN)
         self.accelerations = self._bind_accelerations()
+        self.body_accelerations = self._bind_body_accelerations()
 
     def _bind_accelerations(self) -> Callable[[np.ndarray, np.ndarray, Sequence[float] | np.ndarray], np.ndarray]:
         """The evaluators as closures over their constants and buffers (local names: no attribute look-ups)."""
@@ -365,73 +366,90 @@ class ReducedDynamics:
         self._S_dot(self._nu, out=v)
         return self.velocity_accelerations(q, v, tau_left, tau_right)
 
-    def body_accelerations(
+    #: body_accelerations(alpha, alpha_dot, v, theta_dot, tau_left, tau_right) -> (alpha_ddot,
+    #: v_dot, theta_ddot) at the origin, heading 0, wheels 0, validated: the checks of
+    #: :meth:`WipModel.check_state` (real, finite numbers; a tilt at which the body clears the
+    #: ground), with a fast path for the common case: six Python floats with a finite sum and a
+    #: pitch inside :meth:`WipModel.clear_tilt_range`; anything else goes through ``check_state``
+    #: itself. Raises :class:`StateError` on a non-finite or non-numeric input, a tilt that puts
+    #: the body through the ground, or inputs so large the dynamics overflow.
+    body_accelerations: Callable[[float, float, float, float, float, float], tuple[float, float, float]]
+
+    def _bind_body_accelerations(
         self,
-        alpha: float,
-        alpha_dot: float,
-        forward_velocity: float,
-        yaw_rate: float,
-        tau_left: float,
-        tau_right: float,
-    ) -> tuple[float, float, float]:
-        """(alpha_ddot, v_dot, theta_ddot) at the origin, heading 0, wheels 0, validated.
-
-        The checks of :meth:`WipModel.check_state` (real, finite numbers; a
-        tilt at which the body clears the ground), with a fast path for the
-        common case: six Python floats with a finite sum and a pitch inside
-        :meth:`WipModel.clear_tilt_range`; anything else goes through
-        ``check_state`` itself.
-
-        Raises:
-            StateError: On a non-finite or non-numeric input, or a tilt that
-                puts the body through the ground.
-        """
+    ) -> Callable[[float, float, float, float, float, float], tuple[float, float, float]]:
+        """:attr:`body_accelerations` as a closure over the evaluator's buffers (local names)."""
         lo, hi = self._clear_tilt
-        if not (
-            type(alpha) is float
-            and type(alpha_dot) is float
-            and type(forward_velocity) is float
-            and type(yaw_rate) is float
-            and type(tau_left) is float
-            and type(tau_right) is float
-            and math.isfinite(alpha + alpha_dot + forward_velocity + yaw_rate + tau_left + tau_right)
-            and lo < alpha < hi
-        ):
-            self.wip.check_state(
-                alpha=alpha,
-                alpha_dot=alpha_dot,
-                forward_velocity=forward_velocity,
-                yaw_rate=yaw_rate,
-                tau_left=tau_left,
-                tau_right=tau_right,
-            )
-        self._q_values[Q_ALPHA] = alpha
-        nu = self._nu_values  # float_accelerations, written out (one call less per evaluation)
-        nu[0] = alpha_dot
-        nu[1] = forward_velocity
-        nu[2] = yaw_rate
-        v = self._velocity
-        self._S_dot(self._nu, out=v)
-        alpha_ddot, v_dot, theta_ddot = self.velocity_accelerations(self._q, v, tau_left, tau_right)
-        if not math.isfinite(alpha_ddot + v_dot + theta_ddot):  # finite inputs so large the dynamics overflow
-            state = {
-                "alpha_dot": alpha_dot,
-                "forward_velocity": forward_velocity,
-                "yaw_rate": yaw_rate,
-                "tau_left": tau_left,
-                "tau_right": tau_right,
-            }
-            name = max(state, key=lambda key: abs(state[key]))
-            raise StateError(
-                name,
-                state[name],
-                "a magnitude for which the dynamics stay finite (they overflow double precision here)",
-            )
-        return (alpha_ddot, v_dot, theta_ddot)
+        check_state, velocity_accelerations = self.wip.check_state, self.velocity_accelerations
+        q_values, q, nu_values, nu, v, S_dot = (
+            self._q_values,
+            self._q,
+            self._nu_values,
+            self._nu,
+            self._velocity,
+            self._S_dot,
+        )
+        isfinite = math.isfinite
+
+        def body_accelerations(
+            alpha: float,
+            alpha_dot: float,
+            forward_velocity: float,
+            yaw_rate: float,
+            tau_left: float,
+            tau_right: float,
+        ) -> tuple[float, float, float]:
+            """(alpha_ddot, v_dot, theta_ddot) at the origin, heading 0, wheels 0, validated."""
+            if not (
+                type(alpha) is float
+                and type(alpha_dot) is float
+                and type(forward_velocity) is float
+                and type(yaw_rate) is float
+                and type(tau_left) is float
+                and type(tau_right) is float
+                and isfinite(alpha + alpha_dot + forward_velocity + yaw_rate + tau_left + tau_right)
+                and lo < alpha < hi
+            ):
+                check_state(
+                    alpha=alpha,
+                    alpha_dot=alpha_dot,
+                    forward_velocity=forward_velocity,
+                    yaw_rate=yaw_rate,
+                    tau_left=tau_left,
+                    tau_right=tau_right,
+                )
+            q_values[Q_ALPHA] = alpha
+            nu_values[0] = alpha_dot  # float_accelerations, written out (one call less per evaluation)
+            nu_values[1] = forward_velocity
+            nu_values[2] = yaw_rate
+            S_dot(nu, out=v)
+            alpha_ddot, v_dot, theta_ddot = velocity_accelerations(q, v, tau_left, tau_right)
+            if not isfinite(alpha_ddot + v_dot + theta_ddot):  # finite inputs so large the dynamics overflow
+                raise _overflow_error(alpha_dot, forward_velocity, yaw_rate, tau_left, tau_right)
+            return (alpha_ddot, v_dot, theta_ddot)
+
+        return body_accelerations
 
     def configuration_at_pitch(self, alpha: float) -> np.ndarray:
         """A configuration at the origin, heading 0, wheels 0, pitch alpha (a fresh array)."""
         return self.wip.configuration(alpha=alpha)
+
+
+def _overflow_error(
+    alpha_dot: float, forward_velocity: float, yaw_rate: float, tau_left: float, tau_right: float
+) -> StateError:
+    """The error for finite inputs whose dynamics overflow double precision, naming the largest input."""
+    state = {
+        "alpha_dot": alpha_dot,
+        "forward_velocity": forward_velocity,
+        "yaw_rate": yaw_rate,
+        "tau_left": tau_left,
+        "tau_right": tau_right,
+    }
+    name = max(state, key=lambda key: abs(state[key]))
+    return StateError(
+        name, state[name], "a magnitude for which the dynamics stay finite (they overflow double precision here)"
+    )
 
 
 def body_state(
