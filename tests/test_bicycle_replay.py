@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pinocchio as pin
 import pytest
-from browser import launch_chromium, open_page, screenshot
+from helpers.browser import launch_chromium, open_page, screenshot
 
 from wip_pin.bicycle import WhippleParameters, load_whipple
 from wip_pin.bicycle.simulate import simulate_whipple

@@ -25,9 +25,9 @@ import math
 
 import numpy as np
 import pytest
-from robots import ROBOTS
-from test_nonsymmetric_robots import COM_OFFSET, with_com_offset
-from test_simulate import swinging_parameters
+from helpers.robots import ROBOTS
+from helpers.swinging import swinging_parameters
+from helpers.urdf_edits import COM_OFFSET, with_com_offset
 
 import wip_pin
 from wip_pin.cli import main
@@ -229,8 +229,9 @@ class OverflowingTorque:
 
     name = "overflow"
 
-    def torque(self, t, alpha, nu):
-        return np.full(2, OVERFLOWING_TORQUE if t > 0.01 else 0.0)
+    def torque(self, t, alpha, alpha_dot, forward_velocity, yaw_rate):
+        value = OVERFLOWING_TORQUE if t > 0.01 else 0.0
+        return (value, value)
 
     def describe(self):
         return {"name": self.name}

@@ -12,7 +12,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from rolling_states import disc_state, leans
+from helpers.rolling_states import disc_state, leans
 
 from wip_pin.engine.rolling import compute_contact_heights, load_rolling_model, simulate
 

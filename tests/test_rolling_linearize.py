@@ -18,7 +18,7 @@ from pathlib import Path
 import numpy as np
 import pinocchio as pin
 import pytest
-from rolling_states import disc_state
+from helpers.rolling_states import disc_state
 from scipy.optimize import brentq
 
 from wip_pin.engine.rolling import load_rolling_model

@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from robots import ROBOTS, random_state
+from helpers.robots import ROBOTS, random_state
 
 import wip_pin
 from wip_pin.engine.constraints import compute_constraint_matrix

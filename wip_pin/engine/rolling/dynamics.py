@@ -70,7 +70,7 @@ def check_state(rm: RollingModel, **vectors: np.ndarray) -> None:
             raise StateError(name, array.tolist(), "finite numbers (no NaN or inf)")
 
 
-def _checked(rm: RollingModel, q, v, tau) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+def _checked(rm: RollingModel, q: np.ndarray, v: np.ndarray, tau: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """(q, v, tau) as float arrays, checked by :func:`check_state` unless they are plainly valid (the hot path)."""
     nq, nv = rm.model.nq, rm.model.nv
     if (
@@ -118,7 +118,9 @@ def distribution_basis(rm: RollingModel, data: RollingData, q: np.ndarray) -> np
     return vt[rank:].T.copy()
 
 
-def _mass_and_bias_forces(rm: RollingModel, data: RollingData, q: np.ndarray, v: np.ndarray):
+def _mass_and_bias_forces(
+    rm: RollingModel, data: RollingData, q: np.ndarray, v: np.ndarray
+) -> tuple[np.ndarray, np.ndarray]:
     model, pdata = rm.model, data.data
     M = pin.crba(model, pdata, q)  # both triangles filled (pin 4.1)
     h = pin.nonLinearEffects(model, pdata, q, v)

@@ -43,7 +43,7 @@ def tiago_urdf() -> Path:
 def upkie_urdf() -> Path:
     """Path of ``upkie-description``'s ``upkie.urdf``."""
     try:
-        import upkie_description  # type: ignore[import-not-found]
+        import upkie_description
     except ImportError:
         raise UrdfError("upkie-description", "not installed (pip install upkie-description)") from None
     return Path(upkie_description.URDF_PATH)

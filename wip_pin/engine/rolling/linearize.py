@@ -173,7 +173,9 @@ def _symmetry(rm: RollingModel, data: pin.Data, q0: np.ndarray, v0: np.ndarray) 
     return _Symmetry(xi, sigma, rates)
 
 
-def _generator(rm: RollingModel, data: pin.Data, sym: _Symmetry, q: np.ndarray, v: np.ndarray):
+def _generator(
+    rm: RollingModel, data: pin.Data, sym: _Symmetry, q: np.ndarray, v: np.ndarray
+) -> tuple[np.ndarray, np.ndarray]:
     """(zeta_q (nv,), zeta_v (nv,)) at (q, v)."""
     model = rm.model
     zeta_q = sym.joint_rates.copy()
@@ -189,7 +191,9 @@ def _generator(rm: RollingModel, data: pin.Data, sym: _Symmetry, q: np.ndarray, 
     return zeta_q, zeta_v
 
 
-def _flow(rm: RollingModel, q0: np.ndarray, v0: np.ndarray, kkt: bool = False, dynamics: bool = True):
+def _flow(
+    rm: RollingModel, q0: np.ndarray, v0: np.ndarray, kkt: bool = False, dynamics: bool = True
+) -> Callable[[np.ndarray, np.ndarray, np.ndarray], np.ndarray]:
     """F(delta_q, delta_v, tau) of the module docstring (without v_dot when ``dynamics`` is False)."""
     model = rm.model
     data = rm.create_data()

@@ -14,6 +14,7 @@ nv - m.
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -134,14 +135,16 @@ class RollingModel:
         return RollingData(self.model.createData())
 
 
-def _heights_and_rows(model, data, wheels, q, ground, rows_used):
+def _heights_and_rows(
+    model: pin.Model, data: pin.Data, wheels: tuple[Wheel, ...], q: np.ndarray, ground: float, rows_used: Sequence[int]
+) -> tuple[np.ndarray, np.ndarray]:
     heights = compute_contact_heights(model, data, wheels, q, ground)
     R = compute_contact_rows(model, data, wheels, q)
     return heights[[i // 3 for i in rows_used]], R[list(rows_used)]
 
 
 def project_configuration(
-    model: pin.Model, data: pin.Data, wheels: tuple[Wheel, ...], q: np.ndarray, ground: float, rows_used
+    model: pin.Model, data: pin.Data, wheels: tuple[Wheel, ...], q: np.ndarray, ground: float, rows_used: Sequence[int]
 ) -> np.ndarray:
     """The configuration nearest q (minimum-norm Newton steps) with the used height rows at zero.
 
@@ -244,7 +247,7 @@ def _build_from_urdf(text: str, root: str, source: str) -> pin.Model:
         raise UrdfError(source, f"Pinocchio cannot build a model from it ({str(exc).splitlines()[0]})") from None
 
 
-def _read_source(source) -> tuple[str | None, pin.Model | None, str]:
+def _read_source(source: object) -> tuple[str | None, pin.Model | None, str]:
     if isinstance(source, pin.Model):
         return None, source, "model"
     if isinstance(source, Path) or (isinstance(source, str) and "<robot" not in source):
