@@ -106,7 +106,7 @@ def test_every_subcommand_has_help(capsys):
     from wip_pin.cli import get_argument_parser
 
     commands = get_argument_parser()._subparsers._group_actions[0].choices
-    assert len(commands) == 7
+    assert len(commands) == 9
     for command in commands:
         with pytest.raises(SystemExit) as info:
             main([command, "--help"])

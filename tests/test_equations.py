@@ -402,7 +402,7 @@ def test_constraints_declared_together_are_checked_for_defining_D(tmp_path):
 
 @pytest.mark.parametrize("robot", ["default", "segway"])
 def test_examples_on_each_test_robot(robot):
-    from robots import ROBOTS
+    from helpers.robots import ROBOTS
 
     params = ROBOTS[robot]()
     case2 = run_equations_check(load_equation_file(str(EXAMPLES / "paper_case2.py")), params, states=STATES, seed=3)

@@ -33,6 +33,9 @@ KNOWN_CIRCLES = {
     # the trig cache lives in the paper's symbol module and differentiates
     # through calculus; the split of the paper into printed/ and truth/ removes it
     frozenset({"wip_pin.paper.calculus", "wip_pin.paper.symbols"}),
+    # Expr.dot differentiates through calculus, whose rules build Expr nodes;
+    # merging the two modules (or a derivative method per node class) removes it
+    frozenset({"wip_pin.equations.calculus", "wip_pin.equations.expr"}),
 }
 
 

@@ -13,6 +13,7 @@ from collections.abc import Callable
 import numpy as np
 import pinocchio as pin
 
+from wip_pin.bench.rows import BenchRow, _us, _verdict
 from wip_pin.bench.timing import compare_interleaved
 from wip_pin.engine.rolling import (
     RollingModel,
@@ -80,8 +81,6 @@ def _candidates(rm: RollingModel, q: np.ndarray, v: np.ndarray, tau: np.ndarray)
 
 def bench_rolling(quick: bool = False, robots: dict[str, RollingModel] | None = None) -> list:
     """One row per robot: the engine's reduced dynamics (projection) against pin.aba; the KKT solve in detail."""
-    from wip_pin.bench.suite import BenchRow, _us, _verdict
-
     rows = []
     for name, rm in (robots or rolling_robots()).items():
         q, v, tau = _ordinary_state(rm)

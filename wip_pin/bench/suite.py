@@ -45,6 +45,7 @@ from typing import Any
 import numpy as np
 import pinocchio as pin
 
+from wip_pin.bench.rows import BenchRow, _us, _verdict
 from wip_pin.bench.timing import compare_interleaved, cpu_model, time_batch
 from wip_pin.engine.model import WipModel, load_wip
 from wip_pin.robot.parameters import WipParameters
@@ -75,36 +76,6 @@ REPLAY_SAMPLE_RATE = 200.0  # [Hz]
 BENCH_ALPHA = 0.2
 BENCH_NU = (0.1, 0.5, 0.3)
 BENCH_TAU = (0.05, -0.02)
-
-
-@dataclass(frozen=True)
-class BenchRow:
-    """One line of the benchmark table.
-
-    Attributes:
-        name: What was measured.
-        value: The figure, in ``unit``.
-        unit: ``x pin.aba``, ``states/s``, ``s``, ``MB``, ...
-        target: The target as text (``<= 2``), or "" for a reported figure.
-        verdict: ``PASS``, ``MISS``, ``smoke`` (a quick run: not the
-            target's conditions) or ``-`` (no target).
-        detail: The baseline and raw times the figure comes from.
-    """
-
-    name: str
-    value: float
-    unit: str
-    target: str = ""
-    verdict: str = "-"
-    detail: str = ""
-
-
-def _verdict(ok: bool, quick: bool) -> str:
-    return "smoke" if quick else ("PASS" if ok else "MISS")
-
-
-def _us(seconds: float) -> str:
-    return f"{seconds * 1e6:.2f} us"
 
 
 @dataclass

@@ -46,7 +46,6 @@ from wip_pin.equations.api import (
     theta,
     theta_ddot,
     theta_dot,
-    unknown_symbol_message,
     v,
     v_dot,
     x,
@@ -73,6 +72,7 @@ from wip_pin.equations.declarations import (
     symbols,
 )
 from wip_pin.equations.expr import Expr, ExpressionError
+from wip_pin.equations.symbols import unknown_symbol_message
 
 
 class UnknownSymbolError(ImportError):

@@ -2,11 +2,8 @@
 
 from __future__ import annotations
 
-import difflib
-
 from wip_pin.equations.declarations import DeclarationError, define
 from wip_pin.equations.expr import Expr, Sym, as_expr, function
-from wip_pin.equations.symbols import SYMBOLS
 
 # parameters (floats for the robot checked)
 m_b, b, r, d, m_W = Sym("m_b"), Sym("b"), Sym("r"), Sym("d"), Sym("m_W")
@@ -56,16 +53,6 @@ def log(value):
 def arctan(value):
     """Arctan of an expression."""
     return function("arctan", value)
-
-
-def unknown_symbol_message(name: str) -> str:
-    """Why ``name`` is not a symbol, with the closest valid names."""
-    close = difflib.get_close_matches(name, list(SYMBOLS), n=3, cutoff=0.5)
-    hint = f"did you mean {' or '.join(close)}? " if close else ""
-    return (
-        f"wip_pin.equations has no symbol {name!r}: {hint}map your own names onto wip_pin's with "
-        f'symbols({name}="...") (the symbols are listed in docs/equations.md)'
-    )
 
 
 #: Largest matrix inverse() writes out by cofactors (the expressions grow as n!).

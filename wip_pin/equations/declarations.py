@@ -20,7 +20,7 @@ import numpy as np
 from wip_pin.equations.calculus import dt
 from wip_pin.equations.expr import Const, Expr, Named, Sym, additive_terms, as_expr, free_symbols, to_text
 from wip_pin.equations.readings import FIELD_VALUES
-from wip_pin.equations.symbols import RATES, SYMBOLS, TORQUE_DEPENDENT
+from wip_pin.equations.symbols import RATES, SYMBOLS, TORQUE_DEPENDENT, unknown_symbol_message
 from wip_pin.exceptions import WipError
 
 #: Where a statement is evaluated: at random states on D (the constraint
@@ -402,7 +402,7 @@ def linear_model(A, B, state: Sequence, inputs: Sequence | None = None, *, name:
         inputs: The m inputs u (default ``[tau1, tau2]``).
         name: The statement's id in the report.
     """
-    from wip_pin.equations.api import tau1, tau2
+    tau1, tau2 = Sym("tau1"), Sym("tau2")
 
     z = [_expr(s, f"state {i}") for i, s in enumerate(_sequence(state, "state"))]
     u = [
@@ -512,8 +512,6 @@ def symbols(**mapping: str):
     out = []
     for display, canonical in mapping.items():
         if canonical not in SYMBOLS:
-            from wip_pin.equations.api import unknown_symbol_message
-
             raise DeclarationError(f"symbols: {display}={canonical!r}: {unknown_symbol_message(canonical)}")
         out.append(Sym(canonical, display))
     if not out:

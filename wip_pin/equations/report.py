@@ -31,10 +31,10 @@ import json
 import math
 from pathlib import Path
 
-from wip_pin import __version__
 from wip_pin.equations.check import EquationsReport, StatementResult
 from wip_pin.equations.readings import ALL_EQUATION_READINGS, FIELDS, describe
 from wip_pin.paper.entry import HOLDS_TOLERANCE
+from wip_pin.version import __version__
 
 SCHEMA_VERSION = 1
 

@@ -7,6 +7,7 @@ conventions; a user maps their own names onto them with
 
 from __future__ import annotations
 
+import difflib
 from dataclasses import dataclass
 
 
@@ -100,3 +101,13 @@ def fields_of(names: set[str]) -> set[str]:
     if names & TORQUE_DEPENDENT:
         fields.add("torque")
     return fields
+
+
+def unknown_symbol_message(name: str) -> str:
+    """Why ``name`` is not a symbol, with the closest valid names."""
+    close = difflib.get_close_matches(name, list(SYMBOLS), n=3, cutoff=0.5)
+    hint = f"did you mean {' or '.join(close)}? " if close else ""
+    return (
+        f"wip_pin.equations has no symbol {name!r}: {hint}map your own names onto wip_pin's with "
+        f'symbols({name}="...") (the symbols are listed in docs/equations.md)'
+    )

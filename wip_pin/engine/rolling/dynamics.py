@@ -34,6 +34,7 @@ from __future__ import annotations
 import numpy as np
 import pinocchio as pin
 
+from wip_pin.engine.kkt import compute_constrained_accelerations
 from wip_pin.engine.rolling.contacts import (
     compute_contact_frames,
     compute_contact_rows,
@@ -70,7 +71,9 @@ def check_state(rm: RollingModel, **vectors: np.ndarray) -> None:
             raise StateError(name, array.tolist(), "finite numbers (no NaN or inf)")
 
 
-def _checked(rm: RollingModel, q: np.ndarray, v: np.ndarray, tau: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+def _checked(
+    rm: RollingModel, q: np.ndarray, v: np.ndarray, tau: np.ndarray
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """(q, v, tau) as float arrays, checked by :func:`check_state` unless they are plainly valid (the hot path)."""
     nq, nv = rm.model.nq, rm.model.nv
     if (
@@ -163,7 +166,7 @@ def forward_dynamics(rm: RollingModel, data: RollingData, q: np.ndarray, v: np.n
     R, drift = rows_and_drift_after_kinematics(model, pdata, rm.wheels)
     kept = list(rm.rows.kept)
     A, b = R[kept], drift[kept]
-    v_dot = pin.forwardDynamics(model, pdata, tau, A, b, 0.0)
+    v_dot = compute_constrained_accelerations(model, pdata, tau, A, b)  # M, h from computeAllTerms
     A_v_dot = A @ v_dot
     residual = A_v_dot + b
     scale = 1.0 + float(A_v_dot @ A_v_dot) + float(b @ b)

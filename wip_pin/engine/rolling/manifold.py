@@ -20,7 +20,6 @@ from dataclasses import dataclass
 
 import numpy as np
 import pinocchio as pin
-from scipy.integrate import solve_ivp
 
 from wip_pin.engine.rolling.dynamics import (
     check_state,
@@ -105,6 +104,8 @@ def simulate(
     for name, value in (("duration", duration), ("dt", dt)):
         if not (np.isfinite(value) and value > 0.0):
             raise StateError(name, value, "a positive finite time [s]")
+    from scipy.integrate import solve_ivp  # scipy only when simulating: the CLI's --help loads this module
+
     check_state(rm, q=q0, v=v0)
     model, nq, nv = rm.model, rm.model.nq, rm.model.nv
     data = rm.create_data()
