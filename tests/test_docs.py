@@ -9,17 +9,25 @@ from wip_pin.paper.report import report_to_markdown
 
 ROOT = Path(__file__).resolve().parents[1]
 ROW = re.compile(
-    r"^\| \[`(?P<id>[^`]+)`\]\(#[^)]*\) \| (?P<verdict>[^|]+) \| [^|]+ \| (?P<holds>[^|]+) \| (?P<diag>.*) \|$"
+    r"^\| (?P<number>[^|]+) \| (?P<section>[^|]+) \| \[`(?P<id>[^`]+)`\]\(#[^)]*\) \| (?P<verdict>[^|]+) \| [^|]+ \| "
+    r"(?P<holds>[^|]+) \| (?P<diag>.*) \|$"
 )
+#: Residuals and timings: the digits that may differ between machines.
+MACHINE_DIGITS = re.compile(r"[0-9]\.[0-9]e[+-][0-9]{2}|[0-9]+\.[0-9]+ s\b")
 
 
-def summary_rows(markdown: str) -> dict[str, tuple[str, str, str]]:
-    """id -> (verdict, holds under, diagnosis) from the summary table (residual numbers left out)."""
+def summary_rows(markdown: str) -> dict[str, tuple[str, str, str, str]]:
+    """id -> (equation number, verdict, holds under, diagnosis) from the summary table (residuals left out)."""
     rows = {}
     for line in markdown.splitlines():
         match = ROW.match(line)
         if match:
-            rows[match["id"]] = (match["verdict"].strip(), match["holds"].strip(), match["diag"].strip())
+            rows[match["id"]] = (
+                match["number"].strip(),
+                match["verdict"].strip(),
+                match["holds"].strip(),
+                match["diag"].strip(),
+            )
     return rows
 
 
@@ -28,10 +36,13 @@ def test_committed_errata_is_up_to_date():
 
     Verdicts, readings and diagnoses must match; the residual digits may differ by rounding between machines.
     """
-    committed = summary_rows((ROOT / "docs" / "errata.md").read_text())
-    current = summary_rows(report_to_markdown(run_check(wip_pin.WipParameters.default(), states=2000, seed=0)))
+    committed_text = (ROOT / "docs" / "errata.md").read_text()
+    current_text = report_to_markdown(run_check(wip_pin.WipParameters.default(), states=2000, seed=0))
+    committed, current = summary_rows(committed_text), summary_rows(current_text)
     assert len(current) == len(committed) > 60
     assert committed == current
+    # the whole document (findings, conventions, every entry), residual digits aside
+    assert MACHINE_DIGITS.sub("#", committed_text) == MACHINE_DIGITS.sub("#", current_text)
 
 
 def test_readme_starts_with_the_two_commands():

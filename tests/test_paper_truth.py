@@ -106,6 +106,11 @@ def _unit_contexts(params, sample):
     return contexts
 
 
+#: Entries whose truth side is evaluated at a state built from printed symbols that mix units: theorem1.l_Omega
+#: is an identity for any A1, A2, so both of its forms use the printed A1, A2 (which lack a factor r) in xi.
+STATES_OF_MIXED_UNITS = {"theorem1.l_Omega"}
+
+
 def test_truth_terms_have_the_declared_units():
     """Pinocchio is dimensionally consistent: every truth term must scale with its declared units."""
     params = wip_pin.WipParameters.default()
@@ -113,6 +118,8 @@ def test_truth_terms_have_the_declared_units():
     contexts = _unit_contexts(params, sample)
     checked = 0
     for entry in REGISTRY.entries:
+        if entry.id in STATES_OF_MIXED_UNITS:
+            continue
         evaluations = [entry.terms(ctx, True if entry.has_alternative else False) for ctx in contexts]
         for name, terms in evaluations[0].items():
             scale = _Scales(entry, (params.total_mass, params.com_distance, params.gravity))[name]

@@ -156,7 +156,8 @@ EXPECTED = {
     "momentum_formula1": ALL,
     "general_moment": ZERO,
     "shape_dynamics": NONE,
-    "appendix.action": ALL,
+    # (gh, q) read as printed is a point of G x Q whose configuration is q: Phi(g, Phi(h, q)) = q is false
+    "appendix.action": NONE,
 }
 
 

@@ -120,11 +120,13 @@ def _shape_general(c, corrected):
     section=AP,
     title="the SE(2) action is a left action",
     printed=r"\Phi(e,q)= q,\ \Phi(g,\Phi(h,q))=(gh,q)",
+    corrected=r"\Phi(e,q)= q,\ \Phi(g,\Phi(h,q))=\Phi(gh,q)",
     dims={"x": "m", "y": "m", "theta": "1"},
-    diagnosis="holds as Phi(g, Phi(h, q)) = Phi(gh, q): the printed (gh, q) is a typo",
+    diagnosis="typo: (gh, q) for Phi(gh, q); with it the SE(2) action of section 3 is a left action",
     explicit=False,
-    notes="Read as Phi(g, Phi(h, q)) = Phi(gh, q) (the literal (gh, q) is not a configuration); the product gh from "
-    "SE(2) (checked against Pinocchio's SE3), the action as printed in section 3. The identity part holds trivially.",
+    notes="Read literally, (gh, q) is a point of G x Q whose configuration is q itself, and Phi(g, Phi(h, q)) = q "
+    "fails; the corrected form composes gh in SE(2) (checked against Pinocchio's SE3) and acts with the action "
+    "as printed in section 3. The identity part holds trivially.",
 )
 def _action(c, corrected):
     from wip_pin.paper.entries_symmetry import printed_action
@@ -141,6 +143,6 @@ def _action(c, corrected):
 
     inner = act(h, c.x, c.y, c.theta)
     left = act(g, *inner)
-    right = act(gh, c.x, c.y, c.theta)
+    right = act(gh, c.x, c.y, c.theta) if corrected else (c.x, c.y, c.theta)
     wrap = np.angle(np.exp(1j * (left[2] - right[2])))
     return {"x": [left[0], -right[0]], "y": [left[1], -right[1]], "theta": [true(wrap)]}

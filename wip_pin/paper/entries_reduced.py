@@ -21,6 +21,7 @@ from wip_pin.paper.entries_momentum import (
     yaw_momentum_terms,
 )
 from wip_pin.paper.entry import entry, true
+from wip_pin.paper.figures import upright_pitch_text
 
 cos, sin = sym.cos, sym.sin  # np.cos and np.sin, once per coordinate array
 R2 = "3 Case II: reduced dynamics"
@@ -294,8 +295,9 @@ _SHAPE_CORRECTED = (
 )
 _SHAPE_DIAGNOSIS = (
     "r^2 missing in the reduced pitch inertia and in the alpha_dot^2 term (which also lacks an m_b b: units "
-    "differ), the p2^2 term has the wrong sign and r for r^2, and the gravity term has the wrong sign (upright "
-    "would be stable); f(alpha) as in f_alpha"
+    "differ), the p2^2 term has the wrong sign and r for r^2, and the gravity term has the wrong sign (in every "
+    "unit system); f(alpha) as in f_alpha. The printed reduced pitch inertia adds kg m^2 to kg, so its value, its "
+    "sign and whether the printed equation makes upright stable depend on the unit system (figures below)"
 )
 _SHAPE_NOTE = (
     "alpha, alpha_dot, alpha_ddot and p2 from Pinocchio; f'(alpha) differentiated exactly from the printed f. The "
@@ -311,6 +313,7 @@ _SHAPE_ENTRY: dict[str, Any] = dict(
     dims="kg m^2 s^-2",
     diagnosis=_SHAPE_DIAGNOSIS,
     notes=_SHAPE_NOTE,
+    figures=upright_pitch_text,
 )
 # The same equation, printed twice: in Theorem 1 and in the summary.
 entry("shape_dynamics_eqn", label="shape_dynamics_eqn", title="shape (pitch) dynamics in Theorem 1", **_SHAPE_ENTRY)(
@@ -330,20 +333,19 @@ entry("eqn:8", label="eqn:8", title="shape (pitch) dynamics, summary", **_SHAPE_
     r"\dot{\alpha}] + m_{b}b\sin \alpha \Omega_{3} \Omega_{2} + m_{b}b \cos \alpha \dot{\alpha} \Omega_{1} - m_{b}b"
     r" \cos "
     r"\alpha A_{1} \dot{\alpha}^{2} - m_{b}gb \cos \alpha",
-    corrected=r"\text{the same with } A_{1} = \frac{r^{2} m_{b}b \cos\alpha}{h},\ A_{2} = \frac{r m_{b}b "
-    r"\cos\alpha}{h} \text{ and } f(\alpha) \text{ corrected}",
+    corrected=r"\text{the same, with } f(\alpha) \text{ corrected},\ " + _F_CORRECTED,
     dims="kg m^2 s^-2",
-    diagnosis="A1, A2 lack a factor r (as claim1.A: units differ), and f(alpha); the expansion itself is right "
-    "(with the + sign that theorem2.l lacks)",
+    diagnosis="fails through f(alpha) only: the expansion is an identity for any A1, A2 (l at xi = (-A1 alpha_dot + "
+    "Omega1, Omega2, Omega3, -A2 alpha_dot + Omega4)), with the + sign that theorem2.l lacks; the printed A1, A2 "
+    "lack a factor r (claim1.A), which makes the terms mix units but not the identity fail",
     notes=_POTENTIAL_NOTE + " Evaluated with A1, A2 as printed and Omega free; the truth is Pinocchio's L at that xi.",
 )
 def _l_omega(c, corrected):
     w, _ = _free_five(c)
     ald, o1, o2, o3, o4 = w.T
     h = sym.h_forward(c)
-    rr = c.r if corrected else 1.0
-    A1 = rr * c.r * c.m_b * c.b * cos(c.alpha) / h
-    A2 = rr * c.m_b * c.b * cos(c.alpha) / h
+    A1 = c.r * c.m_b * c.b * cos(c.alpha) / h  # as printed, in the printed and the corrected form
+    A2 = c.m_b * c.b * cos(c.alpha) / h
     m = sym.m_total(c)
     f = sym.f_yaw(c, corrected)
     printed = (
@@ -709,7 +711,9 @@ def _generator_force(c, index: int):
     corrected=r"u_{1} = \tau_{1} + \tau_{2}",
     dims="kg m^2 s^-2",
     has_inputs=True,
-    diagnosis="units N m^2: the generalized force along (xi_1)_Q is tau1 + tau2",
+    diagnosis="units N m^2: the generalized force along (xi_1)_Q is tau1 + tau2 (it holds only with zero torque, "
+    "where both sides vanish)",
+    vacuous_without_torque=True,
     notes="Truth: the motors' generalized force paired with (xi_1)_Q.",
 )
 def _u1(c, corrected):
@@ -724,7 +728,9 @@ def _u1(c, corrected):
     corrected=r"u_{2}=\frac{d(\tau_{2}-\tau_{1})}{2r}",
     dims="kg m^2 s^-2",
     has_inputs=True,
-    diagnosis="input map inverted: turning by 1 rad turns the wheels by -+ d/(2r), so u_2 = d (tau2 - tau1)/(2 r)",
+    diagnosis="input map inverted: turning by 1 rad turns the wheels by -+ d/(2r), so u_2 = d (tau2 - tau1)/(2 r) "
+    "(it holds only with zero torque, where both sides vanish)",
+    vacuous_without_torque=True,
     notes="Truth: the motors' generalized force paired with (xi_2)_Q.",
 )
 def _u2(c, corrected):

@@ -144,12 +144,12 @@ def _constraint_eqn3(c, corrected):
 
 def _printed_A(c, corrected):
     """The matrix A printed after constraint_eqn3 (rows x, y, theta; columns alpha, phi1, phi2)."""
-    if corrected:
+    if corrected:  # the printed signs, the factor 1/2 added (read with s_dot + A r_dot = 0)
         k = 0.5 * c.r
         return [
-            [0.0, k * cos(c.theta), k * cos(c.theta)],
-            [0.0, k * sin(c.theta), k * sin(c.theta)],
-            [0.0, -c.r / c.d, c.r / c.d],
+            [0.0, -k * cos(c.theta), -k * cos(c.theta)],
+            [0.0, -k * sin(c.theta), -k * sin(c.theta)],
+            [0.0, c.r / c.d, -c.r / c.d],
         ]
     return [
         [0.0, -c.r * cos(c.theta), -c.r * cos(c.theta)],
@@ -159,8 +159,10 @@ def _printed_A(c, corrected):
 
 
 def _matrix_row(c, corrected, row: int, rate):
+    """s_dot - A r_dot as the text states it; the correction reads s_dot + A r_dot = 0."""
     A = _printed_A(c, corrected)[row]
-    return [rate, -A[0] * c.alphadot, -A[1] * c.phi1dot, -A[2] * c.phi2dot]
+    sign = 1.0 if corrected else -1.0
+    return [rate, sign * A[0] * c.alphadot, sign * A[1] * c.phi1dot, sign * A[2] * c.phi2dot]
 
 
 _MATRIX_LATEX = (
@@ -168,13 +170,14 @@ _MATRIX_LATEX = (
     r"0 & - r \sin \theta & - r \sin \theta \\ 0 & \frac{r}{d} & -\frac{r}{d} \end{bmatrix}"
 )
 _MATRIX_CORRECTED = (
-    r"\dot{s}^{a} - A_{\beta}^{a}\dot{r}^{\beta}=0,\ A = \begin{bmatrix} 0 & \frac{r}{2} \cos \theta & "
-    r"\frac{r}{2} \cos \theta \\ 0 & \frac{r}{2} \sin \theta & \frac{r}{2} \sin \theta \\ 0 & -\frac{r}{d} & "
-    r"\frac{r}{d} \end{bmatrix}"
+    r"\dot{s}^{a} + A_{\beta}^{a}\dot{r}^{\beta}=0,\ A = \begin{bmatrix} 0 & - \frac{r}{2} \cos \theta & "
+    r"- \frac{r}{2} \cos \theta \\ 0 & - \frac{r}{2} \sin \theta & - \frac{r}{2} \sin \theta \\ 0 & \frac{r}{d} & "
+    r"-\frac{r}{d} \end{bmatrix}"
 )
 _MATRIX_DIAGNOSIS = (
-    "sign convention: the printed A satisfies s_dot + A r_dot = 0 (the convention of ehresmann_connection), "
-    "not s_dot - A r_dot = 0"
+    "the text's s_dot - A r_dot = 0 has the wrong sign for the printed A: the smallest fix is s_dot + A r_dot = 0 "
+    "(the convention of ehresmann_connection, which the paper writes with the same symbol A), keeping every sign "
+    "of A"
 )
 
 
@@ -185,7 +188,7 @@ _MATRIX_DIAGNOSIS = (
     printed=_MATRIX_LATEX,
     corrected=_MATRIX_CORRECTED,
     dims="m s^-1",
-    diagnosis=_MATRIX_DIAGNOSIS + "; the x, y rows also miss the factor 1/2",
+    diagnosis=_MATRIX_DIAGNOSIS + ", and the factor 1/2 in the x, y rows (as constraint_eqn1-2)",
     notes="Unlabelled matrix after constraint_eqn3, read with the stated s_dot - A r_dot = 0.",
 )
 def _matrix_x(c, corrected):
@@ -199,7 +202,7 @@ def _matrix_x(c, corrected):
     printed=_MATRIX_LATEX,
     corrected=_MATRIX_CORRECTED,
     dims="m s^-1",
-    diagnosis=_MATRIX_DIAGNOSIS + "; the x, y rows also miss the factor 1/2",
+    diagnosis=_MATRIX_DIAGNOSIS + ", and the factor 1/2 in the x, y rows (as constraint_eqn1-2)",
 )
 def _matrix_y(c, corrected):
     return _matrix_row(c, corrected, 1, c.ydot)
@@ -212,7 +215,7 @@ def _matrix_y(c, corrected):
     printed=_MATRIX_LATEX,
     corrected=_MATRIX_CORRECTED,
     dims="s^-1",
-    diagnosis=_MATRIX_DIAGNOSIS,
+    diagnosis=_MATRIX_DIAGNOSIS + " (the theta row itself is right)",
 )
 def _matrix_theta(c, corrected):
     return _matrix_row(c, corrected, 2, c.thetadot)
@@ -289,7 +292,8 @@ def _connection_y(c, corrected):
     title="Ehresmann connection, theta components",
     printed=_CONNECTION_LATEX,
     dims="1",
-    diagnosis="holds with d the track width and absolute wheel angles",
+    diagnosis="holds with d the track width, in either wheel-angle convention (the yaw rate depends only on the "
+    "difference of the wheel rates, in which alpha_dot cancels)",
     notes=_CONNECTION_NOTE,
 )
 def _connection_theta(c, corrected):
@@ -357,9 +361,22 @@ _LC_LATEX = (
 _A1 = r"a_{1} = \left( \frac{1}{4}(m_{b} + 2m_{W})r^{2} + \frac{r^{2}}{4d^{2}} I_\theta(\alpha) + I_{Wyy} \right)"
 _A2 = r"a_{2} = \left( (m_{b} + 2m_{W})r^{2} + m_{b}b \cos \alpha \right)"
 _A3 = r"a_{3} = \left( \frac{1}{4}(m_{b} + 2m_{W})r^{2} - \frac{r^{2}}{4d^{2}} I_\theta(\alpha) \right)"
-_A1_CORR = r"a_{1} = \frac{1}{4}(m_{b} + 2m_{W})r^{2} + \frac{r^{2}}{d^{2}} I_\theta(\alpha) + I_{Wyy}"
+_I_THETA_CORRECTED_BODY = (
+    r"2 I_{Wzz} + I_{Bzz} \cos^{2} \alpha + \frac{1}{2} m_{W}d^{2} + (I_{Bxx} + m_{b}b^{2}) \sin^{2} \alpha"
+)
+_A1_CORR = (
+    r"a_{1} = \frac{1}{4}(m_{b} + 2m_{W})r^{2} + \frac{r^{2}}{d^{2}} \left(" + _I_THETA_CORRECTED_BODY + r"\right) + "
+    r"I_{Wyy}"
+)
 _A2_CORR = r"a_{2} = m_{b} b r \cos \alpha"
-_A3_CORR = r"a_{3} = \frac{1}{4}(m_{b} + 2m_{W})r^{2} - \frac{r^{2}}{d^{2}} I_\theta(\alpha)"
+_A3_CORR = (
+    r"a_{3} = \frac{1}{4}(m_{b} + 2m_{W})r^{2} - \frac{r^{2}}{d^{2}} \left(" + _I_THETA_CORRECTED_BODY + r"\right)"
+)
+#: What the Case I coefficients depend on besides their own printed errors.
+_NEEDS_I_THETA = (
+    "; the correction needs the corrected I_theta as well (written out): with the printed I_theta, a_1 and a_3 "
+    "are off by +-(3/2) m_W r^2"
+)
 
 
 def _case1_metric(c):
@@ -408,7 +425,7 @@ def _lc_definition(c, corrected):
     printed=_LC_LATEX + r",\ " + _A1 + r",\ " + _A2 + r",\ " + _A3 + r",\ c = (m_{b}b^{2} + I_{Byy})",
     corrected=_LC_LATEX + r",\ " + _A1_CORR + r",\ " + _A2_CORR + r",\ " + _A3_CORR,
     dims="kg m^2 s^-2",
-    diagnosis="a_2 is wrong (see L_c.a2); a_1, a_3 read d as half-track",
+    diagnosis="a_2 is wrong (see L_c.a2); a_1, a_3 read d as half-track" + _NEEDS_I_THETA,
     notes=_POTENTIAL_NOTE,
 )
 def _lc(c, corrected):
@@ -423,7 +440,8 @@ def _lc(c, corrected):
     printed=_A1,
     corrected=_A1_CORR,
     dims="kg m^2",
-    diagnosis="r^2/(4 d^2) reads d as half the track (theta_dot = r (phi2_dot - phi1_dot) / d with the full track)",
+    diagnosis="r^2/(4 d^2) reads d as half the track (theta_dot = r (phi2_dot - phi1_dot) / d with the full track)"
+    + _NEEDS_I_THETA,
     notes="Truth: the (phi1, phi1) entry of Pinocchio's metric restricted to D in the case1 basis.",
 )
 def _a1(c, corrected):
@@ -451,7 +469,7 @@ def _a2(c, corrected):
     printed=_A3,
     corrected=_A3_CORR,
     dims="kg m^2",
-    diagnosis="r^2/(4 d^2) reads d as half the track",
+    diagnosis="r^2/(4 d^2) reads d as half the track" + _NEEDS_I_THETA,
 )
 def _a3(c, corrected):
     return [sym.a3(c, corrected), true(-_case1_metric(c)[:, 1, 2])]
@@ -492,7 +510,13 @@ _GENERAL_NOTE = (
     "pitch derivative, A and B from the constraint one-forms, dL/ds_dot = P^-T M v, the true accelerations); it "
     "tests the form of the equation, not the paper's expressions."
 )
-_NO_INPUT = "the printed form has no generalized force: it holds with zero torque only"
+_NO_INPUT = {
+    0: "the printed form has no generalized force: it holds where the motors' generalized force on alpha vanishes: "
+    "with zero torque, with absolute wheel angles when the body takes no reaction, and with relative wheel angles "
+    "when it does (the motors then act on the relative joints only)",
+    1: "the printed form has no generalized force: it holds with zero torque only",
+    2: "the printed form has no generalized force: it holds with zero torque only",
+}
 
 
 def reduced_el_motion_pieces(c):
@@ -542,7 +566,7 @@ for _beta, (_id, _latex) in enumerate((("eq:2:1", _EQ21), ("eq:2:2", _EQ22), ("e
         printed=_latex,
         extended=_latex + _EL_CORRECTED_SUFFIX,
         dims="kg m^2 s^-2",
-        diagnosis=_NO_INPUT + " (the general form holds in every wheel-angle convention)",
+        diagnosis=_NO_INPUT[_beta] + " (the general form holds in every wheel-angle convention)",
         explicit=False,
         notes=_GENERAL_NOTE,
     )(_make(_beta))
@@ -749,7 +773,8 @@ def _el_wheel(c, corrected, wheel: int):
     r"\text{with the corrected } L_c",
     dims="kg m^2 s^-2",
     has_inputs=True,
-    diagnosis="curvature term has the wrong sign and a spurious factor 2 (from the printed A), and L_c is wrong",
+    diagnosis="the curvature term is exactly minus what the paper's own eq:2:2-3 give with its printed A and B "
+    "(a sign slip), and twice too large (the printed A misses 1/2); and L_c is wrong",
     notes=_EL_NOTE,
 )
 def _el_phi1(c, corrected):
@@ -768,7 +793,8 @@ def _el_phi1(c, corrected):
     r"\text{with the corrected } L_c",
     dims="kg m^2 s^-2",
     has_inputs=True,
-    diagnosis="curvature term has the wrong sign and a spurious factor 2 (from the printed A), and L_c is wrong",
+    diagnosis="the curvature term is exactly minus what the paper's own eq:2:2-3 give with its printed A and B "
+    "(a sign slip), and twice too large (the printed A misses 1/2); and L_c is wrong",
     notes=_EL_NOTE,
 )
 def _el_phi2(c, corrected):

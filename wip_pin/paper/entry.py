@@ -23,6 +23,7 @@ from __future__ import annotations
 import math
 from collections.abc import Callable
 from dataclasses import dataclass, field
+from typing import Any
 
 import numpy as np
 
@@ -112,6 +113,11 @@ class Entry:
             Pinocchio ingredients only.
         notes: Ambiguities of the printed form and how it is read.
         label: The LaTeX ``\label`` when the equation has one.
+        vacuous_without_torque: With zero torque every term of the printed
+            form vanishes (0 = 0), so holding there says nothing; the report
+            says so beside that reading.
+        figures: ``figures(params) -> str``: figures of this robot that the
+            diagnosis refers to (None when it refers to none).
     """
 
     id: str
@@ -128,6 +134,8 @@ class Entry:
     explicit: bool = True
     notes: str = ""
     label: str | None = None
+    vacuous_without_torque: bool = False
+    figures: Callable[[Any], str] | None = None
 
     def units_of(self, component: str) -> str:
         """Declared units of a component (a single declaration covers them all)."""
@@ -187,6 +195,8 @@ def entry(
     explicit: bool = True,
     notes: str = "",
     label: str | None = None,
+    vacuous_without_torque: bool = False,
+    figures: Callable[[Any], str] | None = None,
 ):
     """Decorator registering ``fn(ctx, corrected)`` as a paper entry.
 
@@ -216,6 +226,8 @@ def entry(
                 explicit=explicit,
                 notes=notes,
                 label=label,
+                vacuous_without_torque=vacuous_without_torque,
+                figures=figures,
             )
         )
         return fn

@@ -54,6 +54,18 @@ def format_units(exponents) -> str:
     return " ".join(parts) or "1"
 
 
+_SUPERSCRIPT = str.maketrans("0123456789-", "⁰¹²³⁴⁵⁶⁷⁸⁹⁻")
+
+
+def format_units_unicode(units: str) -> str:
+    """``"kg m^2 s^-2"`` -> ``"kg m² s⁻²"`` (the notation of the errata)."""
+    out = []
+    for part in units.split():
+        name, _, power = part.partition("^")
+        out.append(name + power.translate(_SUPERSCRIPT))
+    return " ".join(out)
+
+
 def characteristic_scale(exponents, mass: float, length: float, gravity: float) -> float:
     """The size of a quantity with these units for a robot of this mass, length and g.
 
