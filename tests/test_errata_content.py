@@ -186,3 +186,15 @@ def test_errata_opens_with_the_findings_and_numbers_every_entry(report):
     assert "<WipParameters>" not in text
     assert "α̈/α = +0.172 s⁻² in SI (unstable)" in text
     assert "upright would be stable" not in text
+
+
+def test_term_labels_name_every_printed_term(report):
+    labelled = [e for e in REGISTRY.entries if e.term_labels]
+    assert labelled
+    for e in labelled:
+        units = {u.component: u.terms for u in report.result(e.id).units}
+        for component, labels in e.term_labels.items():
+            assert len(labels) == len(units[component]), e.id
+    # the shape equation's printed inertia: the part that lacks r^2 is the one in kg (times s^-2)
+    shape = {u.component: u.terms for u in report.result("eqn:8").units}[""]
+    assert shape[:2] == ["kg m^2 s^-2", "kg s^-2"]

@@ -277,7 +277,8 @@ def _shape_terms(c, corrected):
     velocity = mb * b * sin(2 * c.alpha) / (2 * h) * c.alphadot**2
     yaw = 0.5 * (mb**2 * b**2 * r * sin(2 * c.alpha) - h * f_prime) / (h * f**2) * p2**2
     gravity = -mb * c.g * b * sin(c.alpha)
-    return [inertia * c.alphaddot, velocity, -yaw, -gravity]
+    coupling = mb**2 * b**2 * cos(c.alpha) ** 2 / h  # the printed inertia's last part, kept apart for its units
+    return [(inertia + coupling) * c.alphaddot, -coupling * c.alphaddot, velocity, -yaw, -gravity]
 
 
 _SHAPE = (
@@ -314,6 +315,15 @@ _SHAPE_ENTRY: dict[str, Any] = dict(
     diagnosis=_SHAPE_DIAGNOSIS,
     notes=_SHAPE_NOTE,
     figures=upright_pitch_text,
+    term_labels={
+        "": (
+            r"(m_b b² + I_B) α̈",
+            r"−(m_b² b² cos² α / h) α̈",
+            r"(m_b b sin 2α / 2h) α̇²",
+            r"−½ (m_b² b² r sin 2α − h f′(α)) p₂² / (h f(α)²)",
+            r"m_b g b sin α",
+        )
+    },
 )
 # The same equation, printed twice: in Theorem 1 and in the summary.
 entry("shape_dynamics_eqn", label="shape_dynamics_eqn", title="shape (pitch) dynamics in Theorem 1", **_SHAPE_ENTRY)(

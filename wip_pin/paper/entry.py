@@ -118,6 +118,9 @@ class Entry:
             says so beside that reading.
         figures: ``figures(params) -> str``: figures of this robot that the
             diagnosis refers to (None when it refers to none).
+        term_labels: For each component, the printed terms in the paper's
+            notation, in the order ``terms`` returns them (moved to one side),
+            so that the units line names the term that carries each unit.
     """
 
     id: str
@@ -136,6 +139,7 @@ class Entry:
     label: str | None = None
     vacuous_without_torque: bool = False
     figures: Callable[[Any], str] | None = None
+    term_labels: dict[str, tuple[str, ...]] = field(default_factory=dict)
 
     def units_of(self, component: str) -> str:
         """Declared units of a component (a single declaration covers them all)."""
@@ -197,6 +201,7 @@ def entry(
     label: str | None = None,
     vacuous_without_torque: bool = False,
     figures: Callable[[Any], str] | None = None,
+    term_labels: dict[str, tuple[str, ...]] | None = None,
 ):
     """Decorator registering ``fn(ctx, corrected)`` as a paper entry.
 
@@ -228,6 +233,7 @@ def entry(
                 label=label,
                 vacuous_without_torque=vacuous_without_torque,
                 figures=figures,
+                term_labels=term_labels or {},
             )
         )
         return fn

@@ -137,10 +137,12 @@ def _units_text(result: EntryResult) -> str:
     parts = []
     for u in result.units:
         terms = []
+        labels = result.entry.term_labels.get(u.component, ())
         for k, t in enumerate(u.terms):
             shown = "mixed units" if t == "inconsistent" else ("vanishes" if t == "0" else format_units_unicode(t))
             flag = "" if t in (u.declared, "0") else " ✗"
-            terms.append(f"term {k + 1}: {shown}{flag}")
+            name = f"{labels[k]}" if k < len(labels) else f"term {k + 1}"
+            terms.append(f"{name}: {shown}{flag}")
         label = f"{u.component}: " if u.component else ""
         parts.append(f"{label}{'; '.join(terms) or 'no printed terms'} (expected {format_units_unicode(u.declared)})")
     verdict = "consistent" if result.dimensionally_consistent else "**inconsistent**"
