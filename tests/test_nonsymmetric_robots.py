@@ -24,6 +24,7 @@ from robots import random_state, relative_difference
 
 import wip_pin
 from wip_pin.cli import main
+from wip_pin.paper.check import NEEDS_PAPER_SYMBOLS
 from wip_pin.simulation.simulate import InitialState, SimulationOptions
 from wip_pin.simulation.trajectory import load_trajectory, save_trajectory
 
@@ -249,8 +250,8 @@ def test_replay_refuses_another_nonsymmetric_robot(capsys, tmp_path):
 
 
 def test_check_reports_not_evaluable_with_the_reason(robot, capsys, tmp_path):
-    """Explicit entries (the paper's symbols) are 'not evaluable', with the reason; the general
-    forms are evaluated on Pinocchio's ingredients and keep the verdicts they have for the paper's robot."""
+    """Explicit entries that need the paper's robot symbols are 'not evaluable', the reason stated once; the
+    general forms, and the explicit ones that read only r, d and the motion, keep the paper robot's verdicts."""
     from test_paper_verdicts import EXPECTED
 
     _, path, _, reason = robot
@@ -263,14 +264,17 @@ def test_check_reports_not_evaluable_with_the_reason(robot, capsys, tmp_path):
     explicit = [entry for entry in document["entries"] if entry["evaluation"] == "explicit"]
     general = [entry for entry in document["entries"] if entry["evaluation"] == "general"]
     assert explicit and general
-    assert {entry["verdict"] for entry in explicit} == {"not evaluable"}
-    assert all(reason in entry["not_evaluable"] for entry in explicit)
-    for entry in general:
+    refused = [entry for entry in explicit if entry["verdict"] == "not evaluable"]
+    kinematic = [entry for entry in explicit if entry["verdict"] != "not evaluable"]
+    assert refused and all(entry["not_evaluable"] == NEEDS_PAPER_SYMBOLS for entry in refused)
+    assert {"constraint_eqn1", "constraint_eqn3", "X1.case1"} <= {entry["id"] for entry in kinematic}
+    for entry in general + kinematic:
         expected = {f"{r.track}/{r.wheel_angles}/{r.torque}" for r in EXPECTED[entry["id"]]}
         assert set(entry["holds_under"]) == expected, entry["id"]
         assert entry["corrected_max_rel_residual"] is None or entry["corrected_max_rel_residual"] < 1e-9
-    summary = out.strip().splitlines()[-1]
-    assert f"{len(explicit)} not evaluable" in summary
+    summary = " ".join(out.split())  # the summary line may be wrapped to the terminal
+    assert f"{len(refused)} not evaluable (primary reading)" in summary
+    assert summary.count(" ".join(reason.split())) == 1  # the reason once, not on every row
 
 
 def test_simulate_says_why_the_second_model_is_skipped(robot, capsys):

@@ -8,6 +8,7 @@ import pytest
 import wip_pin
 from wip_pin.cli import main
 from wip_pin.paper import REGISTRY, run_check
+from wip_pin.paper.check import NEEDS_PAPER_SYMBOLS
 from wip_pin.paper.readings import ALL_READINGS, Reading
 from wip_pin.paper.report import describe_readings, report_to_json, report_to_markdown, report_to_table
 
@@ -80,7 +81,7 @@ def test_table_lists_every_entry(report):
     table = report_to_table(report)
     for result in report.results:
         assert result.entry.id in table
-    assert "corrected forms:" in table.splitlines()[-1]
+    assert "corrected forms:" in " ".join(table.splitlines()[-2:])
 
 
 def test_reading_descriptions():
@@ -138,11 +139,13 @@ def test_non_expressible_robot_is_reported_not_failed(capsys, tmp_path):
     path = tmp_path / "tilted.urdf"
     path.write_text(text)
     report = run_check(wip_pin.load_wip(path), states=10, seed=0)
+    assert "products of inertia" in report.not_evaluable_reason
     for r in report.results:
-        if r.entry.explicit:
-            assert r.verdict == "not evaluable" and "products of inertia" in r.not_evaluable
+        if r.not_evaluable:
+            assert r.entry.explicit and r.not_evaluable == NEEDS_PAPER_SYMBOLS
         else:
             assert r.verdict in ("holds", "fails") and r.corrected_holds in (True, None)
+    assert report.result("constraint_eqn1").verdict == "fails" and report.result("lagrangian").not_evaluable
     assert main(["check", "--urdf", str(path), "--states", "10", "--quiet"]) == 0
     assert "not evaluable" in capsys.readouterr().out
 

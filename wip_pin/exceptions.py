@@ -9,6 +9,7 @@ with code 2. Anything else escaping the library is a bug of ours.
 
 from __future__ import annotations
 
+import difflib
 from collections.abc import Iterable
 
 
@@ -87,11 +88,19 @@ class StateError(WipError, ValueError):
 class ChoiceError(WipError, ValueError):
     """A name (scenario, basis, reading...) is not one of the known ones."""
 
-    def __init__(self, what: str, name: str, valid: Iterable[str]):
+    def __init__(self, what: str, name: str, valid: Iterable[str], listing: str | None = None):
         self.what = what
         self.name = name
         self.valid = sorted(valid)
-        super().__init__(f"unknown {what} '{name}': valid are {', '.join(self.valid)}")
+        if listing is None:
+            super().__init__(f"unknown {what} '{name}': valid are {', '.join(self.valid)}")
+            return
+        # a long list: the closest names only, and where to see them all
+        close = difflib.get_close_matches(name, self.valid, n=5, cutoff=0.5)
+        if not close:
+            close = [v for v in self.valid if name.lower() in v.lower() or v.lower() in name.lower()][:5]
+        hint = f"did you mean {', '.join(close)}? " if close else ""
+        super().__init__(f"unknown {what} '{name}': {hint}({listing} lists all {len(self.valid)})")
 
 
 class TrajectoryFileError(WipError):

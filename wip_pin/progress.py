@@ -102,7 +102,7 @@ class ProgressBar:
         unit = f" {self.unit}" if self.unit else ""
         return (
             f"{self.label} [{bar}] {100.0 * fraction:5.1f}% "
-            f"({self._done:.3g}/{self.total:.3g}{unit}, {elapsed:.1f} s elapsed)"
+            f"({_amount(self._done, self.total)}/{_amount(self.total, self.total)}{unit}, {elapsed:.1f} s elapsed)"
         )
 
     def _write(self, text: str) -> None:
@@ -111,6 +111,13 @@ class ProgressBar:
             self.stream.flush()
         except (OSError, ValueError):
             self.enabled = False  # a closed or broken stream never stops the work
+
+
+def _amount(value: float, total: float) -> str:
+    """A count as an integer when the total is a whole number (32768/100000 states), else 3 significant digits."""
+    if float(total).is_integer():
+        return str(int(value))
+    return f"{value:.3g}"
 
 
 def _is_terminal(stream: TextIO) -> bool:

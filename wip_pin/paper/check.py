@@ -52,6 +52,26 @@ UNIT_STATES = 6
 UNIT_READING = Reading("full", "absolute", "random")
 
 
+#: What an entry written in the paper's robot symbols says for a robot that has none (the reason is the report's).
+NEEDS_PAPER_SYMBOLS = "needs the paper's robot symbols (m_b, b, I_Bxx, ...), which this robot does not have"
+
+#: The paper's robot symbols a context has only for a robot that WipParameters expresses.
+PAPER_SYMBOLS = frozenset({"m_b", "m_W", "b", "I_Bxx", "I_Byy", "I_Bzz", "I_Wyy", "I_Wzz", "g", "m_total"})
+
+
+def _needs_paper_symbols(entry: Entry, ctx) -> bool:
+    """Whether ``entry`` reads a robot symbol that ``ctx`` lacks (r and d every robot has)."""
+    try:
+        entry.terms(ctx, False)
+        if entry.has_alternative:
+            entry.terms(ctx, True)
+    except AttributeError as exc:
+        if exc.name in PAPER_SYMBOLS:
+            return True
+        raise
+    return False
+
+
 class CheckError(RuntimeError):
     """An entry could not be evaluated (a bug of ours, never a verdict)."""
 
@@ -461,20 +481,16 @@ def run_check(
     reason = None
     if wip.params is None:
         reason = wip.params_unavailable_reason or "the robot cannot be expressed as WipParameters"
-        for e in selected:
-            if e.explicit:
-                results[
-                    e.id
-                ].not_evaluable = (
-                    f"written in the paper's symbols (m_b, b, I_Bxx, ...), which this robot does not have: {reason}"
-                )
-    evaluable = [e for e in selected if not results[e.id].not_evaluable]
-    if wip.params is None and evaluable:
         symmetry = truth_symmetry_failure(wip)
         if symmetry is not None:
-            for e in evaluable:
+            for e in selected:
                 results[e.id].not_evaluable = f"the truth side needs M to depend on the pitch only: {symmetry}"
-            evaluable = []
+        else:  # an explicit entry that reads only r, d and the motion (constraint_eqn1...) is still evaluated
+            probe = Context(Truth(wip, sample_states(2, seed)), primary_reading(False))
+            for e in selected:
+                if e.explicit and _needs_paper_symbols(e, probe):
+                    results[e.id].not_evaluable = NEEDS_PAPER_SYMBOLS
+    evaluable = [e for e in selected if not results[e.id].not_evaluable]
     scales = _scales(wip)
     component_scales = {e.id: _component_scales(e, scales) for e in evaluable}
     worst = {(e.id, reading): 0.0 for e in evaluable for reading in ALL_READINGS}

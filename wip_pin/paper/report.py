@@ -185,28 +185,11 @@ def summary_counts(report: CheckReport) -> dict[str, int]:
     return counts
 
 
-def report_to_table(report: CheckReport) -> str:
-    """The terminal table: id | verdict | residual | holds under | diagnosis."""
-    rows = [("id", "verdict", "residual", "holds under", "diagnosis")]
-    for r in report.results:
-        diagnosis = r.not_evaluable if r.not_evaluable else r.entry.diagnosis
-        if r.corrected_holds is False:
-            diagnosis = "CORRECTION FAILS (a bug of ours): " + diagnosis
-        rows.append((r.entry.id, r.verdict, _residual_text(r.max_rel_residual), holds_under_text(r), diagnosis))
-    widths = [max(len(row[k]) for row in rows) for k in range(4)]
-    lines = []
-    for i, row in enumerate(rows):
-        lines.append("  ".join(row[k].ljust(widths[k]) for k in range(4)) + "  " + row[4])
-        if i == 0:
-            lines.append("  ".join("-" * w for w in widths) + "  " + "-" * 9)
-    counts = summary_counts(report)
-    lines.append("")
-    lines.append(
-        f"{counts['holds']} hold, {counts['fails']} fail, {counts['not evaluable']} not evaluable (primary reading); "
-        f"corrected forms: {counts['corrected holds']} hold, {counts['corrected fails']} fail. "
-        f"{report.states} states, seed {report.seed}, {report.seconds:.2f} s."
-    )
-    return "\n".join(lines) + "\n"
+def report_to_table(report: CheckReport, width: int | None = 100, wide: bool = False) -> str:
+    """The terminal table (see :mod:`wip_pin.paper.table`)."""
+    from wip_pin.paper.table import report_to_table as table
+
+    return table(report, width=width, wide=wide)
 
 
 def report_to_markdown(report: CheckReport) -> str:
