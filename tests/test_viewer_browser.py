@@ -265,3 +265,51 @@ def test_live_page_renders_the_same_robot_and_its_server_stops(browser, replay, 
     finally:
         if command.process.poll() is None:
             command.process.kill()
+
+
+#: Agreement of the arrow's rendered geometry with where its base and tip must be [m]: the animation
+#: stores single-precision floats, and a cone's tip is a vertex (no tessellation error along the axis).
+ARROW_GEOMETRY_TOLERANCE = 1e-5
+
+
+def world_vertices(page, path: list[str]) -> np.ndarray:
+    """Every vertex of the meshes under a node, in three.js world coordinates, as the renderer places them."""
+    return np.array(
+        page.evaluate(
+            f"""() => {{ const root = viewer.scene_tree.find({path!r}).object; root.updateMatrixWorld(true);
+            const out = [];
+            root.traverse(o => {{ if (!o.isMesh) return;
+                const p = o.geometry.attributes.position, v = new MeshCat.THREE.Vector3();
+                for (let i = 0; i < p.count; i++) {{
+                    v.fromBufferAttribute(p, i).applyMatrix4(o.matrixWorld); out.push([v.x, v.y, v.z]); }} }});
+            return out; }}"""
+        )
+    )
+
+
+def test_velocity_arrow_starts_at_its_point_and_ends_at_its_tip(html_page, replay):
+    """The axle's arrow: the shaft from the axle midpoint forward, the head on the shaft, the tip at v * T_arrow."""
+    from wip_pin.viewer.scene import ARROW_HEAD_LENGTH, AXLE_VELOCITY, SceneOptions
+
+    page, _ = html_page
+    wip = replay[0]
+    arrow_time = SceneOptions().velocity_arrow_time
+    seek(page, DURATION / 2)
+    x, y, theta, _, _ = rolling_pose(wip, DURATION / 2, SPEED, 0.0, HEADING)
+    # the scene's offset (the camera orbits the motion's middle) and three.js's y-up world
+    world = node_matrix(page, ["meshcat"], world=True)
+    base = world[:3, :3] @ np.array([x, y, 0.0]) + world[:3, 3]
+    direction = world[:3, :3] @ np.array([math.cos(theta), math.sin(theta), 0.0])
+    length = SPEED * arrow_time
+    parts = {}
+    for part in ("shaft", "head"):
+        vertices = world_vertices(page, ["meshcat", *AXLE_VELOCITY.split("/"), part])
+        along = (vertices - base) @ direction
+        parts[part] = (along.min(), along.max())
+    shaft_start, shaft_end = parts["shaft"]
+    head_start, tip = parts["head"]
+    assert shaft_start == pytest.approx(0.0, abs=ARROW_GEOMETRY_TOLERANCE)  # the shaft starts at its point
+    assert tip == pytest.approx(length, abs=ARROW_GEOMETRY_TOLERANCE)  # the tip is where the point will be
+    assert shaft_end == pytest.approx(head_start, abs=ARROW_GEOMETRY_TOLERANCE)  # the head sits on the shaft
+    head_length = ARROW_HEAD_LENGTH * wip.wheel_radius
+    assert tip - head_start == pytest.approx(min(head_length, length), rel=1e-4)

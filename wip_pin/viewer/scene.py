@@ -127,9 +127,14 @@ class _ShiftedCylinder(mg.Cylinder):
     """meshcat cylinder along local y from y = 0 to y = height (meshcat's is centred)."""
 
     def intrinsic_transform(self):
+        """The shift to y in [0, height], transposed.
+
+        meshcat 0.3.2 sends this matrix row by row (``flatten()``) and three.js
+        reads ``Object3D.matrix`` column by column, so a translation goes in the last row.
+        """
         T = np.eye(4)
         T[1, 3] = self.height / 2.0
-        return T
+        return T.T
 
 
 def build_visual_model(wip: WipModel, package_dirs: list[str] | None = None) -> pin.GeometryModel:
