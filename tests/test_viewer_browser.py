@@ -19,6 +19,7 @@ never simulated. These tests fail, not skip, without chromium.
 from __future__ import annotations
 
 import math
+import re
 import signal
 
 import numpy as np
@@ -85,6 +86,7 @@ def html_page(browser, replay):
     requests: list[str] = []
     page = open_page(browser, replay[3].as_uri(), requests)
     page.evaluate("document.getElementById('wip-caption').style.display = 'none'")
+    page.evaluate("document.getElementById('wip-hud').style.display = 'none'")  # the live page has none
     page.evaluate("viewer.animator.pause()")
     yield page, requests
     page.context.close()
@@ -313,3 +315,16 @@ def test_velocity_arrow_starts_at_its_point_and_ends_at_its_tip(html_page, repla
     assert shaft_end == pytest.approx(head_start, abs=ARROW_GEOMETRY_TOLERANCE)  # the head sits on the shaft
     head_length = ARROW_HEAD_LENGTH * wip.wheel_radius
     assert tip - head_start == pytest.approx(min(head_length, length), rel=1e-4)
+
+
+def test_heads_up_display_follows_the_animation(html_page, replay):
+    page, _ = html_page
+    for t in (0.0, DURATION / 2, DURATION):
+        seek(page, t)
+        page.evaluate("() => new Promise(resolve => requestAnimationFrame(() => requestAnimationFrame(resolve)))")
+        text = page.evaluate("document.getElementById('wip-hud').textContent")
+        shown = dict(re.findall(r"(t|α|v) ([+-]?[0-9.]+)", text))
+        assert float(shown["t"]) == pytest.approx(t, abs=0.5 / 30)
+        assert float(shown["α"]) == pytest.approx(ALPHA, abs=1e-3)
+        assert float(shown["v"]) == pytest.approx(SPEED, abs=1e-3)
+        assert "N m" in text

@@ -266,3 +266,37 @@ def test_grid_cells_are_round_and_the_ground_covers_the_motion(robot_params):
     placed_in_the_world = [t for t in scene.tracks if not t.path.endswith(("/shaft", "/head"))]  # others: local
     for track in placed_in_the_world:
         assert np.all(np.abs(track.position[:, :2] - centre[:2]) <= half_side), track.path
+
+
+def test_follow_keeps_the_robot_in_view_and_moves_the_ground_under_it():
+    """--follow: the robot's nodes stay about their start, the ground and the trail travel back, and the camera
+    frames the robot, not the path (a 10 m drive, where the whole path makes the robot a few pixels tall)."""
+    from wip_pin.viewer.scene import GROUND, TRAIL, ReplayScene
+
+    wip, trajectory = rolling_trajectory(speed=2.0, duration=5.0, heading=0.3, rate=20.0)
+    fixed = ReplayScene(wip, trajectory, 10.0, SceneOptions())
+    followed = ReplayScene(wip, trajectory, 10.0, SceneOptions(follow=True))
+    travel = followed.q[:, :2] - followed.q[0, :2]
+    assert np.linalg.norm(travel[-1]) == pytest.approx(10.0, rel=1e-6)
+    body = next(t for t in followed.tracks if t.path.endswith("body_0"))
+    body_fixed = next(t for t in fixed.tracks if t.path.endswith("body_0"))
+    np.testing.assert_allclose(body.position[:, :2], body_fixed.position[:, :2] - travel, atol=1e-12)
+    assert np.max(np.linalg.norm(body.position[:, :2] - body.position[0, :2], axis=1)) < 1e-9
+    by_path = {t.path: t for t in followed.tracks}
+    np.testing.assert_allclose(by_path[GROUND].position[:, :2] - by_path[GROUND].position[0, :2], -travel)
+    np.testing.assert_allclose(by_path[TRAIL].position[:, :2], -travel)
+    # the camera: at the robot's scale, and the ground still covers the whole path
+    assert np.linalg.norm(followed.framing.camera_position) < 10 * followed.robot_radius
+    assert np.linalg.norm(followed.framing.camera_position) < 0.2 * np.linalg.norm(fixed.framing.camera_position)
+    assert followed.grid_cell == fixed.grid_cell
+
+
+def test_html_has_a_heads_up_display_of_the_run():
+    from wip_pin.viewer.hud import HUD_ID, hud_samples
+
+    wip, trajectory = rolling_trajectory(speed=0.5, duration=2.0, alpha=0.15, rate=50.0)
+    text = build_html(trajectory, fps=30.0)
+    assert f'hud.id = "{HUD_ID}"' in text
+    samples = hud_samples(trajectory, np.array([0.0, 1.0, 2.0]), 30.0)
+    assert samples["t"] == [0.0, 1.0, 2.0]
+    assert samples["v"] == pytest.approx([0.5, 0.5, 0.5]) and samples["alpha"] == pytest.approx([0.15] * 3)

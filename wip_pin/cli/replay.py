@@ -58,6 +58,12 @@ def add_parser(subparsers) -> None:
     parser.add_argument("--speed", type=float, default=1.0, help="playback speed factor, 1 = real time (default 1)")
     parser.add_argument("--no-com", action="store_true", help="do not draw the centre of mass")
     parser.add_argument("--no-velocity", action="store_true", help="do not draw the velocity arrows")
+    parser.add_argument(
+        "--follow",
+        action="store_true",
+        help="keep the robot in the middle of the view at its own size (for long runs, where a view of the whole "
+        "path shows it a few pixels tall)",
+    )
     add_robot_options(parser)
     live = parser.add_argument_group("live viewer")
     live.add_argument(
@@ -94,7 +100,7 @@ def _check_options(args: argparse.Namespace) -> SceneOptions:
     check_speed(args.speed)
     if not (args.wait >= 0.0 and args.wait != float("inf")):
         raise StateError("--wait", args.wait, "a number of seconds >= 0")
-    return SceneOptions(com=not args.no_com, velocity=not args.no_velocity)
+    return SceneOptions(com=not args.no_com, velocity=not args.no_velocity, follow=args.follow)
 
 
 def run(args: argparse.Namespace) -> int:

@@ -31,7 +31,7 @@ would be that much later at constant velocity.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import meshcat.geometry as mg
 import numpy as np
@@ -108,6 +108,9 @@ class SceneOptions:
         com: The centre of mass and its ground projection.
         velocity: The velocity arrows (axle midpoint and centre of mass).
         velocity_arrow_time: Length of an arrow in seconds of motion [s].
+        follow: Keep the robot in the middle of the view, framed at its own
+            size (the ground and the trail move under it); for long runs, where
+            a camera framing the whole path shows the robot a few pixels tall.
     """
 
     ground: bool = True
@@ -116,6 +119,7 @@ class SceneOptions:
     com: bool = True
     velocity: bool = True
     velocity_arrow_time: float = 0.5
+    follow: bool = False
 
     def __post_init__(self) -> None:
         t = self.velocity_arrow_time
@@ -209,7 +213,11 @@ class ReplayScene:
         self.tracks: list[NodeTrack] = []
         self._arrow_tips: list[np.ndarray] = []
         self._compute_tracks()
-        self.framing = self._compute_framing()
+        #: The framing of the whole path: it sizes the ground and the grid.
+        self.path_framing = self._compute_framing()
+        self.framing = self.path_framing
+        if self.options.follow:
+            self._follow_robot()
 
     # -- poses ---------------------------------------------------------------
 
@@ -257,6 +265,29 @@ class ReplayScene:
             self.tracks.extend(self._arrow_tracks(AXLE_VELOCITY, axle, heading * self.nu[:, 1:2]))
             self.tracks.extend(self._arrow_tracks(COM_VELOCITY, com, com_velocity))
 
+    def _follow_robot(self) -> None:
+        """Move everything by the axle midpoint's travel since the start, so the robot stays in view.
+
+        Every node that the tracks place in the scene's frame is shifted back by the travel (an
+        arrow's shaft and head are placed in their arrow's frame and follow it); the ground and the
+        trail, drawn once, get tracks of their own. The camera then frames the robot, not the path.
+        """
+        travel = np.zeros((len(self.times), 3))
+        travel[:, :2] = self.q[:, :2] - self.q[0, :2]
+        self.tracks = [
+            track if track.path.endswith(("/shaft", "/head")) else replace(track, position=track.position - travel)
+            for track in self.tracks
+        ]
+        self._arrow_tips = [tips - travel for tips in self._arrow_tips]
+        gap = LAYER_GAP * self._rough_size()
+        if self.options.ground:
+            centre = self._ground_centre()
+            ground = np.array([centre[0], centre[1], -gap - 0.01 * self._ground_side()])
+            self.tracks.append(NodeTrack(GROUND, ground[None, :] - travel))
+        if self.options.trail and self._trail_geometry(gap) is not None:
+            self.tracks.append(NodeTrack(TRAIL, -travel))
+        self.framing = self._compute_framing()
+
     def _arrow_tracks(self, path: str, base: np.ndarray, velocity: np.ndarray) -> list[NodeTrack]:
         """Group (base, orientation), shaft (length) and head (position, size) of one arrow."""
         count = len(base)
@@ -301,6 +332,7 @@ class ReplayScene:
         return float(max(radii, default=self.wip.wheel_radius))
 
     def _compute_framing(self) -> Framing:
+        """The camera for what the robot's tracks and the arrows cover (the path, or the robot when followed)."""
         radii = np.array([_bounding_radius(g) for g in self.visual_model.geometryObjects])
         positions = np.array([t.position for t in self.tracks[: len(radii)]])  # (n, K, 3)
         lower = np.min(positions - radii[:, None, None], axis=(0, 1))
@@ -328,6 +360,8 @@ class ReplayScene:
         grid[:2, 3] += self._ground_centre()[:2]
         visualizer["/Grid"].set_transform(grid)
         visualizer["/Axes"].set_transform(offset)
+        if self.options.follow:  # the grid cannot move with the ground: the ground and the trail show the motion
+            visualizer["/Grid"].set_property("visible", False)
         visualizer["/Background"].set_property("top_color", BACKGROUND[0])
         visualizer["/Background"].set_property("bottom_color", BACKGROUND[1])
         camera = visualizer["/Cameras/default/rotated/<object>"]
@@ -339,9 +373,8 @@ class ReplayScene:
     @property
     def grid_cell(self) -> float:
         """Side of one grid cell [m]: 1, 2 or 5 times a power of ten, so that the grid covers the ground."""
-        needed = (
-            float(np.max(self.framing.upper[:2] - self.framing.lower[:2])) + 2.0 * GROUND_MARGIN * self.robot_radius
-        )
+        box = self.path_framing
+        needed = float(np.max(box.upper[:2] - box.lower[:2])) + 2.0 * GROUND_MARGIN * self.robot_radius
         decade = 10.0 ** math.floor(math.log10(needed / GRID_CELLS))
         return next(m * decade for m in (1.0, 2.0, 5.0, 10.0) if m * decade * GRID_CELLS >= needed)
 
@@ -350,7 +383,7 @@ class ReplayScene:
         return GRID_CELLS * self.grid_cell
 
     def _ground_centre(self) -> np.ndarray:
-        return 0.5 * (self.framing.lower + self.framing.upper)
+        return 0.5 * (self.path_framing.lower + self.path_framing.upper)
 
     def _draw_overlays(self, visualizer) -> None:
         s = self.scale
