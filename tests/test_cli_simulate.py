@@ -10,13 +10,12 @@ from matplotlib import image
 import wip_pin
 from wip_pin.cli import main
 from wip_pin.progress import ProgressBar
-from wip_pin.simulation.plotting import FIGURE_DPI, FIGURE_SIZE
+from wip_pin.simulation.plotting import FIGURE_DPI, FIGURE_SIZE, PANEL_GRID
 from wip_pin.simulation.scenarios import get_scenario, run_scenario
 from wip_pin.simulation.trajectory import load_trajectory
 
-#: Panels of the figure: 4 rows by 2 columns; the last one holds the text summary.
-PANEL_GRID = (4, 2)
-TEXT_PANEL = 7
+#: Panels of the figure: 5 rows by 2 columns; the last one holds the text summary.
+TEXT_PANEL = PANEL_GRID[0] * PANEL_GRID[1] - 1
 #: A pixel is part of a curve when its channels spread by more than this
 #: [0-1]: the curves are coloured, while axes, ticks, grid and text are grey.
 COLOUR_SPREAD = 0.25

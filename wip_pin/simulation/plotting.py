@@ -1,4 +1,4 @@
-"""Plots of a run: alpha, v, theta_dot, torques, energy, p1/p2 against time, and the path on the ground.
+"""Plots of a run: alpha, v, theta_dot, theta, torques, energy, p1/p2 against time, the first second, the path.
 
 Drawn with matplotlib's object API on the Agg canvas (no pyplot, no
 display, no global state) and written atomically as PNG. References and
@@ -18,7 +18,19 @@ from wip_pin.atomic import atomic_output
 from wip_pin.simulation.trajectory import Trajectory
 
 #: Size of the figure [in] and its resolution [dots per inch].
-FIGURE_SIZE = (12.0, 13.0)
+FIGURE_SIZE = (12.0, 16.0)
+#: Panels: rows and columns (the last panel holds the text summary).
+PANEL_GRID = (5, 2)
+#: The torque limit is drawn when the torques reach this fraction of it [-]; further below it would flatten
+#: the curves into a line at the middle of the axis.
+NEAR_LIMIT_FRACTION = 0.5
+#: Length of the panel that spreads the start of a run (recover's transient is over in it) [s].
+START_WINDOW = 1.0
+#: The path's axes span at least this many robot sizes (track width or body height), so that a run that
+#: barely moves (turning in place: 1e-19 m of drift) is not magnified into a scribble [-].
+MIN_PATH_SPAN_ROBOTS = 2.0
+#: Robot size when the trajectory has no parameters [m].
+DEFAULT_ROBOT_SIZE = 0.3
 FIGURE_DPI = 100
 
 #: Smallest vertical span of a time plot, in its unit (rad, m/s, rad/s):
@@ -39,6 +51,22 @@ def _floor_span(ax, values: np.ndarray, span: float) -> None:
     if high - low < span:
         centre = 0.5 * (low + high)
         ax.set_ylim(centre - 0.5 * span, centre + 0.5 * span)
+
+
+def _robot_size(trajectory: Trajectory) -> float:
+    """A length that stands for the robot on the ground [m]: its track width or its height, the larger."""
+    params = trajectory.params
+    if params is None:
+        return DEFAULT_ROBOT_SIZE
+    return max(params.track_width, params.wheel_radius + params.com_distance)
+
+
+def _torque_limit(trajectory: Trajectory) -> float | None:
+    controller = trajectory.metadata.get("controller") or {}
+    limit = trajectory.metadata.get(
+        "torque_limit", controller.get("torque_limit") if isinstance(controller, dict) else None
+    )
+    return float(limit) if isinstance(limit, (int, float)) and limit > 0 else None
 
 
 def _reference(trajectory: Trajectory) -> np.ndarray | None:
@@ -89,7 +117,7 @@ def build_figure(trajectory: Trajectory):
 
     figure = Figure(figsize=FIGURE_SIZE, dpi=FIGURE_DPI, layout="constrained")
     FigureCanvasAgg(figure)
-    axes = figure.subplots(4, 2)
+    axes = figure.subplots(*PANEL_GRID)
     t = trajectory.time
     reference = _reference(trajectory)
     title = trajectory.metadata.get("scenario_description") or trajectory.metadata.get("scenario") or "WIP run"
@@ -103,7 +131,7 @@ def build_figure(trajectory: Trajectory):
 
     for ax, column, name, unit, title in (
         (axes[0, 1], 1, "v", "m/s", "forward speed"),
-        (axes[1, 0], 2, "theta_dot", "rad/s", "yaw rate"),
+        (axes[1, 0], 2, "θ̇", "rad/s", "yaw rate"),
     ):
         ax.plot(t, trajectory.nu[:, column], color="tab:blue", label=name)
         if reference is not None:
@@ -114,27 +142,21 @@ def build_figure(trajectory: Trajectory):
         ax.legend(loc="best", fontsize="small")
 
     ax = axes[1, 1]
-    ax.plot(t, trajectory.tau[:, 0], color="tab:orange", label="left")
-    ax.plot(t, trajectory.tau[:, 1], color="tab:green", linestyle="-.", label="right")
-    controller = trajectory.metadata.get("controller") or {}
-    limit = trajectory.metadata.get(
-        "torque_limit", controller.get("torque_limit") if isinstance(controller, dict) else None
-    )
-    if isinstance(limit, (int, float)):
-        for sign in (1.0, -1.0):
-            ax.axhline(sign * limit, color="tab:red", linestyle=":", linewidth=1.0)
-    ax.set_ylabel("tau [N m]")
-    ax.set_title("motor torques (dotted: limit)")
-    ax.legend(loc="best", fontsize="small")
+    ax.plot(t, np.unwrap(trajectory.q_paper[:, 2]), color="tab:blue")
+    _floor_span(ax, trajectory.q_paper[:, 2], MIN_SPAN)
+    ax.set_ylabel("θ [rad]")
+    ax.set_title("heading (counter-clockwise from x)")
 
-    ax = axes[2, 0]
+    _torque_panel(axes[2, 0], trajectory, t, _torque_limit(trajectory))
+
+    ax = axes[2, 1]
     ax.plot(t, trajectory.energy, color="tab:purple")
     _floor_span(ax, trajectory.energy, MIN_ENERGY_SPAN * max(float(np.max(np.abs(trajectory.energy))), 1.0))
     ax.set_ylabel("E [J]")
     ax.set_title("mechanical energy")
     ax.ticklabel_format(useOffset=False, axis="y")
 
-    ax = axes[2, 1]
+    ax = axes[3, 0]
     ax.plot(t, trajectory.momenta[:, 0], color="tab:brown", label="p1 (forward)")
     ax.plot(t, trajectory.momenta[:, 1], color="tab:cyan", label="p2 (yaw)")
     invariants = trajectory.metadata.get("invariants") or {}
@@ -145,27 +167,65 @@ def build_figure(trajectory: Trajectory):
     ax.set_title("nonholonomic momenta")
     ax.legend(loc="best", fontsize="small")
 
-    ax = axes[3, 0]
+    _start_panel(axes[3, 1], trajectory)
+
+    ax = axes[4, 0]
     x, y = trajectory.q_paper[:, 0], trajectory.q_paper[:, 1]
     ax.plot(x, y, color="tab:blue")
     ax.plot(x[:1], y[:1], marker="o", color="tab:green", linestyle="none", label="start")
     ax.plot(x[-1:], y[-1:], marker="s", color="tab:red", linestyle="none", label="end")
     ax.set_aspect("equal", adjustable="datalim")
+    span = MIN_PATH_SPAN_ROBOTS * _robot_size(trajectory)
+    _floor_span(ax, y, span)
+    low, high = float(np.min(x)), float(np.max(x))
+    if high - low < span:
+        ax.set_xlim(0.5 * (low + high) - 0.5 * span, 0.5 * (low + high) + 0.5 * span)
     ax.set_xlabel("x [m]")
     ax.set_ylabel("y [m]")
     ax.set_title("path of the axle midpoint")
     ax.legend(loc="best", fontsize="small")
 
-    ax = axes[3, 1]
+    ax = axes[4, 1]
     ax.axis("off")
     lines = [part for line in _summary_lines(trajectory) for part in textwrap.wrap(line, SUMMARY_WIDTH)]
     ax.text(0.0, 1.0, "\n".join(lines), va="top", ha="left", family="monospace", fontsize=9)
 
-    for ax in (axes[0, 0], axes[0, 1], axes[1, 0], axes[1, 1], axes[2, 0], axes[2, 1]):
+    for ax in axes.flat[:8]:
         ax.set_xlabel("t [s]")
         ax.grid(True, alpha=0.3)
-    axes[3, 0].grid(True, alpha=0.3)
+    axes[4, 0].grid(True, alpha=0.3)
     return figure
+
+
+def _torque_panel(ax, trajectory: Trajectory, t: np.ndarray, limit: float | None) -> None:
+    """The motor torques on an axis scaled to them; the limit drawn only when they come near it."""
+    ax.plot(t, trajectory.tau[:, 0], color="tab:orange", label="left")
+    ax.plot(t, trajectory.tau[:, 1], color="tab:green", linestyle="-.", label="right")
+    peak = float(np.max(np.abs(trajectory.tau))) if len(t) else 0.0
+    if limit is not None and peak >= NEAR_LIMIT_FRACTION * limit:
+        for sign in (1.0, -1.0):
+            ax.axhline(sign * limit, color="tab:red", linestyle=":", linewidth=1.0)
+        ax.set_title(f"motor torques (dotted: limit ±{limit:.3g} N m)")
+    else:
+        _floor_span(ax, trajectory.tau, MIN_SPAN * max(peak, 1e-3))
+        suffix = f" (limit ±{limit:.3g} N m, off scale)" if limit is not None else ""
+        ax.set_title("motor torques" + suffix)
+    ax.set_ylabel("τ [N m]")
+    ax.legend(loc="best", fontsize="small")
+
+
+def _start_panel(ax, trajectory: Trajectory) -> None:
+    """The pitch and the torques over the first second, where a recovery happens."""
+    t = trajectory.time - trajectory.time[0]
+    window = t <= START_WINDOW
+    ax.plot(t[window], trajectory.q_paper[window, 3], color="tab:blue", label="α [rad]")
+    ax.set_ylabel("α [rad]")
+    _floor_span(ax, trajectory.q_paper[window, 3], MIN_SPAN)
+    ax.set_xlim(0.0, START_WINDOW)
+    torque = ax.twinx()
+    torque.plot(t[window], trajectory.tau[window].sum(axis=1), color="tab:orange", linestyle="--", label="τ₁ + τ₂")
+    torque.set_ylabel("τ₁ + τ₂ [N m]")
+    ax.set_title(f"the first {START_WINDOW:g} s: pitch and total torque (dashed)")
 
 
 def write_plot(trajectory: Trajectory, path: str | Path) -> None:
@@ -179,4 +239,4 @@ def write_plot(trajectory: Trajectory, path: str | Path) -> None:
         figure.savefig(stream, format="png")
 
 
-__all__ = ["FIGURE_DPI", "FIGURE_SIZE", "build_figure", "write_plot"]
+__all__ = ["FIGURE_DPI", "FIGURE_SIZE", "PANEL_GRID", "build_figure", "write_plot"]
