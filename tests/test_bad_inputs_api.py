@@ -132,7 +132,7 @@ API_ONLY = [
         "simulate_through_the_ground",
         lambda: wip_pin.simulate(_default_wip(), wip_pin.InitialState(alpha=2.0), wip_pin.SimulationOptions(1.0)),
         wip_pin.StateError,
-        ("'alpha' = 2.0", "reaches the ground"),
+        ("'alpha' = 2.0", "where the body clears the ground"),
     ),
 ]
 

@@ -9,7 +9,7 @@
     <inertial>
       <origin xyz="0 0 0.2" rpy="0 0 0"/>
       <mass value="1.5"/>
-      <inertia ixx="0.01445" ixy="0" ixz="0" iyy="0.0125" iyz="0" izz="0.004450000000000001"/>
+      <inertia ixx="0.01445" ixy="0" ixz="0" iyy="0.0125" iyz="0" izz="0.00445"/>
     </inertial>
     <visual>
       <origin xyz="0 0 0.2" rpy="0 0 0"/>
@@ -25,42 +25,42 @@
     <inertial>
       <origin xyz="0 0 0" rpy="0 0 0"/>
       <mass value="0.2"/>
-      <inertia ixx="0.00013166666666666668" ixy="0" ixz="0" iyy="0.00025000000000000006" iyz="0" izz="0.00013166666666666668"/>
+      <inertia ixx="0.000131666666666667" ixy="0" ixz="0" iyy="0.00025" iyz="0" izz="0.000131666666666667"/>
     </inertial>
     <visual>
       <origin xyz="0 0 0" rpy="1.5707963267948966 0 0"/>
-      <geometry><cylinder radius="0.05" length="0.019999999999999973"/></geometry>
+      <geometry><cylinder radius="0.05" length="0.02"/></geometry>
       <material name="wheel_rubber"/>
     </visual>
     <visual>
       <origin xyz="0 0 0" rpy="0 0 0"/>
-      <geometry><box size="0.08000000000000002 0.020399999999999974 0.006"/></geometry>
+      <geometry><box size="0.08 0.0204 0.006"/></geometry>
       <material name="wheel_spoke"/>
     </visual>
     <collision>
       <origin xyz="0 0 0" rpy="1.5707963267948966 0 0"/>
-      <geometry><cylinder radius="0.05" length="0.019999999999999973"/></geometry>
+      <geometry><cylinder radius="0.05" length="0.02"/></geometry>
     </collision>
   </link>
   <link name="right_wheel">
     <inertial>
       <origin xyz="0 0 0" rpy="0 0 0"/>
       <mass value="0.2"/>
-      <inertia ixx="0.00013166666666666668" ixy="0" ixz="0" iyy="0.00025000000000000006" iyz="0" izz="0.00013166666666666668"/>
+      <inertia ixx="0.000131666666666667" ixy="0" ixz="0" iyy="0.00025" iyz="0" izz="0.000131666666666667"/>
     </inertial>
     <visual>
       <origin xyz="0 0 0" rpy="1.5707963267948966 0 0"/>
-      <geometry><cylinder radius="0.05" length="0.019999999999999973"/></geometry>
+      <geometry><cylinder radius="0.05" length="0.02"/></geometry>
       <material name="wheel_rubber"/>
     </visual>
     <visual>
       <origin xyz="0 0 0" rpy="0 0 0"/>
-      <geometry><box size="0.08000000000000002 0.020399999999999974 0.006"/></geometry>
+      <geometry><box size="0.08 0.0204 0.006"/></geometry>
       <material name="wheel_spoke"/>
     </visual>
     <collision>
       <origin xyz="0 0 0" rpy="1.5707963267948966 0 0"/>
-      <geometry><cylinder radius="0.05" length="0.019999999999999973"/></geometry>
+      <geometry><cylinder radius="0.05" length="0.02"/></geometry>
     </collision>
   </link>
   <joint name="left_wheel_joint" type="continuous">

@@ -499,7 +499,7 @@ BAD_INPUTS: list[BadInput] = [
     BadInput(
         "state_tilt_backwards_through_the_ground",
         ("simulate", "--alpha0", "-1.6", "--controller", "none", *SIMULATE_OUT),
-        ("'alpha' = -1.6", "below the tilt at which the body reaches the ground", "1.571 rad"),
+        ("'alpha' = -1.6", "where the body clears the ground", "1.571] rad"),
         wip_pin.StateError,
         _initial_state(alpha=-1.6),
     ),

@@ -63,7 +63,7 @@ def run(args: argparse.Namespace) -> int:
             name, state[name], "a magnitude for which the dynamics stay finite (they overflow double precision here)"
         )
     result = {
-        "robot": wip.source,
+        "robot": robot_label(args, wip),
         "state": state,
         "alpha_ddot": accelerations[0],
         "forward_acceleration": accelerations[1],
@@ -80,19 +80,38 @@ def run(args: argparse.Namespace) -> int:
     if args.json:
         print(json.dumps(result, indent=2))
         return 0
+    # the table's names are the JSON keys (contact forces as contact_forces.<key>)
+    forces_json = result["contact_forces"]
     rows = [
         ("alpha_ddot", result["alpha_ddot"], "rad/s^2", "pitch acceleration"),
-        ("v_dot", result["forward_acceleration"], "m/s^2", "forward acceleration"),
-        ("theta_ddot", result["yaw_acceleration"], "rad/s^2", "yaw acceleration"),
+        ("forward_acceleration", result["forward_acceleration"], "m/s^2", "forward acceleration v_dot"),
+        ("yaw_acceleration", result["yaw_acceleration"], "rad/s^2", "yaw acceleration theta_ddot"),
         ("p1", result["p1"], "kg m^2/s", "forward nonholonomic momentum (Case II)"),
         ("p2", result["p2"], "kg m^2/s", "yaw nonholonomic momentum (Case II)"),
-        ("E", result["energy"], "J", "mechanical energy (potential zero at the ground)"),
-        ("F_left", forces[0], "N", "longitudinal contact force, left wheel"),
-        ("F_right", forces[1], "N", "longitudinal contact force, right wheel"),
-        ("F_lateral", forces[2], "N", "lateral contact force, both wheels"),
+        ("energy", result["energy"], "J", "mechanical energy (potential zero at the ground)"),
+        *(
+            (f"contact_forces.{key}", forces_json[key], "N", meaning)
+            for key, meaning in (
+                ("left_longitudinal", "longitudinal contact force, left wheel"),
+                ("right_longitudinal", "longitudinal contact force, right wheel"),
+                ("lateral", "lateral contact force, both wheels"),
+            )
+        ),
     ]
-    print(f"robot: {wip.source}")
+    width = max(len(row[0]) for row in rows)
+    print(f"robot: {result['robot']}")
     print("state: " + ", ".join(f"{k} = {v:g}" for k, v in state.items()))
     for name, value, unit, meaning in rows:
-        print(f"  {name:<11} {value: .9e}  {unit:<9} {meaning}")
+        print(f"  {name:<{width}} {value: .9e}  {unit:<9} {meaning}")
     return 0
+
+
+def robot_label(args: argparse.Namespace, wip) -> str:
+    """Where the robot came from: the URDF or parameter file, or the default robot."""
+    if getattr(args, "urdf", None):
+        return str(args.urdf)
+    if getattr(args, "params", None):
+        return str(args.params)
+    if wip.source == "<WipParameters>":
+        return "the default robot (wip-pin params)"
+    return wip.source

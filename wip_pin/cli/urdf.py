@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+import shlex
 import sys
 from pathlib import Path
 
@@ -33,9 +34,10 @@ def run(args: argparse.Namespace) -> int:
         path = Path(args.check)
         current = read_urdf_text(path)
         if current != text:
+            params = f" --params {shlex.quote(args.params)}" if args.params else ""
             print(
                 f"wip-pin urdf: {path} is stale: it differs from the URDF the parameters generate "
-                f"(regenerate with 'wip-pin urdf --out {path}')",
+                f"(regenerate with: wip-pin urdf{params} --out {shlex.quote(str(path))})",
                 file=sys.stderr,
             )
             return 1

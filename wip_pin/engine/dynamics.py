@@ -400,7 +400,8 @@ class ReducedDynamics:
             and math.isfinite(alpha + alpha_dot + forward_velocity + yaw_rate + tau_left + tau_right)
             and lo < alpha < hi
         ):
-            self.wip.check_state(
+            self.wip.check_state(  # finite values only: the equations hold at any pitch
+                ground=False,
                 alpha=alpha,
                 alpha_dot=alpha_dot,
                 forward_velocity=forward_velocity,

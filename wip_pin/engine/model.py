@@ -320,10 +320,13 @@ class WipModel:
             lo, hi = max(lo, -reach - beta), min(hi, reach - beta)
         return (lo, hi)
 
-    def check_state(self, **values: float) -> None:
-        """Raise :class:`StateError` unless every value is finite and the body clears the ground.
+    def check_state(self, ground: bool = True, **values: float) -> None:
+        """Raise :class:`StateError` unless every value is finite (and, with ``ground``, the body clears the ground).
 
         Args:
+            ground: Also check ``alpha`` against the ground: a simulation
+                starts and runs only where the body clears it, while the
+                equations of motion hold at any pitch.
             **values: Named scalars; ``alpha`` [rad] is also checked against the
                 ground.
         """
@@ -332,7 +335,7 @@ class WipModel:
                 raise StateError(name, value, "a real number")
             if not math.isfinite(float(value)):
                 raise StateError(name, value, "a finite number")
-        if "alpha" in values:
+        if ground and "alpha" in values:
             alpha = float(values["alpha"])
             upright = self.ground_clearance(0.0)
             if upright < 0.0:
@@ -344,29 +347,22 @@ class WipModel:
                     "uniform box of body_mass and body_inertia centred com_distance above the axle)",
                 )
             if self.ground_clearance(alpha) < 0.0:
-                limit = self.tilt_limit()
+                lo, hi = self.clear_tilt_range()
                 raise StateError(
                     "alpha",
                     alpha,
-                    f"|alpha| below the tilt at which the body reaches the ground (about {limit:.3f} rad)",
+                    f"a pitch in [{lo:.3f}, {hi:.3f}] rad, where the body clears the ground",
                 )
 
     def tilt_limit(self) -> float:
-        """Smallest |alpha| at which the body reaches the ground, forward or back [rad]."""
-        limits = []
-        for sign in (1.0, -1.0):
-            lo, hi = 0.0, math.pi
-            if self.ground_clearance(sign * hi) >= 0.0:
-                limits.append(math.pi)
-                continue
-            for _ in range(60):
-                mid = 0.5 * (lo + hi)
-                if self.ground_clearance(sign * mid) >= 0.0:
-                    lo = mid
-                else:
-                    hi = mid
-            limits.append(lo)
-        return min(limits)
+        """Smallest |alpha| at which the body reaches the ground, forward or back [rad] (0 if it never clears it).
+
+        From :meth:`clear_tilt_range`, the exact interval around upright: the clearance need not be
+        monotonic in alpha (a tall body that clears the ground only near upright touches it again
+        further on), so no bisection over [0, pi] can find it.
+        """
+        lo, hi = self.clear_tilt_range()
+        return max(0.0, min(-lo, hi))
 
     # -- dynamics shortcuts -------------------------------------------------
 

@@ -21,6 +21,17 @@ from wip_pin.exceptions import ParameterError, ParameterFileError
 TRIANGLE_INEQUALITY_SLACK = 1e-9
 
 
+#: Significant digits kept of a computed inertia: the sum of products of decimal sizes carries binary
+#: rounding noise (1.5 (0.1² + 0.16²) / 12 = 0.004450000000000001) that would show in every TOML and
+#: URDF file; 15 digits is the most that every double round-trips through, and the change is < 1e-15.
+INERTIA_DIGITS = 15
+
+
+def decimal_value(x: float) -> float:
+    """``x`` as the nearest number of :data:`INERTIA_DIGITS` significant decimal digits (0.00445, not ...001)."""
+    return float(f"{x:.{INERTIA_DIGITS}g}")
+
+
 def box_inertia(mass: float, size_x: float, size_y: float, size_z: float) -> tuple[float, float, float]:
     """Principal inertia of a uniform solid box at its centre [kg m^2].
 
@@ -34,7 +45,11 @@ def box_inertia(mass: float, size_x: float, size_y: float, size_z: float) -> tup
         (I_xx, I_yy, I_zz) [kg m^2].
     """
     k = mass / 12.0
-    return (k * (size_y**2 + size_z**2), k * (size_x**2 + size_z**2), k * (size_x**2 + size_y**2))
+    return (
+        decimal_value(k * (size_y**2 + size_z**2)),
+        decimal_value(k * (size_x**2 + size_z**2)),
+        decimal_value(k * (size_x**2 + size_y**2)),
+    )
 
 
 def disc_inertia(mass: float, radius: float, width: float) -> tuple[float, float]:
@@ -48,7 +63,7 @@ def disc_inertia(mass: float, radius: float, width: float) -> tuple[float, float
     Returns:
         (axial, diametral) inertia at the centre [kg m^2].
     """
-    return (0.5 * mass * radius**2, mass * (3.0 * radius**2 + width**2) / 12.0)
+    return (decimal_value(0.5 * mass * radius**2), decimal_value(mass * (3.0 * radius**2 + width**2) / 12.0))
 
 
 @dataclass(frozen=True)

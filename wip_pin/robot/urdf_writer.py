@@ -15,7 +15,8 @@ The generated robot has three links:
 
 The output is deterministic: numbers are written with ``repr`` (shortest
 round-trip form), so the same parameters always give the same bytes and
-:func:`wip_pin.read_parameters` recovers them exactly.
+:func:`wip_pin.read_parameters` recovers them exactly; the visual sizes derived
+from them are written to 12 significant digits (no 0.30000000000000004).
 """
 
 from __future__ import annotations
@@ -46,6 +47,21 @@ def _vec(*xs: float) -> str:
     return " ".join(_num(x) for x in xs)
 
 
+#: Significant digits of a visual size: a nanometre on a metre-sized robot, far below what is drawn, and
+#: enough to drop the noise of the arithmetic that derives it (a wheel width from its two inertias
+#: loses about 4 digits to cancellation).
+VISUAL_DIGITS = 12
+
+
+def _size(x: float) -> str:
+    """A visual size derived from the parameters (box from inertias, wheel width), to :data:`VISUAL_DIGITS`.
+
+    Only the drawing uses these numbers, so the binary noise of their arithmetic (0.30000000000000004)
+    is dropped; the inertial values keep their exact repr, which the reader recovers.
+    """
+    return _num(float(f"{float(x):.{VISUAL_DIGITS}g}"))
+
+
 def _inertial(mass: float, com: tuple[float, float, float], diag: tuple[float, float, float]) -> str:
     ixx, iyy, izz = diag
     return (
@@ -61,8 +77,8 @@ def _wheel_link(name: str, params: WipParameters) -> str:
     r = params.wheel_radius
     width = params.wheel_width
     inertia = (params.wheel_inertia_diametral, params.wheel_inertia_axial, params.wheel_inertia_diametral)
-    cylinder = f'<cylinder radius="{_num(r)}" length="{_num(width)}"/>'
-    spoke = f'<box size="{_vec(1.6 * r, 1.02 * width, 0.12 * r)}"/>'
+    cylinder = f'<cylinder radius="{_num(r)}" length="{_size(width)}"/>'
+    spoke = f'<box size="{" ".join(_size(x) for x in (1.6 * r, 1.02 * width, 0.12 * r))}"/>'
     return (
         f'  <link name="{name}">\n' + _inertial(params.wheel_mass, (0.0, 0.0, 0.0), inertia) + "    <visual>\n"
         f'      <origin xyz="0 0 0" rpy="{_HALF_PI} 0 0"/>\n'
@@ -105,7 +121,7 @@ def build_urdf(params: WipParameters) -> str:
     b = params.com_distance
     box = params.body_box_size
     body_com = (0.0, 0.0, b)
-    box_geometry = f'<box size="{_vec(*box)}"/>'
+    box_geometry = f'<box size="{" ".join(_size(x) for x in box)}"/>'
     half_track = params.track_width / 2.0
     header = (
         '<?xml version="1.0"?>\n'
