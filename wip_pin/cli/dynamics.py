@@ -62,6 +62,11 @@ def run(args: argparse.Namespace) -> int:
         raise StateError(
             name, state[name], "a magnitude for which the dynamics stay finite (they overflow double precision here)"
         )
+    forces_json = {
+        "left_longitudinal": float(forces[0]),
+        "right_longitudinal": float(forces[1]),
+        "lateral": float(forces[2]),
+    }
     result = {
         "robot": robot_label(args, wip),
         "state": state,
@@ -71,17 +76,12 @@ def run(args: argparse.Namespace) -> int:
         "p1": float(p1),
         "p2": float(p2),
         "energy": energy,
-        "contact_forces": {
-            "left_longitudinal": float(forces[0]),
-            "right_longitudinal": float(forces[1]),
-            "lateral": float(forces[2]),
-        },
+        "contact_forces": forces_json,
     }
     if args.json:
         print(json.dumps(result, indent=2))
         return 0
     # the table's names are the JSON keys (contact forces as contact_forces.<key>)
-    forces_json = result["contact_forces"]
     rows = [
         ("alpha_ddot", result["alpha_ddot"], "rad/s^2", "pitch acceleration"),
         ("forward_acceleration", result["forward_acceleration"], "m/s^2", "forward acceleration v_dot"),
