@@ -98,3 +98,14 @@ def write_text_output(args: argparse.Namespace, path: str | None, text: str) -> 
         return
     write_text_atomic(check_output_path(args, path), text)
     print(f"wrote {path}", file=sys.stderr)
+
+
+def robot_label(args: argparse.Namespace, wip: WipModel) -> str:
+    """Where the robot came from, for a summary: the URDF or parameter file, or the default robot."""
+    if getattr(args, "urdf", None):
+        return str(args.urdf)
+    if getattr(args, "params", None):
+        return str(args.params)
+    if wip.source == "<WipParameters>":
+        return "the default robot (wip-pin params)"
+    return wip.source

@@ -7,7 +7,7 @@ import json
 
 import numpy as np
 
-from wip_pin.cli.common import add_robot_options, load_robot
+from wip_pin.cli.common import add_robot_options, load_robot, robot_label
 from wip_pin.engine.dynamics import (
     body_state,
     compute_constrained_dynamics,
@@ -104,14 +104,3 @@ def run(args: argparse.Namespace) -> int:
     for name, value, unit, meaning in rows:
         print(f"  {name:<{width}} {value: .9e}  {unit:<9} {meaning}")
     return 0
-
-
-def robot_label(args: argparse.Namespace, wip) -> str:
-    """Where the robot came from: the URDF or parameter file, or the default robot."""
-    if getattr(args, "urdf", None):
-        return str(args.urdf)
-    if getattr(args, "params", None):
-        return str(args.params)
-    if wip.source == "<WipParameters>":
-        return "the default robot (wip-pin params)"
-    return wip.source

@@ -3,11 +3,13 @@
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import json
 import sys
 from typing import Any
 
-from wip_pin.cli.common import add_robot_options, check_output_path, check_output_targets, load_robot
+from wip_pin.cli.common import add_robot_options, check_output_path, check_output_targets, load_robot, robot_label
+from wip_pin.cli.controllers import build_custom_controller, is_custom, parse_weights
 from wip_pin.exceptions import StateError
 from wip_pin.progress import ProgressBar
 from wip_pin.simulation.control import check_torque_limit, compute_torque_limit
@@ -55,7 +57,21 @@ def add_parser(subparsers) -> None:
     what.add_argument(
         "--duration", type=float, metavar="SECONDS", help=f"free run: simulated time [s] (default {DEFAULT_DURATION})"
     )
-    what.add_argument("--controller", metavar="lqr|none", help="free run: controller (default lqr)")
+    what.add_argument(
+        "--controller",
+        metavar="lqr|none|MODULE:CLASS",
+        help="free run: controller (default lqr); MODULE:CLASS is a class of your own, built as "
+        "CLASS(wip=..., torque_limit=..., reference=...), with name, torque(t, alpha, nu) and describe() "
+        "(the Controller protocol in the README); MODULE is imported from the working directory first",
+    )
+    what.add_argument(
+        "--lqr-weight",
+        action="append",
+        metavar="NAME=VALUE",
+        help="a Bryson weight of the LQR, repeatable: the largest acceptable excursion of alpha [rad], "
+        "alpha_dot [rad/s], forward_velocity [m/s], yaw_rate [rad/s], or torque_fraction (of the limit) "
+        "(defaults 0.1, 2, 0.2, 1, 1)",
+    )
     what.add_argument(
         "--v-ref", type=float, metavar="M_PER_S", help="free run: commanded forward speed [m/s] (default 0)"
     )
@@ -121,13 +137,18 @@ def select_scenario(args: argparse.Namespace) -> Scenario:
                     f"no value with --scenario (scenario '{args.scenario}' sets it)",
                 )
         return get_scenario(args.scenario)
-    return free_scenario(
+    custom = is_custom(args.controller)
+    scenario = free_scenario(
         DEFAULT_ALPHA0 if args.alpha0 is None else args.alpha0,
         DEFAULT_DURATION if args.duration is None else args.duration,
-        "lqr" if args.controller is None else args.controller,
+        "lqr" if args.controller is None or custom else args.controller,
         0.0 if args.v_ref is None else args.v_ref,
         0.0 if args.yaw_rate_ref is None else args.yaw_rate_ref,
     )
+    if custom:
+        description = scenario.description.replace("controller lqr", f"controller {args.controller}")
+        scenario = dataclasses.replace(scenario, controller=args.controller, description=description)
+    return scenario
 
 
 def check_outputs(args: argparse.Namespace) -> None:
@@ -243,15 +264,22 @@ def run(args: argparse.Namespace) -> int:
     wip = load_robot(args)
     scenario.initial.check(wip)
     torque_limit = compute_torque_limit(wip) if args.torque_limit is None else check_torque_limit(args.torque_limit)
-    run_options = dict(
+    run_options: dict[str, Any] = dict(
         dt=args.dt, integrator=args.integrator, rtol=args.rtol, atol=args.atol, torque_limit=torque_limit
     )
+    weights = parse_weights(args.lqr_weight)
+    if weights is not None:
+        if scenario.controller != "lqr":
+            raise StateError("--lqr-weight", args.lqr_weight[0], f"no value with controller {scenario.controller}")
+        run_options["weights"] = weights
+    if is_custom(scenario.controller):  # the same instance runs the second model too
+        run_options["controller"] = build_custom_controller(scenario.controller, wip, torque_limit, scenario.reference)
     with ProgressBar("simulate", scenario.duration, "s", enabled=args.progress) as bar:
         trajectory, result = run_scenario(wip, scenario, progress=bar.update, **run_options)
     for event in trajectory.metadata["events"]:
         print(f"wip-pin simulate: {event['message']}", file=sys.stderr)
     write_outputs(args, trajectory)
-    facts = summary(trajectory, result, wip.source)
+    facts = summary(trajectory, result, robot_label(args, wip))
     if not args.crosscheck:
         facts["case2_crosscheck_skipped"] = "--no-crosscheck"
     elif wip.params is None:

@@ -44,6 +44,7 @@ from wip_pin.engine.model import WipModel
 from wip_pin.exceptions import ChoiceError, ParameterError
 from wip_pin.robot.parameters import WipParameters
 from wip_pin.simulation.control import (
+    Controller,
     LqrController,
     LqrWeights,
     SpeedProfile,
@@ -452,6 +453,8 @@ def run_scenario(
     progress: Callable[[float], None] | None = None,
     robust: bool | None = None,
     system: ReducedSystem | None = None,
+    controller: Controller | None = None,
+    weights: LqrWeights | None = None,
 ) -> tuple[Trajectory, ScenarioResult]:
     """Run a scenario on the full Pinocchio dynamics of ``wip`` and evaluate it.
 
@@ -469,12 +472,16 @@ def run_scenario(
             ``model_wip`` is given (the controller's model is deliberately wrong).
         system: The right-hand side to integrate (default: Pinocchio's reduced
             dynamics; see :mod:`wip_pin.simulation.second_model` for the corrected Case II one).
+        controller: A controller of one's own (the ``Controller`` protocol) in place of the
+            scenario's.
+        weights: Bryson weights of the scenario's LQR (default :class:`LqrWeights`).
 
     Returns:
         (trajectory, result); the result is also in ``metadata["scenario_result"]``.
     """
     limit = compute_torque_limit(wip) if torque_limit is None else torque_limit
-    controller = build_controller(scenario, limit, model_wip if model_wip is not None else wip)
+    if controller is None:
+        controller = build_controller(scenario, limit, model_wip if model_wip is not None else wip, weights)
     options = SimulationOptions(
         scenario.duration,
         DEFAULT_DT if dt is None else dt,
