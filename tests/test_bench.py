@@ -58,6 +58,12 @@ def _proc_cpu_model() -> str | None:
     return None
 
 
+#: Rows whose value is a ratio of differences of run times (marginal costs): on a loaded machine a pause in
+#: the smaller run makes a difference, and so the ratio, negative (-2.33 was seen). A smoke run only checks
+#: that they are reported; their sign and size are the benchmark's to judge, on a quiet machine.
+DIFFERENCE_ROWS = ("scaling: check marginal cost",)
+
+
 def test_quick_bench_prints_every_row_and_writes_json(tmp_path, capsys):
     """The smoke run (a few seconds) through the command line."""
     out = tmp_path / "bench.json"
@@ -72,7 +78,9 @@ def test_quick_bench_prints_every_row_and_writes_json(tmp_path, capsys):
     names = [row["name"] for row in report["rows"]]
     for row in report["rows"]:
         assert row["name"] in printed.out
-        assert math.isfinite(row["value"]) and row["value"] > 0.0
+        assert math.isfinite(row["value"])
+        if not row["name"].startswith(DIFFERENCE_ROWS):
+            assert row["value"] > 0.0, row["name"]
         # a smoke run is never judged against the targets
         assert row["verdict"] == ("smoke" if row["target"] else "-")
     expected_starts = ("reduced dynamics", "floor:", "check throughput", "simulation:", "replay export:", "scaling:")

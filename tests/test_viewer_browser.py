@@ -265,8 +265,7 @@ def test_live_page_renders_the_same_robot_and_its_server_stops(browser, replay, 
         assert code == 143
         assert wait_until(lambda: is_gone(pid), EXIT_TIMEOUT)
     finally:
-        if command.process.poll() is None:
-            command.process.kill()
+        command.close()
 
 
 #: Agreement of the arrow's rendered geometry with where its base and tip must be [m]: the animation

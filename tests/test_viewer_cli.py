@@ -8,6 +8,7 @@ tests start real servers, one at a time.
 
 from __future__ import annotations
 
+import contextlib
 import os
 import queue
 import signal
@@ -116,6 +117,24 @@ def wait_until(predicate, timeout: float) -> bool:
     return predicate()
 
 
+def _default_sigint() -> None:
+    signal.signal(signal.SIGINT, signal.SIG_DFL)
+
+
+@pytest.fixture
+def replay_command():
+    """Start ``wip-pin replay`` with ``replay_command(*argv)``; every command and its server end at teardown."""
+    started: list[ReplayCommand] = []
+
+    def start(*argv: str) -> ReplayCommand:
+        started.append(ReplayCommand(*argv))
+        return started[-1]
+
+    yield start
+    for command in started:
+        command.close()
+
+
 class ReplayCommand:
     """``wip-pin replay`` in a subprocess, its standard output read line by line."""
 
@@ -125,7 +144,11 @@ class ReplayCommand:
             stdout=subprocess.PIPE,
             stderr=subprocess.PIPE,
             text=True,
+            # Ctrl-C as a terminal would deliver it, even when the test run itself ignores SIGINT (a child
+            # inherits an ignored signal, and Python then installs no KeyboardInterrupt handler)
+            preexec_fn=_default_sigint,
         )
+        self._servers: list[int] = []
         self.lines: queue.Queue[str] = queue.Queue()
         threading.Thread(target=self._read, daemon=True).start()
 
@@ -147,7 +170,21 @@ class ReplayCommand:
     def server_pid(self) -> int:
         assert wait_until(lambda: server_processes(self.process.pid), OUTPUT_TIMEOUT)
         (pid,) = server_processes(self.process.pid)
+        self._servers.append(pid)
         return pid
+
+    def close(self) -> None:
+        """End the command and the server it started, whatever the test did (idempotent)."""
+        for pid in [*server_processes(self.process.pid), *self._servers] if self.process.poll() is None else []:
+            if pid not in self._servers:
+                self._servers.append(pid)
+        if self.process.poll() is None:
+            self.process.kill()
+            self.process.wait(timeout=OUTPUT_TIMEOUT)
+        for pid in self._servers:
+            if not is_gone(pid):
+                with contextlib.suppress(ProcessLookupError):
+                    os.kill(pid, signal.SIGKILL)
 
     def finish(self) -> tuple[int, str]:
         code = self.process.wait(timeout=OUTPUT_TIMEOUT)
@@ -166,8 +203,8 @@ def check_loopback_only(pid: int, port: int) -> list[tuple[str, int]]:
     return sockets
 
 
-def test_live_replay_listens_on_loopback_only_and_stops_after_playing(run_file):
-    command = ReplayCommand(str(run_file), "--no-open", "--wait", "0", "--speed", "0.5")
+def test_live_replay_listens_on_loopback_only_and_stops_after_playing(run_file, replay_command):
+    command = replay_command(str(run_file), "--no-open", "--wait", "0", "--speed", "0.5")
     port = url_port(command.wait_for_line("meshcat viewer: "))
     pid = command.server_pid()
     sockets = check_loopback_only(pid, port)
@@ -179,9 +216,9 @@ def test_live_replay_listens_on_loopback_only_and_stops_after_playing(run_file):
 
 
 @pytest.mark.parametrize("how", ["SIGINT", "SIGTERM", "SIGKILL"])
-def test_no_server_survives_the_command(run_file, how):
+def test_no_server_survives_the_command(run_file, how, replay_command):
     """Ctrl-C ends --keep normally; SIGTERM runs the finally blocks; SIGKILL leaves it to the watchdog."""
-    command = ReplayCommand(str(run_file), "--no-open", "--wait", "0", "--speed", "4", "--keep")
+    command = replay_command(str(run_file), "--no-open", "--wait", "0", "--speed", "4", "--keep")
     port = url_port(command.wait_for_line("meshcat viewer: "))
     command.wait_for_line("serving ")
     pid = command.server_pid()
@@ -197,6 +234,22 @@ def test_no_server_survives_the_command(run_file, how):
     assert wait_until(lambda: is_gone(pid), EXIT_TIMEOUT)
     # the kernel may list a dead process's sockets a moment longer: wait for them to go, within the timeout
     assert wait_until(lambda: not set(sockets) & set(listening_sockets()), EXIT_TIMEOUT)
+
+
+def test_ctrl_c_works_when_the_test_run_ignores_sigint(run_file, replay_command):
+    """Started from a process that ignores SIGINT (a suite run under nohup or in the background), the command
+    still stops on Ctrl-C: the child gets the default SIGINT back."""
+    previous = signal.signal(signal.SIGINT, signal.SIG_IGN)
+    try:
+        command = replay_command(str(run_file), "--no-open", "--wait", "0", "--speed", "4", "--keep")
+    finally:
+        signal.signal(signal.SIGINT, previous)
+    command.wait_for_line("serving ")
+    pid = command.server_pid()
+    command.process.send_signal(signal.SIGINT)
+    code, stderr = command.finish()
+    assert code == 0 and stderr.strip().splitlines()[-1] == "stopped the viewer"
+    assert wait_until(lambda: is_gone(pid), EXIT_TIMEOUT)
 
 
 def run_cli(capsys, *argv):
