@@ -131,7 +131,7 @@ def build_figure(trajectory: Trajectory):
 
     for ax, column, name, unit, title in (
         (axes[0, 1], 1, "v", "m/s", "forward speed"),
-        (axes[1, 0], 2, "θ̇", "rad/s", "yaw rate"),
+        (axes[1, 0], 2, "theta_dot", "rad/s", "yaw rate"),
     ):
         ax.plot(t, trajectory.nu[:, column], color="tab:blue", label=name)
         if reference is not None:
@@ -175,11 +175,11 @@ def build_figure(trajectory: Trajectory):
     ax.plot(x[:1], y[:1], marker="o", color="tab:green", linestyle="none", label="start")
     ax.plot(x[-1:], y[-1:], marker="s", color="tab:red", linestyle="none", label="end")
     ax.set_aspect("equal", adjustable="datalim")
+    # at least a robot-sized square about the path's centre, as data limits (the equal aspect adjusts them)
     span = MIN_PATH_SPAN_ROBOTS * _robot_size(trajectory)
-    _floor_span(ax, y, span)
-    low, high = float(np.min(x)), float(np.max(x))
-    if high - low < span:
-        ax.set_xlim(0.5 * (low + high) - 0.5 * span, 0.5 * (low + high) + 0.5 * span)
+    centre = 0.5 * np.array([np.min(x) + np.max(x), np.min(y) + np.max(y)])
+    ax.update_datalim([centre - 0.5 * span, centre + 0.5 * span])
+    ax.autoscale_view()
     ax.set_xlabel("x [m]")
     ax.set_ylabel("y [m]")
     ax.set_title("path of the axle midpoint")
