@@ -25,7 +25,7 @@ import signal
 import numpy as np
 import pinocchio as pin
 import pytest
-from browser import launch_chromium, open_page, screenshot
+from browser import PAGE_TIMEOUT, launch_chromium, open_page, screenshot
 from test_viewer_cli import EXIT_TIMEOUT, ReplayCommand, check_loopback_only, is_gone, url_port, wait_until
 from test_viewer_trajectories import rolling_pose, rolling_trajectory
 
@@ -237,6 +237,12 @@ def test_live_page_renders_the_same_robot_and_its_server_stops(browser, replay, 
         url = command.wait_for_line("meshcat viewer: ").split()[-1]
         live = open_page(browser, url)
         command.wait_for_line("serving ")
+        # the live page has the caption and the display too, at the last frame once the playback is over
+        hud = "document.getElementById('wip-hud') && document.getElementById('wip-hud').textContent"
+        live.wait_for_function(f"({hud} || '').startsWith('t {DURATION:.2f} s')", timeout=PAGE_TIMEOUT)
+        caption = live.evaluate("document.getElementById('wip-caption').textContent")
+        assert caption.startswith("WIP replay") and f"{DURATION:.2f} s" in caption
+        live.add_style_tag(content="#wip-hud, #wip-caption { display: none !important; }")  # as on html_page
         pid = command.server_pid()
         check_loopback_only(pid, url_port(url))
         robot = describe_robot(live)

@@ -292,11 +292,10 @@ def test_follow_keeps_the_robot_in_view_and_moves_the_ground_under_it():
 
 
 def test_html_has_a_heads_up_display_of_the_run():
-    from wip_pin.viewer.hud import HUD_ID, hud_samples
+    from wip_pin.viewer.hud import HUD_ID, OVERLAY_SCRIPT, hud_texts
 
     wip, trajectory = rolling_trajectory(speed=0.5, duration=2.0, alpha=0.15, rate=50.0)
     text = build_html(trajectory, fps=30.0)
-    assert f'hud.id = "{HUD_ID}"' in text
-    samples = hud_samples(trajectory, np.array([0.0, 1.0, 2.0]), 30.0)
-    assert samples["t"] == [0.0, 1.0, 2.0]
-    assert samples["v"] == pytest.approx([0.5, 0.5, 0.5]) and samples["alpha"] == pytest.approx([0.15] * 3)
+    assert OVERLAY_SCRIPT in text and HUD_ID in OVERLAY_SCRIPT
+    texts = hud_texts(trajectory, np.array([0.0, 1.0, 2.0]))
+    assert texts[1] == "t 1.00 s   α +0.150 rad   v +0.500 m/s   τ +0.000 / +0.000 N m"

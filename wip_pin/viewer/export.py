@@ -18,7 +18,7 @@ from wip_pin.atomic import atomic_output
 from wip_pin.engine.model import WipModel, load_wip
 from wip_pin.exceptions import StateError
 from wip_pin.simulation.trajectory import Trajectory
-from wip_pin.viewer.hud import hud_script
+from wip_pin.viewer.hud import OVERLAY_SCRIPT
 from wip_pin.viewer.recording import RecordingWindow, build_static_html
 from wip_pin.viewer.scene import ReplayScene, SceneOptions
 from wip_pin.viewer.tracks import SetAnimationAfterScene
@@ -98,16 +98,9 @@ def build_html(
     visualizer = meshcat.Visualizer(window=window)
     scene.draw(visualizer)
     window.send(SetAnimationAfterScene(scene.animation(), play=autoplay, repetitions=1))
-    caption = replay_caption(scene, title) + " Open Controls > Animations: play, pause, time (seek), timeScale."
-    script = _PAGE_SCRIPT.format(speed=json.dumps(speed)) + "\n" + hud_script(trajectory, scene.times, scene.fps)
+    caption = scene.caption(title) + " Open Controls > Animations: play, pause, time (seek), timeScale."
+    script = _PAGE_SCRIPT.format(speed=json.dumps(speed)) + "\n" + OVERLAY_SCRIPT
     return build_static_html(window, title=title, caption=caption, script=script)
-
-
-def replay_caption(scene: ReplayScene, title: str) -> str:
-    """What the replay shows, in one line: its title, length and the grid (or the followed robot)."""
-    if scene.options.follow:
-        return f"{title} ({scene.duration:.2f} s, the camera follows the robot; the ground moves under it)."
-    return f"{title} ({scene.duration:.2f} s, grid {scene.grid_cell:g} m)."
 
 
 def export_html(

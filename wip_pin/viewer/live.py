@@ -23,6 +23,7 @@ import numpy as np
 from wip_pin.engine.model import WipModel
 from wip_pin.simulation.trajectory import Trajectory
 from wip_pin.viewer.export import check_speed, load_replay_robot
+from wip_pin.viewer.hud import HUD_NODE
 from wip_pin.viewer.sampling import MAX_FPS, check_frame_rate
 from wip_pin.viewer.scene import ReplayScene, SceneOptions
 from wip_pin.viewer.server import LOOPBACK_HOST, MeshcatServer, ServerWindow
@@ -179,8 +180,10 @@ class LiveViewer:
         shown = dropped = 0
         start = time.monotonic()
         k = 0
+        hud = self.visualizer[HUD_NODE]
         while True:
             scene.show_frame(self.visualizer, k)
+            hud.set_property("wip_frame", k)
             shown += 1
             if progress is not None:
                 progress(float(times[k]), scene.duration)

@@ -43,6 +43,7 @@ from wip_pin.engine.model import WipModel
 from wip_pin.exceptions import StateError, UrdfError
 from wip_pin.simulation.trajectory import Trajectory
 from wip_pin.viewer.framing import Framing, camera_position_property, compute_framing
+from wip_pin.viewer.hud import HUD_NODE, hud_texts
 from wip_pin.viewer.sampling import compute_frame_times, sample_trajectory
 from wip_pin.viewer.tracks import NodeTrack, build_animation, continuous_quaternions
 
@@ -216,6 +217,8 @@ class ReplayScene:
         #: The framing of the whole path: it sizes the ground and the grid.
         self.path_framing = self._compute_framing()
         self.framing = self.path_framing
+        #: The heads-up display's text at each frame (see :mod:`wip_pin.viewer.hud`).
+        self.hud_texts = hud_texts(trajectory, self.times)
         if self.options.follow:
             self._follow_robot()
 
@@ -368,7 +371,17 @@ class ReplayScene:
         camera.set_property("position", camera_position_property(self.framing.camera_position))
         camera.set_property("far", self.framing.camera_far)
         camera.set_property("fov", self.framing.field_of_view)
+        hud = visualizer[HUD_NODE]
+        hud.set_property("wip_texts", self.hud_texts)
+        hud.set_property("wip_fps", self.fps)
+        hud.set_property("wip_caption", self.caption("WIP replay"))
         self.show_frame(visualizer, 0)
+
+    def caption(self, title: str) -> str:
+        """What the replay shows, in one line: its title, length and the grid (or the followed robot)."""
+        if self.options.follow:
+            return f"{title} ({self.duration:.2f} s, the camera follows the robot; the ground moves under it)."
+        return f"{title} ({self.duration:.2f} s, grid {self.grid_cell:g} m)."
 
     @property
     def grid_cell(self) -> float:

@@ -25,9 +25,14 @@ import argparse
 import os
 import signal
 import sys
+from pathlib import Path
 
 import tornado.ioloop
-from meshcat.servers.zmqserver import ZMQWebSocketBridge
+import tornado.web
+from meshcat.servers.zmqserver import VIEWER_HTML, VIEWER_ROOT, ZMQWebSocketBridge
+from tornado.routing import PathMatches, Rule
+
+from wip_pin.viewer.hud import OVERLAY_SCRIPT
 
 #: How often the server checks that its parent process is still alive [ms].
 PARENT_POLL_PERIOD = 500
@@ -42,6 +47,18 @@ CLIENTS_REQUEST = b"clients"
 def url_host(host: str) -> str:
     """``host`` as written in a URL (IPv6 literals in brackets)."""
     return f"[{host}]" if ":" in host and not host.startswith("[") else host
+
+
+class OverlayPageHandler(tornado.web.RequestHandler):
+    """meshcat's index.html with :data:`wip_pin.viewer.hud.OVERLAY_SCRIPT` added (never cached)."""
+
+    def get(self, _name=None):
+        """The page."""
+        page = (Path(VIEWER_ROOT) / VIEWER_HTML).read_text(encoding="utf-8")
+        page = page.replace("</body>", f"<script>\n{OVERLAY_SCRIPT}\n</script>\n</body>", 1)
+        self.set_header("Cache-Control", "no-store")
+        self.set_header("Content-Type", "text/html; charset=utf-8")
+        self.write(page)
 
 
 class BoundBridge(ZMQWebSocketBridge):
@@ -60,8 +77,11 @@ class BoundBridge(ZMQWebSocketBridge):
         self.web_url = f"http://{url_host(display_host)}:{self.fileserver_port}/static/"
 
     def make_app(self):
-        """The tornado application, whose ``listen`` binds ``http_host`` only."""
+        """The tornado application, whose ``listen`` binds ``http_host`` only, and whose page has the overlay."""
         app = super().make_app()
+        # meshcat's page with the replay's caption and heads-up display (wip_pin.viewer.hud), before its
+        # static files: the first matching rule serves a request
+        app.wildcard_router.rules.insert(0, Rule(PathMatches(r"/static/(index\.html)?"), OverlayPageHandler))
         unbound_listen = app.listen
         host = self._http_host
 
