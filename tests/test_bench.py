@@ -208,7 +208,8 @@ def test_clear_tilt_range_is_where_the_body_clears_the_ground(wip):
 
 @pytest.mark.parametrize(
     ("field", "value"),
-    [("alpha", True), ("alpha", math.nan), ("tau_left", "1"), ("yaw_rate", math.inf), ("alpha", 3.0)],
+    # (a pitch where the body is through the floor is no error: the equations of motion hold at any pitch)
+    [("alpha", True), ("alpha", math.nan), ("tau_left", "1"), ("yaw_rate", math.inf), ("alpha", -math.inf)],
 )
 def test_fast_path_keeps_every_check(default_wip, field, value):
     state = dict(alpha=0.1, alpha_dot=0.0, forward_velocity=0.0, yaw_rate=0.0, tau_left=0.0, tau_right=0.0)

@@ -72,7 +72,7 @@ def test_dynamics_table(capsys):
     [
         (["dynamics", "--alpha", "nan"], "'alpha' = nan"),
         (["dynamics", "--yaw-rate", "inf"], "'yaw_rate' = inf"),
-        (["dynamics", "--alpha", "2.0"], "reaches the ground"),
+        (["dynamics", "--alpha", "inf"], "'alpha' = inf"),
         (["dynamics", "--params", "/nonexistent.toml"], "no such parameter file"),
         (["dynamics", "--urdf", "/nonexistent.urdf"], "no such URDF file"),
         (["urdf", "--out", "/nonexistent-dir/x.urdf"], "does not exist"),

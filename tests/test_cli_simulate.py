@@ -128,7 +128,7 @@ def test_missed_figures_exit_1(capsys):
     [
         (["--scenario", "nope"], "unknown scenario 'nope': valid are drive, figure_eight, recover, turn"),
         (["--alpha0", "nan"], "'alpha' = nan"),
-        (["--alpha0", "2.0"], "reaches the ground"),
+        (["--alpha0", "2.0"], "where the body clears the ground"),
         (["--duration", "0"], "'duration' = 0.0"),
         (["--duration", "-3"], "'duration' = -3.0"),
         (["--dt", "0"], "'dt' = 0.0"),

@@ -159,6 +159,9 @@ def test_html_plays_from_file_with_no_other_request_and_its_controls_work(html_p
     assert page.evaluate(f"{folder}.__controllers.map(c => c.property)")[:4] == ["play", "pause", "reset", "time"]
     assert page.evaluate("viewer.animator.duration") == pytest.approx(DURATION)
     page.click(".dg.main .close-button")  # "Open Controls"
+    # a tenth of real time: the pause below lands inside the run even when the machine is loaded (at real time
+    # a full test run once clicked it after the end)
+    page.evaluate("viewer.animator.mixer.timeScale = 0.1")
     page.click('.dg li.function >> text="play"')
     assert page.evaluate("viewer.animator.playing") is True
     page.wait_for_timeout(300)
