@@ -363,6 +363,7 @@ def _momentum_dyn1(c, corrected):
     dims="kg m^2 s^-2",
     diagnosis="eliminating phi_dot = (p1 - r m_b b cos(alpha) alpha_dot)/h: the alpha_dot term has the wrong sign "
     "and lacks r (units differ), and f(alpha) as in f_alpha",
+    term_labels={"": ("(m_b b r sin α p₂ / (f h)) m_b b cos α α̇", "(m_b b r sin α p₂ / (f h)) p₁")},
 )
 def _momentum_dyn2(c, corrected):
     terms = yaw_momentum_terms(c, corrected)

@@ -143,6 +143,7 @@ def _claim1_momentum(c, corrected):
     diagnosis="a factor r missing in both components: phi_dot = (p1 - r m_b b cos(alpha) alpha_dot)/h and "
     "xi_1 = r phi_dot (units differ)",
     notes="Truth: xi + Acal alpha_dot = Gamma p solved from Pinocchio's metric restricted to D.",
+    term_labels={"e1": ("r (m_b b / h) cos α",), "e2": ("0",), "e3": ("0",), "e4": ("(m_b b / h) cos α",)},
 )
 def _claim1_A(c, corrected):
     printed = sym.connection_local_form(c, corrected)
@@ -246,6 +247,7 @@ def _theorem1_p1(c, corrected):
     diagnosis="left side printed as p1_dot (meant p2_dot); sigma_alphadot_p lacks an r (units differ); sigma_pp "
     "(unnamed in print) has the wrong sign and a spurious 1/2; f(alpha) as in f_alpha",
     notes="Literal reading: the left side is p1_dot as printed; the unnamed last coefficient is sigma_pp.",
+    term_labels={"": ("−σ_α̇p α̇ p₂", "−σ_pp p₁ p₂")},
 )
 def _theorem1_sigma(c, corrected):
     p1, p2 = c.true_p[:, 0], c.true_p[:, 1]
@@ -686,6 +688,7 @@ def _eqn3_entry(c, corrected):
     has_inputs=True,
     diagnosis="u_1 = r (tau1 + tau2)/2 has units N m^2: the rolling generator turns each wheel by 1 rad per unit, so "
     "u_1 = tau1 + tau2; and f(alpha) as in f_alpha",
+    term_labels={"": ("−m_b r b sin α p₂² / f(α)²", "−u₁ = −r (τ₁ + τ₂) / 2")},
 )
 def _eqn6(c, corrected):
     return forward_momentum_terms(c, corrected) + [-sym.u1(c, corrected)]
@@ -704,6 +707,9 @@ def _eqn6(c, corrected):
     dims="kg m^2 s^-2",
     has_inputs=True,
     diagnosis="as momentum_dyn2, and the input map is inverted: u_2 = d (tau2 - tau1)/(2 r), not r (tau2 - tau1)/d",
+    term_labels={
+        "": ("(m_b b r sin α p₂ / (f h)) m_b b cos α α̇", "(m_b b r sin α p₂ / (f h)) p₁", "−u₂ = −r (τ₂ − τ₁) / d")
+    },
 )
 def _eqn7(c, corrected):
     return yaw_momentum_terms(c, corrected) + [-sym.u2(c, corrected)]
@@ -725,6 +731,7 @@ def _generator_force(c, index: int):
     "where both sides vanish)",
     vacuous_without_torque=True,
     notes="Truth: the motors' generalized force paired with (xi_1)_Q.",
+    term_labels={"": ("r (τ₁ + τ₂) / 2",)},
 )
 def _u1(c, corrected):
     return [sym.u1(c, corrected), true(-_generator_force(c, 0))]
