@@ -192,6 +192,7 @@ _CONNECTION_ENTRY: dict[str, Any] = dict(
     corrected=_CONNECTION_EQ + r"\ \text{with the corrected } \mathcal{A}, \Gamma",
     dims=_XI_DIMS,
     notes=_CONNECTION_NOTE,
+    term_labels={f"xi{k}": (f"𝒜{k} α̇", f"−Γ{k}₁ p₁", f"−Γ{k}₂ p₂") for k in range(1, 5)},
 )
 # The same equation, printed twice: in Claim 1 and in the summary.
 entry(

@@ -457,9 +457,13 @@ def _a1(c, corrected):
     dims="kg m^2",
     diagnosis="wrong: the pitch-forward coupling is m_b b cos(alpha) x (r/2)(phi1_dot + phi2_dot); the printed "
     "(m_b + 2 m_W) r^2 term does not belong, and m_b b cos(alpha) lacks r (units differ)",
+    term_labels={"": ("(m_b + 2m_W) r²", "m_b b cos α")},
 )
 def _a2(c, corrected):
-    return [sym.a2(c, corrected), true(-2.0 * _case1_metric(c)[:, 0, 1])]
+    if corrected:
+        return [sym.a2(c, True), true(-2.0 * _case1_metric(c)[:, 0, 1])]
+    # the printed sum in its two parts, for their units: (m_b + 2 m_W) r^2 [kg m^2] and m_b b cos(alpha) [kg m]
+    return [sym.m_total(c) * c.r**2, c.m_b * c.b * cos(c.alpha), true(-2.0 * _case1_metric(c)[:, 0, 1])]
 
 
 @entry(
