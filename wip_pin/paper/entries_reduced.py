@@ -410,18 +410,22 @@ def _constraint_space(c, corrected):
     dims="kg m^2 s^-2",
     diagnosis="r for r^2 in the reduced pitch inertia (units differ), and f(alpha)",
     notes=_POTENTIAL_NOTE + " Omega = Gamma p from Pinocchio.",
+    term_labels={
+        "": ("½ h Ω₄²", "½ f(α) Ω₃²", "½ (m_b b² + I_B) α̇²", "−½ (r m_b² b² cos² α / h) α̇²", "−m_b g b cos α")
+    },
 )
 def _lc_omega(c, corrected):
     omega = _true_omega(c)
     rr = c.r**2 if corrected else c.r
-    inertia = sym.c_pitch(c) - rr * c.m_b**2 * c.b**2 * cos(c.alpha) ** 2 / sym.h_forward(c)
-    printed = (
-        0.5 * sym.h_forward(c) * omega[:, 3] ** 2
-        + 0.5 * sym.f_yaw(c, corrected) * omega[:, 2] ** 2
-        + 0.5 * inertia * c.alphadot**2
-        - c.m_b * c.g * c.b * (cos(c.alpha) - 1.0)
-    )
-    return [printed, true(-c.true_lagrangian)]
+    coupling = rr * c.m_b**2 * c.b**2 * cos(c.alpha) ** 2 / sym.h_forward(c)
+    printed = [  # term by term, for their units (the coupling part of the pitch inertia apart)
+        0.5 * sym.h_forward(c) * omega[:, 3] ** 2,
+        0.5 * sym.f_yaw(c, corrected) * omega[:, 2] ** 2,
+        0.5 * sym.c_pitch(c) * c.alphadot**2,
+        -0.5 * coupling * c.alphadot**2,
+        -c.m_b * c.g * c.b * (cos(c.alpha) - 1.0),
+    ]
+    return [*printed, true(-c.true_lagrangian)]
 
 
 @entry(
@@ -438,15 +442,22 @@ def _lc_omega(c, corrected):
     dims="kg m^2 s^-2",
     diagnosis="r^2 missing in the reduced pitch inertia (units differ), and f(alpha)",
     notes=_POTENTIAL_NOTE,
+    term_labels={
+        "": ("½ p₁² / h", "½ p₂² / f(α)", "½ (m_b b² + I_B) α̇²", "−½ (m_b² b² cos² α / h) α̇²", "−m_b g b cos α")
+    },
 )
 def _lc_p(c, corrected):
     p1, p2 = c.true_p[:, 0], c.true_p[:, 1]
-    printed = (
-        0.5 * (p1**2 / sym.h_forward(c) + p2**2 / sym.f_yaw(c, corrected))
-        + 0.5 * sym.reduced_pitch_inertia(c, corrected) * c.alphadot**2
-        - c.m_b * c.g * c.b * (cos(c.alpha) - 1.0)
-    )
-    return [printed, true(-c.true_lagrangian)]
+    inertia = sym.reduced_pitch_inertia(c, corrected)
+    coupling = sym.c_pitch(c) - inertia  # the part of the pitch inertia that lacks r^2 as printed
+    printed = [  # term by term, for their units
+        0.5 * p1**2 / sym.h_forward(c),
+        0.5 * p2**2 / sym.f_yaw(c, corrected),
+        0.5 * sym.c_pitch(c) * c.alphadot**2,
+        -0.5 * coupling * c.alphadot**2,
+        -c.m_b * c.g * c.b * (cos(c.alpha) - 1.0),
+    ]
+    return [*printed, true(-c.true_lagrangian)]
 
 
 # -- eqn:3 and its ingredients ------------------------------------------------------------------
