@@ -137,6 +137,16 @@ def to_math(text: str, numbers: dict[str, str] | None = None) -> str:
     """
     if numbers is None:
         numbers = reference_numbers()
+    # "as in f_alpha": a reference to the entry that defines a symbol, not the symbol itself
+    text = re.sub(
+        r"\bas in (?P<id>f_alpha|I_theta)\b",
+        lambda m: (
+            f"as in the definition of {_symbols(m['id'])} ({_number_of(m['id'], numbers).split('(', 1)[-1]}"
+            if m["id"] in numbers
+            else m.group()
+        ),
+        text,
+    )
     pattern = _reference_pattern([name for name in numbers if name not in SYMBOL_IDS])
     pieces: list[str] = []
     position = 0
