@@ -41,3 +41,19 @@ def default_wip() -> wip_pin.WipModel:
 @pytest.fixture
 def rng() -> np.random.Generator:
     return np.random.default_rng(20261213)
+
+
+@pytest.fixture
+def replay_command():
+    """Start ``wip-pin replay`` with ``replay_command(*argv)``; every command and its server end at teardown."""
+    from helpers.viewer_processes import ReplayCommand
+
+    started: list = []
+
+    def start(*argv: str):
+        started.append(ReplayCommand(*argv))
+        return started[-1]
+
+    yield start
+    for command in started:
+        command.close()

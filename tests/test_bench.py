@@ -39,6 +39,12 @@ def _proc_cpu_model() -> str | None:
     return None
 
 
+#: Rows whose value is a ratio of differences of run times (marginal costs): on a loaded machine a pause in
+#: the smaller run makes a difference, and so the ratio, negative (-2.33 was seen). A smoke run only checks
+#: that they are reported; their sign and size are the benchmark's to judge, on a quiet machine.
+DIFFERENCE_ROWS = ("scaling: check marginal cost",)
+
+
 def test_quick_bench_prints_every_row_and_writes_json(tmp_path, capsys):
     """The smoke run (a few seconds) through the command line."""
     out = tmp_path / "bench.json"
@@ -53,7 +59,9 @@ def test_quick_bench_prints_every_row_and_writes_json(tmp_path, capsys):
     names = [row["name"] for row in report["rows"]]
     for row in report["rows"]:
         assert row["name"] in printed.out
-        assert math.isfinite(row["value"]) and row["value"] > 0.0
+        assert math.isfinite(row["value"])
+        if not row["name"].startswith(DIFFERENCE_ROWS):
+            assert row["value"] > 0.0, row["name"]
         # a smoke run is never judged against the targets
         assert row["verdict"] == ("smoke" if row["target"] else "-")
     expected_starts = (
@@ -136,7 +144,8 @@ def test_clear_tilt_range_is_where_the_body_clears_the_ground(wip):
 
 @pytest.mark.parametrize(
     ("field", "value"),
-    [("alpha", True), ("alpha", math.nan), ("tau_left", "1"), ("yaw_rate", math.inf), ("alpha", 3.0)],
+    # (a pitch where the body is through the floor is no error: the equations of motion hold at any pitch)
+    [("alpha", True), ("alpha", math.nan), ("tau_left", "1"), ("yaw_rate", math.inf), ("alpha", -math.inf)],
 )
 def test_fast_path_keeps_every_check(default_wip, field, value):
     state = dict(alpha=0.1, alpha_dot=0.0, forward_velocity=0.0, yaw_rate=0.0, tau_left=0.0, tau_right=0.0)

@@ -100,7 +100,7 @@ def test_replay_refuses_a_robot_option_for_a_rolling_run(bike_run, capsys):
 
 @pytest.mark.browser
 def test_live_replay_serves_the_bicycle_on_loopback_and_stops(bike_run):
-    from test_viewer_cli import EXIT_TIMEOUT, ReplayCommand, check_loopback_only, is_gone, url_port, wait_until
+    from helpers.viewer_processes import EXIT_TIMEOUT, ReplayCommand, check_loopback_only, is_gone, url_port, wait_until
 
     _, path = bike_run
     command = ReplayCommand(str(path), "--no-open", "--wait", "30")

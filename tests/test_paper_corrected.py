@@ -2,33 +2,16 @@
 Case I and Case II systems reproduce Pinocchio's dynamics."""
 
 import pytest
-from helpers.robots import random_state, relative_difference, segway_parameters
+from helpers.robots import odd_robot, random_state, relative_difference, segway_parameters
 
 import wip_pin
 from wip_pin.engine.dynamics import compute_momentum_rates
 from wip_pin.paper import HOLDS_TOLERANCE, run_check
 from wip_pin.paper.corrected_systems import Case2Constants, case1_accelerations, case2_rates, case2_velocities
-from wip_pin.robot.parameters import box_inertia, disc_inertia
 
 #: Agreement of the closed-form corrected systems with Pinocchio's KKT solve [-]:
 #: direct solves of well-conditioned systems, rounding-level (~1e-13).
 SYSTEM_AGREEMENT = 1e-10
-
-
-def odd_robot() -> wip_pin.WipParameters:
-    """A third robot unlike both test robots: light tall body, heavy wide wheels, strong gravity."""
-    axial, diametral = disc_inertia(1.2, 0.11, 0.06)
-    return wip_pin.WipParameters(
-        body_mass=0.8,
-        com_distance=0.45,
-        body_inertia=box_inertia(0.8, 0.05, 0.30, 0.90),
-        wheel_mass=1.2,
-        wheel_radius=0.11,
-        wheel_inertia_axial=axial,
-        wheel_inertia_diametral=diametral,
-        track_width=0.55,
-        gravity=24.8,
-    )
 
 
 @pytest.mark.parametrize(

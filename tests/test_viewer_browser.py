@@ -19,12 +19,13 @@ never simulated. These tests fail, not skip, without chromium.
 from __future__ import annotations
 
 import math
+import re
 import signal
 
 import numpy as np
 import pinocchio as pin
 import pytest
-from helpers.browser import launch_chromium, open_page, screenshot
+from helpers.browser import PAGE_TIMEOUT, launch_chromium, open_page, screenshot
 from helpers.viewer_motions import rolling_pose, rolling_trajectory
 from helpers.viewer_processes import EXIT_TIMEOUT, ReplayCommand, check_loopback_only, is_gone, url_port, wait_until
 
@@ -85,6 +86,7 @@ def html_page(browser, replay):
     requests: list[str] = []
     page = open_page(browser, replay[3].as_uri(), requests)
     page.evaluate("document.getElementById('wip-caption').style.display = 'none'")
+    page.evaluate("document.getElementById('wip-hud').style.display = 'none'")  # the live page has none
     page.evaluate("viewer.animator.pause()")
     yield page, requests
     page.context.close()
@@ -157,6 +159,9 @@ def test_html_plays_from_file_with_no_other_request_and_its_controls_work(html_p
     assert page.evaluate(f"{folder}.__controllers.map(c => c.property)")[:4] == ["play", "pause", "reset", "time"]
     assert page.evaluate("viewer.animator.duration") == pytest.approx(DURATION)
     page.click(".dg.main .close-button")  # "Open Controls"
+    # a tenth of real time: the pause below lands inside the run even when the machine is loaded (at real time
+    # a full test run once clicked it after the end)
+    page.evaluate("viewer.animator.mixer.timeScale = 0.1")
     page.click('.dg li.function >> text="play"')
     assert page.evaluate("viewer.animator.playing") is True
     page.wait_for_timeout(300)
@@ -235,6 +240,12 @@ def test_live_page_renders_the_same_robot_and_its_server_stops(browser, replay, 
         url = command.wait_for_line("meshcat viewer: ").split()[-1]
         live = open_page(browser, url)
         command.wait_for_line("serving ")
+        # the live page has the caption and the display too, at the last frame once the playback is over
+        hud = "document.getElementById('wip-hud') && document.getElementById('wip-hud').textContent"
+        live.wait_for_function(f"({hud} || '').startsWith('t {DURATION:.2f} s')", timeout=PAGE_TIMEOUT)
+        caption = live.evaluate("document.getElementById('wip-caption').textContent")
+        assert caption.startswith("WIP replay") and f"{DURATION:.2f} s" in caption
+        live.add_style_tag(content="#wip-hud, #wip-caption { display: none !important; }")  # as on html_page
         pid = command.server_pid()
         check_loopback_only(pid, url_port(url))
         robot = describe_robot(live)
@@ -263,5 +274,65 @@ def test_live_page_renders_the_same_robot_and_its_server_stops(browser, replay, 
         assert code == 143
         assert wait_until(lambda: is_gone(pid), EXIT_TIMEOUT)
     finally:
-        if command.process.poll() is None:
-            command.process.kill()
+        command.close()
+
+
+#: Agreement of the arrow's rendered geometry with where its base and tip must be [m]: the animation
+#: stores single-precision floats, and a cone's tip is a vertex (no tessellation error along the axis).
+ARROW_GEOMETRY_TOLERANCE = 1e-5
+
+
+def world_vertices(page, path: list[str]) -> np.ndarray:
+    """Every vertex of the meshes under a node, in three.js world coordinates, as the renderer places them."""
+    return np.array(
+        page.evaluate(
+            f"""() => {{ const root = viewer.scene_tree.find({path!r}).object; root.updateMatrixWorld(true);
+            const out = [];
+            root.traverse(o => {{ if (!o.isMesh) return;
+                const p = o.geometry.attributes.position, v = new MeshCat.THREE.Vector3();
+                for (let i = 0; i < p.count; i++) {{
+                    v.fromBufferAttribute(p, i).applyMatrix4(o.matrixWorld); out.push([v.x, v.y, v.z]); }} }});
+            return out; }}"""
+        )
+    )
+
+
+def test_velocity_arrow_starts_at_its_point_and_ends_at_its_tip(html_page, replay):
+    """The axle's arrow: the shaft from the axle midpoint forward, the head on the shaft, the tip at v * T_arrow."""
+    from wip_pin.viewer.scene import ARROW_HEAD_LENGTH, AXLE_VELOCITY, SceneOptions
+
+    page, _ = html_page
+    wip = replay[0]
+    arrow_time = SceneOptions().velocity_arrow_time
+    seek(page, DURATION / 2)
+    x, y, theta, _, _ = rolling_pose(wip, DURATION / 2, SPEED, 0.0, HEADING)
+    # the scene's offset (the camera orbits the motion's middle) and three.js's y-up world
+    world = node_matrix(page, ["meshcat"], world=True)
+    base = world[:3, :3] @ np.array([x, y, 0.0]) + world[:3, 3]
+    direction = world[:3, :3] @ np.array([math.cos(theta), math.sin(theta), 0.0])
+    length = SPEED * arrow_time
+    parts = {}
+    for part in ("shaft", "head"):
+        vertices = world_vertices(page, ["meshcat", *AXLE_VELOCITY.split("/"), part])
+        along = (vertices - base) @ direction
+        parts[part] = (along.min(), along.max())
+    shaft_start, shaft_end = parts["shaft"]
+    head_start, tip = parts["head"]
+    assert shaft_start == pytest.approx(0.0, abs=ARROW_GEOMETRY_TOLERANCE)  # the shaft starts at its point
+    assert tip == pytest.approx(length, abs=ARROW_GEOMETRY_TOLERANCE)  # the tip is where the point will be
+    assert shaft_end == pytest.approx(head_start, abs=ARROW_GEOMETRY_TOLERANCE)  # the head sits on the shaft
+    head_length = ARROW_HEAD_LENGTH * wip.wheel_radius
+    assert tip - head_start == pytest.approx(min(head_length, length), rel=1e-4)
+
+
+def test_heads_up_display_follows_the_animation(html_page, replay):
+    page, _ = html_page
+    for t in (0.0, DURATION / 2, DURATION):
+        seek(page, t)
+        page.evaluate("() => new Promise(resolve => requestAnimationFrame(() => requestAnimationFrame(resolve)))")
+        text = page.evaluate("document.getElementById('wip-hud').textContent")
+        shown = dict(re.findall(r"(t|α|v) ([+-]?[0-9.]+)", text))
+        assert float(shown["t"]) == pytest.approx(t, abs=0.5 / 30)
+        assert float(shown["α"]) == pytest.approx(ALPHA, abs=1e-3)
+        assert float(shown["v"]) == pytest.approx(SPEED, abs=1e-3)
+        assert "N m" in text

@@ -16,7 +16,6 @@ import pytest
 from helpers.viewer_motions import rolling_trajectory
 from helpers.viewer_processes import (
     EXIT_TIMEOUT,
-    ReplayCommand,
     check_loopback_only,
     is_gone,
     listening_sockets,
@@ -38,8 +37,8 @@ def run_file(tmp_path_factory) -> Path:
     return path
 
 
-def test_live_replay_listens_on_loopback_only_and_stops_after_playing(run_file):
-    command = ReplayCommand(str(run_file), "--no-open", "--wait", "0", "--speed", "0.5")
+def test_live_replay_listens_on_loopback_only_and_stops_after_playing(run_file, replay_command):
+    command = replay_command(str(run_file), "--no-open", "--wait", "0", "--speed", "0.5")
     port = url_port(command.wait_for_line("meshcat viewer: "))
     pid = command.server_pid()
     sockets = check_loopback_only(pid, port)
@@ -51,9 +50,9 @@ def test_live_replay_listens_on_loopback_only_and_stops_after_playing(run_file):
 
 
 @pytest.mark.parametrize("how", ["SIGINT", "SIGTERM", "SIGKILL"])
-def test_no_server_survives_the_command(run_file, how):
+def test_no_server_survives_the_command(run_file, how, replay_command):
     """Ctrl-C ends --keep normally; SIGTERM runs the finally blocks; SIGKILL leaves it to the watchdog."""
-    command = ReplayCommand(str(run_file), "--no-open", "--wait", "0", "--speed", "4", "--keep")
+    command = replay_command(str(run_file), "--no-open", "--wait", "0", "--speed", "4", "--keep")
     port = url_port(command.wait_for_line("meshcat viewer: "))
     command.wait_for_line("serving ")
     pid = command.server_pid()
@@ -69,6 +68,22 @@ def test_no_server_survives_the_command(run_file, how):
     assert wait_until(lambda: is_gone(pid), EXIT_TIMEOUT)
     # the kernel may list a dead process's sockets a moment longer: wait for them to go, within the timeout
     assert wait_until(lambda: not set(sockets) & set(listening_sockets()), EXIT_TIMEOUT)
+
+
+def test_ctrl_c_works_when_the_test_run_ignores_sigint(run_file, replay_command):
+    """Started from a process that ignores SIGINT (a suite run under nohup or in the background), the command
+    still stops on Ctrl-C: the child gets the default SIGINT back."""
+    previous = signal.signal(signal.SIGINT, signal.SIG_IGN)
+    try:
+        command = replay_command(str(run_file), "--no-open", "--wait", "0", "--speed", "4", "--keep")
+    finally:
+        signal.signal(signal.SIGINT, previous)
+    command.wait_for_line("serving ")
+    pid = command.server_pid()
+    command.process.send_signal(signal.SIGINT)
+    code, stderr = command.finish()
+    assert code == 0 and stderr.strip().splitlines()[-1] == "stopped the viewer"
+    assert wait_until(lambda: is_gone(pid), EXIT_TIMEOUT)
 
 
 def run_cli(capsys, *argv):

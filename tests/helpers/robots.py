@@ -10,10 +10,26 @@ from __future__ import annotations
 import numpy as np
 
 import wip_pin
-from wip_pin.robot.parameters import box_inertia
+from wip_pin.robot.parameters import box_inertia, disc_inertia
 
 #: Range of pitch angles drawn in random states [rad] (the check's range).
 ALPHA_RANGE = 1.2
+
+
+def odd_robot() -> wip_pin.WipParameters:
+    """A third robot unlike both test robots: light tall body, heavy wide wheels, strong gravity."""
+    axial, diametral = disc_inertia(1.2, 0.11, 0.06)
+    return wip_pin.WipParameters(
+        body_mass=0.8,
+        com_distance=0.45,
+        body_inertia=box_inertia(0.8, 0.05, 0.30, 0.90),
+        wheel_mass=1.2,
+        wheel_radius=0.11,
+        wheel_inertia_axial=axial,
+        wheel_inertia_diametral=diametral,
+        track_width=0.55,
+        gravity=24.8,
+    )
 
 
 def segway_parameters() -> wip_pin.WipParameters:

@@ -2,8 +2,10 @@
 
 from __future__ import annotations
 
+import contextlib
 import os
 import queue
+import signal
 import socket
 import subprocess
 import sys
@@ -102,6 +104,10 @@ def wait_until(predicate, timeout: float) -> bool:
     return predicate()
 
 
+def _default_sigint() -> None:
+    signal.signal(signal.SIGINT, signal.SIG_DFL)
+
+
 class ReplayCommand:
     """``wip-pin replay`` in a subprocess, its standard output read line by line."""
 
@@ -111,7 +117,11 @@ class ReplayCommand:
             stdout=subprocess.PIPE,
             stderr=subprocess.PIPE,
             text=True,
+            # Ctrl-C as a terminal would deliver it, even when the test run itself ignores SIGINT (a child
+            # inherits an ignored signal, and Python then installs no KeyboardInterrupt handler)
+            preexec_fn=_default_sigint,
         )
+        self._servers: list[int] = []
         self.lines: queue.Queue[str] = queue.Queue()
         threading.Thread(target=self._read, daemon=True).start()
 
@@ -133,7 +143,21 @@ class ReplayCommand:
     def server_pid(self) -> int:
         assert wait_until(lambda: server_processes(self.process.pid), OUTPUT_TIMEOUT)
         (pid,) = server_processes(self.process.pid)
+        self._servers.append(pid)
         return pid
+
+    def close(self) -> None:
+        """End the command and the server it started, whatever the test did (idempotent)."""
+        for pid in [*server_processes(self.process.pid), *self._servers] if self.process.poll() is None else []:
+            if pid not in self._servers:
+                self._servers.append(pid)
+        if self.process.poll() is None:
+            self.process.kill()
+            self.process.wait(timeout=OUTPUT_TIMEOUT)
+        for pid in self._servers:
+            if not is_gone(pid):
+                with contextlib.suppress(ProcessLookupError):
+                    os.kill(pid, signal.SIGKILL)
 
     def finish(self) -> tuple[int, str]:
         code = self.process.wait(timeout=OUTPUT_TIMEOUT)

@@ -410,7 +410,8 @@ class ReducedDynamics:
                 and isfinite(alpha + alpha_dot + forward_velocity + yaw_rate + tau_left + tau_right)
                 and lo < alpha < hi
             ):
-                check_state(
+                check_state(  # finite values only: the equations hold at any pitch
+                    ground=False,
                     alpha=alpha,
                     alpha_dot=alpha_dot,
                     forward_velocity=forward_velocity,

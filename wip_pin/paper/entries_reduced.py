@@ -21,6 +21,7 @@ from wip_pin.paper.entries_momentum import (
     yaw_momentum_terms,
 )
 from wip_pin.paper.entry import entry, true
+from wip_pin.paper.figures import upright_pitch_text
 
 cos, sin = sym.cos, sym.sin  # np.cos and np.sin, once per coordinate array
 R2 = "3 Case II: reduced dynamics"
@@ -142,6 +143,7 @@ def _claim1_momentum(c, corrected):
     diagnosis="a factor r missing in both components: phi_dot = (p1 - r m_b b cos(alpha) alpha_dot)/h and "
     "xi_1 = r phi_dot (units differ)",
     notes="Truth: xi + Acal alpha_dot = Gamma p solved from Pinocchio's metric restricted to D.",
+    term_labels={"e1": ("r (m_b b / h) cos α",), "e2": ("0",), "e3": ("0",), "e4": ("(m_b b / h) cos α",)},
 )
 def _claim1_A(c, corrected):
     printed = sym.connection_local_form(c, corrected)
@@ -190,6 +192,7 @@ _CONNECTION_ENTRY: dict[str, Any] = dict(
     corrected=_CONNECTION_EQ + r"\ \text{with the corrected } \mathcal{A}, \Gamma",
     dims=_XI_DIMS,
     notes=_CONNECTION_NOTE,
+    term_labels={f"xi{k}": (f"𝒜{k} α̇", f"−Γ{k}₁ p₁", f"−Γ{k}₂ p₂") for k in range(1, 5)},
 )
 # The same equation, printed twice: in Claim 1 and in the summary.
 entry(
@@ -245,6 +248,7 @@ def _theorem1_p1(c, corrected):
     diagnosis="left side printed as p1_dot (meant p2_dot); sigma_alphadot_p lacks an r (units differ); sigma_pp "
     "(unnamed in print) has the wrong sign and a spurious 1/2; f(alpha) as in f_alpha",
     notes="Literal reading: the left side is p1_dot as printed; the unnamed last coefficient is sigma_pp.",
+    term_labels={"": ("−σ_α̇p α̇ p₂", "−σ_pp p₁ p₂")},
 )
 def _theorem1_sigma(c, corrected):
     p1, p2 = c.true_p[:, 0], c.true_p[:, 1]
@@ -276,7 +280,8 @@ def _shape_terms(c, corrected):
     velocity = mb * b * sin(2 * c.alpha) / (2 * h) * c.alphadot**2
     yaw = 0.5 * (mb**2 * b**2 * r * sin(2 * c.alpha) - h * f_prime) / (h * f**2) * p2**2
     gravity = -mb * c.g * b * sin(c.alpha)
-    return [inertia * c.alphaddot, velocity, -yaw, -gravity]
+    coupling = mb**2 * b**2 * cos(c.alpha) ** 2 / h  # the printed inertia's last part, kept apart for its units
+    return [(inertia + coupling) * c.alphaddot, -coupling * c.alphaddot, velocity, -yaw, -gravity]
 
 
 _SHAPE = (
@@ -294,8 +299,9 @@ _SHAPE_CORRECTED = (
 )
 _SHAPE_DIAGNOSIS = (
     "r^2 missing in the reduced pitch inertia and in the alpha_dot^2 term (which also lacks an m_b b: units "
-    "differ), the p2^2 term has the wrong sign and r for r^2, and the gravity term has the wrong sign (upright "
-    "would be stable); f(alpha) as in f_alpha"
+    "differ), the p2^2 term has the wrong sign and r for r^2, and the gravity term has the wrong sign (in every "
+    "unit system); f(alpha) as in f_alpha. The printed reduced pitch inertia adds kg m^2 to kg, so its value, its "
+    "sign and whether the printed equation makes upright stable depend on the unit system (figures below)"
 )
 _SHAPE_NOTE = (
     "alpha, alpha_dot, alpha_ddot and p2 from Pinocchio; f'(alpha) differentiated exactly from the printed f. The "
@@ -311,6 +317,16 @@ _SHAPE_ENTRY: dict[str, Any] = dict(
     dims="kg m^2 s^-2",
     diagnosis=_SHAPE_DIAGNOSIS,
     notes=_SHAPE_NOTE,
+    figures=upright_pitch_text,
+    term_labels={
+        "": (
+            r"(m_b b² + I_B) α̈",
+            r"−(m_b² b² cos² α / h) α̈",
+            r"(m_b b sin 2α / 2h) α̇²",
+            r"−½ (m_b² b² r sin 2α − h f′(α)) p₂² / (h f(α)²)",
+            r"m_b g b sin α",
+        )
+    },
 )
 # The same equation, printed twice: in Theorem 1 and in the summary.
 entry("shape_dynamics_eqn", label="shape_dynamics_eqn", title="shape (pitch) dynamics in Theorem 1", **_SHAPE_ENTRY)(
@@ -330,20 +346,19 @@ entry("eqn:8", label="eqn:8", title="shape (pitch) dynamics, summary", **_SHAPE_
     r"\dot{\alpha}] + m_{b}b\sin \alpha \Omega_{3} \Omega_{2} + m_{b}b \cos \alpha \dot{\alpha} \Omega_{1} - m_{b}b"
     r" \cos "
     r"\alpha A_{1} \dot{\alpha}^{2} - m_{b}gb \cos \alpha",
-    corrected=r"\text{the same with } A_{1} = \frac{r^{2} m_{b}b \cos\alpha}{h},\ A_{2} = \frac{r m_{b}b "
-    r"\cos\alpha}{h} \text{ and } f(\alpha) \text{ corrected}",
+    corrected=r"\text{the same, with } f(\alpha) \text{ corrected},\ " + _F_CORRECTED,
     dims="kg m^2 s^-2",
-    diagnosis="A1, A2 lack a factor r (as claim1.A: units differ), and f(alpha); the expansion itself is right "
-    "(with the + sign that theorem2.l lacks)",
+    diagnosis="fails through f(alpha) only: the expansion is an identity for any A1, A2 (l at xi = (-A1 alpha_dot + "
+    "Omega1, Omega2, Omega3, -A2 alpha_dot + Omega4)), with the + sign that theorem2.l lacks; the printed A1, A2 "
+    "lack a factor r (claim1.A), which makes the terms mix units but not the identity fail",
     notes=_POTENTIAL_NOTE + " Evaluated with A1, A2 as printed and Omega free; the truth is Pinocchio's L at that xi.",
 )
 def _l_omega(c, corrected):
     w, _ = _free_five(c)
     ald, o1, o2, o3, o4 = w.T
     h = sym.h_forward(c)
-    rr = c.r if corrected else 1.0
-    A1 = rr * c.r * c.m_b * c.b * cos(c.alpha) / h
-    A2 = rr * c.m_b * c.b * cos(c.alpha) / h
+    A1 = c.r * c.m_b * c.b * cos(c.alpha) / h  # as printed, in the printed and the corrected form
+    A2 = c.m_b * c.b * cos(c.alpha) / h
     m = sym.m_total(c)
     f = sym.f_yaw(c, corrected)
     printed = (
@@ -395,18 +410,22 @@ def _constraint_space(c, corrected):
     dims="kg m^2 s^-2",
     diagnosis="r for r^2 in the reduced pitch inertia (units differ), and f(alpha)",
     notes=_POTENTIAL_NOTE + " Omega = Gamma p from Pinocchio.",
+    term_labels={
+        "": ("½ h Ω₄²", "½ f(α) Ω₃²", "½ (m_b b² + I_B) α̇²", "−½ (r m_b² b² cos² α / h) α̇²", "−m_b g b cos α")
+    },
 )
 def _lc_omega(c, corrected):
     omega = _true_omega(c)
     rr = c.r**2 if corrected else c.r
-    inertia = sym.c_pitch(c) - rr * c.m_b**2 * c.b**2 * cos(c.alpha) ** 2 / sym.h_forward(c)
-    printed = (
-        0.5 * sym.h_forward(c) * omega[:, 3] ** 2
-        + 0.5 * sym.f_yaw(c, corrected) * omega[:, 2] ** 2
-        + 0.5 * inertia * c.alphadot**2
-        - c.m_b * c.g * c.b * (cos(c.alpha) - 1.0)
-    )
-    return [printed, true(-c.true_lagrangian)]
+    coupling = rr * c.m_b**2 * c.b**2 * cos(c.alpha) ** 2 / sym.h_forward(c)
+    printed = [  # term by term, for their units (the coupling part of the pitch inertia apart)
+        0.5 * sym.h_forward(c) * omega[:, 3] ** 2,
+        0.5 * sym.f_yaw(c, corrected) * omega[:, 2] ** 2,
+        0.5 * sym.c_pitch(c) * c.alphadot**2,
+        -0.5 * coupling * c.alphadot**2,
+        -c.m_b * c.g * c.b * (cos(c.alpha) - 1.0),
+    ]
+    return [*printed, true(-c.true_lagrangian)]
 
 
 @entry(
@@ -423,15 +442,22 @@ def _lc_omega(c, corrected):
     dims="kg m^2 s^-2",
     diagnosis="r^2 missing in the reduced pitch inertia (units differ), and f(alpha)",
     notes=_POTENTIAL_NOTE,
+    term_labels={
+        "": ("½ p₁² / h", "½ p₂² / f(α)", "½ (m_b b² + I_B) α̇²", "−½ (m_b² b² cos² α / h) α̇²", "−m_b g b cos α")
+    },
 )
 def _lc_p(c, corrected):
     p1, p2 = c.true_p[:, 0], c.true_p[:, 1]
-    printed = (
-        0.5 * (p1**2 / sym.h_forward(c) + p2**2 / sym.f_yaw(c, corrected))
-        + 0.5 * sym.reduced_pitch_inertia(c, corrected) * c.alphadot**2
-        - c.m_b * c.g * c.b * (cos(c.alpha) - 1.0)
-    )
-    return [printed, true(-c.true_lagrangian)]
+    inertia = sym.reduced_pitch_inertia(c, corrected)
+    coupling = sym.c_pitch(c) - inertia  # the part of the pitch inertia that lacks r^2 as printed
+    printed = [  # term by term, for their units
+        0.5 * p1**2 / sym.h_forward(c),
+        0.5 * p2**2 / sym.f_yaw(c, corrected),
+        0.5 * sym.c_pitch(c) * c.alphadot**2,
+        -0.5 * coupling * c.alphadot**2,
+        -c.m_b * c.g * c.b * (cos(c.alpha) - 1.0),
+    ]
+    return [*printed, true(-c.true_lagrangian)]
 
 
 # -- eqn:3 and its ingredients ------------------------------------------------------------------
@@ -674,6 +700,7 @@ def _eqn3_entry(c, corrected):
     has_inputs=True,
     diagnosis="u_1 = r (tau1 + tau2)/2 has units N m^2: the rolling generator turns each wheel by 1 rad per unit, so "
     "u_1 = tau1 + tau2; and f(alpha) as in f_alpha",
+    term_labels={"": ("−m_b r b sin α p₂² / f(α)²", "−u₁ = −r (τ₁ + τ₂) / 2")},
 )
 def _eqn6(c, corrected):
     return forward_momentum_terms(c, corrected) + [-sym.u1(c, corrected)]
@@ -692,6 +719,9 @@ def _eqn6(c, corrected):
     dims="kg m^2 s^-2",
     has_inputs=True,
     diagnosis="as momentum_dyn2, and the input map is inverted: u_2 = d (tau2 - tau1)/(2 r), not r (tau2 - tau1)/d",
+    term_labels={
+        "": ("(m_b b r sin α p₂ / (f h)) m_b b cos α α̇", "(m_b b r sin α p₂ / (f h)) p₁", "−u₂ = −r (τ₂ − τ₁) / d")
+    },
 )
 def _eqn7(c, corrected):
     return yaw_momentum_terms(c, corrected) + [-sym.u2(c, corrected)]
@@ -709,8 +739,11 @@ def _generator_force(c, index: int):
     corrected=r"u_{1} = \tau_{1} + \tau_{2}",
     dims="kg m^2 s^-2",
     has_inputs=True,
-    diagnosis="units N m^2: the generalized force along (xi_1)_Q is tau1 + tau2",
+    diagnosis="units N m^2: the generalized force along (xi_1)_Q is tau1 + tau2 (it holds only with zero torque, "
+    "where both sides vanish)",
+    vacuous_without_torque=True,
     notes="Truth: the motors' generalized force paired with (xi_1)_Q.",
+    term_labels={"": ("r (τ₁ + τ₂) / 2",)},
 )
 def _u1(c, corrected):
     return [sym.u1(c, corrected), true(-_generator_force(c, 0))]
@@ -724,7 +757,9 @@ def _u1(c, corrected):
     corrected=r"u_{2}=\frac{d(\tau_{2}-\tau_{1})}{2r}",
     dims="kg m^2 s^-2",
     has_inputs=True,
-    diagnosis="input map inverted: turning by 1 rad turns the wheels by -+ d/(2r), so u_2 = d (tau2 - tau1)/(2 r)",
+    diagnosis="input map inverted: turning by 1 rad turns the wheels by -+ d/(2r), so u_2 = d (tau2 - tau1)/(2 r) "
+    "(it holds only with zero torque, where both sides vanish)",
+    vacuous_without_torque=True,
     notes="Truth: the motors' generalized force paired with (xi_2)_Q.",
 )
 def _u2(c, corrected):

@@ -23,6 +23,7 @@ from __future__ import annotations
 import math
 from collections.abc import Callable
 from dataclasses import dataclass, field
+from typing import Any
 
 import numpy as np
 
@@ -112,6 +113,14 @@ class Entry:
             Pinocchio ingredients only.
         notes: Ambiguities of the printed form and how it is read.
         label: The LaTeX ``\label`` when the equation has one.
+        vacuous_without_torque: With zero torque every term of the printed
+            form vanishes (0 = 0), so holding there says nothing; the report
+            says so beside that reading.
+        figures: ``figures(params) -> str``: figures of this robot that the
+            diagnosis refers to (None when it refers to none).
+        term_labels: For each component, the printed terms in the paper's
+            notation, in the order ``terms`` returns them (moved to one side),
+            so that the units line names the term that carries each unit.
     """
 
     id: str
@@ -128,6 +137,9 @@ class Entry:
     explicit: bool = True
     notes: str = ""
     label: str | None = None
+    vacuous_without_torque: bool = False
+    figures: Callable[[Any], str] | None = None
+    term_labels: dict[str, tuple[str, ...]] = field(default_factory=dict)
 
     def units_of(self, component: str) -> str:
         """Declared units of a component (a single declaration covers them all)."""
@@ -187,6 +199,9 @@ def entry(
     explicit: bool = True,
     notes: str = "",
     label: str | None = None,
+    vacuous_without_torque: bool = False,
+    figures: Callable[[Any], str] | None = None,
+    term_labels: dict[str, tuple[str, ...]] | None = None,
 ):
     """Decorator registering ``fn(ctx, corrected)`` as a paper entry.
 
@@ -216,6 +231,9 @@ def entry(
                 explicit=explicit,
                 notes=notes,
                 label=label,
+                vacuous_without_torque=vacuous_without_torque,
+                figures=figures,
+                term_labels=term_labels or {},
             )
         )
         return fn

@@ -19,6 +19,7 @@ from wip_pin.engine.model import WipModel, load_wip
 from wip_pin.exceptions import StateError
 from wip_pin.simulation.trajectory import Trajectory
 from wip_pin.viewer.defaults import DEFAULT_EXPORT_FPS
+from wip_pin.viewer.hud import OVERLAY_SCRIPT
 from wip_pin.viewer.recording import RecordingWindow, build_static_html
 from wip_pin.viewer.scene import ReplayScene, SceneOptions
 from wip_pin.viewer.tracks import SetAnimationAfterScene
@@ -96,11 +97,9 @@ def build_html(
     visualizer = meshcat.Visualizer(window=window)
     scene.draw(visualizer)
     window.send(SetAnimationAfterScene(scene.animation(), play=autoplay, repetitions=1))
-    caption = (
-        f"{title} ({scene.duration:.2f} s, grid {scene.grid_cell:g} m). "
-        "Open Controls > Animations: play, pause, time (seek), timeScale."
-    )
-    return build_static_html(window, title=title, caption=caption, script=_PAGE_SCRIPT.format(speed=json.dumps(speed)))
+    caption = scene.caption(title) + " Open Controls > Animations: play, pause, time (seek), timeScale."
+    script = _PAGE_SCRIPT.format(speed=json.dumps(speed)) + "\n" + OVERLAY_SCRIPT
+    return build_static_html(window, title=title, caption=caption, script=script)
 
 
 def export_html(
