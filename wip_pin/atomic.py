@@ -8,6 +8,15 @@ flushed to disk, linked under a hidden temporary name (``linkat`` with
 over the target in one step. Where ``O_TMPFILE`` is not available a named
 temporary file is used from the start, removed on any Python-level failure
 or termination signal (the command line turns SIGTERM into one).
+
+The target must be a regular file, a symbolic link to one (the file it names
+is replaced, the link kept) or a new name. A device, FIFO, socket or
+directory is refused with :class:`~wip_pin.exceptions.OutputError` ("not a
+regular file", as ``sed -i`` says): renaming over ``/dev/null`` or
+``/dev/stdout`` would replace the system's node with a regular file. A file
+replaced keeps its permission bits (and its owner, where the process may set
+it). A hard-linked target is replaced, not written through: its other names
+keep the old content.
 """
 
 from __future__ import annotations
@@ -17,23 +26,78 @@ import ctypes
 import os
 import secrets
 import shutil
+import stat
 from collections.abc import Iterator
 from pathlib import Path
 from typing import BinaryIO
 
 from wip_pin.exceptions import OutputError
+from wip_pin.input_files import describe_file_type
 
 #: Prefix of the short-lived names used between link and rename.
 TEMP_PREFIX = ".wip_pin-tmp-"
 
 
-def _check_directory(path: Path) -> Path:
-    directory = path.parent if str(path.parent) else Path(".")
+#: Longest file name the file systems wip_pin writes to accept [bytes].
+NAME_MAX = 255
+
+
+def resolve_output_target(path: str | Path) -> tuple[Path, os.stat_result | None]:
+    """The regular file an output to ``path`` replaces, and its current status (None when new).
+
+    A symbolic link is followed to the file it names (the link itself is
+    kept, as ``cp`` keeps it). Anything that is not a regular file (a
+    character or block device, a FIFO, a socket, a directory, a link to one
+    of them or to nothing) is refused: an atomic write replaces its target,
+    and replacing ``/dev/null`` or ``/dev/stdout`` would damage the system.
+
+    Raises:
+        OutputError: When ``path`` is not a usable output file, or its
+            directory does not exist.
+    """
+    path = Path(path)
+    name = str(path)
+    if len(os.fsencode(path.name)) > NAME_MAX:
+        raise OutputError(name, f"file name longer than {NAME_MAX} bytes")
+    try:
+        info: os.stat_result | None = os.stat(path)  # follows symbolic links
+    except FileNotFoundError:
+        if os.path.islink(path):
+            raise OutputError(name, "is a symbolic link to a file that does not exist; name the file itself") from None
+        info = None
+    except OSError as exc:
+        raise OutputError(name, exc.strerror or str(exc)) from None
+    if info is not None and stat.S_ISDIR(info.st_mode):
+        raise OutputError(name, "is a directory, expected a file path")
+    if info is not None and not stat.S_ISREG(info.st_mode):
+        raise OutputError(
+            name,
+            f"is {describe_file_type(info.st_mode)}, not a regular file: wip_pin writes an output by replacing "
+            "the file, never into a device or pipe (use '-' for standard output where the option takes it)",
+        )
+    target = Path(os.path.realpath(path)) if os.path.islink(path) else path
+    directory = target.parent if str(target.parent) else Path(".")
     if not directory.is_dir():
-        raise OutputError(str(path), f"directory '{directory}' does not exist")
-    if path.is_dir():
-        raise OutputError(str(path), "is a directory, expected a file path")
-    return directory
+        raise OutputError(name, f"directory '{directory}' does not exist")
+    return target, info
+
+
+def _temporary_name(directory: Path, target: Path) -> Path:
+    """A hidden name beside ``target``, within the file-name length limit."""
+    stem = f"{TEMP_PREFIX}{secrets.token_hex(6)}"
+    suffix = f"-{target.name}"
+    if len(os.fsencode(stem + suffix)) > NAME_MAX:
+        suffix = ""
+    return directory / (stem + suffix)
+
+
+def _keep_status(fd: int, previous: os.stat_result | None) -> None:
+    """Give the new file the permissions (and, where allowed, the owner) of the file it replaces."""
+    if previous is None:
+        return
+    os.fchmod(fd, stat.S_IMODE(previous.st_mode))
+    with contextlib.suppress(OSError):  # only root (or the owner, for the group) may chown
+        os.fchown(fd, previous.st_uid, previous.st_gid)
 
 
 _AT_FDCWD = -100
@@ -45,7 +109,7 @@ def _open_anonymous(directory: Path) -> int | None:
     if flag is None:
         return None
     try:
-        return os.open(directory, flag | os.O_RDWR, 0o644)
+        return os.open(directory, flag | os.O_RDWR, 0o666)  # the umask applies, as for any new file
     except OSError:
         return None
 
@@ -83,37 +147,53 @@ def atomic_output(path: str | Path) -> Iterator[BinaryIO]:
         with atomic_output("run.npz") as stream:
             numpy.savez(stream, ...)
 
+    The target must be a regular file or not exist (see
+    :func:`resolve_output_target`); a file replaced keeps its permissions.
+
     Raises:
-        OutputError: When the directory does not exist or is not writable.
+        OutputError: When the target is not a regular file, its directory
+            does not exist or is not writable.
     """
-    path = Path(path)
-    directory = _check_directory(path)
+    name = str(path)
+    target, previous = resolve_output_target(path)
+    directory = target.parent if str(target.parent) else Path(".")
     fd = _open_anonymous(directory)
     named_temp: Path | None = None
     try:
         if fd is None:
-            named_temp = directory / f"{TEMP_PREFIX}{secrets.token_hex(6)}-{path.name}"
-            fd = os.open(named_temp, os.O_WRONLY | os.O_CREAT | os.O_EXCL, 0o644)
+            named_temp = _temporary_name(directory, target)
+            fd = os.open(named_temp, os.O_WRONLY | os.O_CREAT | os.O_EXCL, 0o666)
     except OSError as exc:
-        raise OutputError(str(path), exc.strerror or str(exc)) from None
+        raise OutputError(name, exc.strerror or str(exc)) from None
     stream = os.fdopen(fd, "wb")
     try:
         yield stream  # type: ignore[misc]
         stream.flush()
+        _keep_status(stream.fileno(), previous)
         os.fsync(stream.fileno())
         if named_temp is None:
-            named_temp = directory / f"{TEMP_PREFIX}{secrets.token_hex(6)}-{path.name}"
+            named_temp = _temporary_name(directory, target)
             if not _link_anonymous(stream.fileno(), named_temp):
                 _copy_to_named(stream.fileno(), named_temp)
-        os.replace(named_temp, path)
+                _keep_status_of_path(named_temp, previous)
+        resolve_output_target(path)  # still a regular file (or absent) just before the rename
+        os.replace(named_temp, target)
         named_temp = None
     except OSError as exc:
-        raise OutputError(str(path), exc.strerror or str(exc)) from None
+        raise OutputError(name, exc.strerror or str(exc)) from None
     finally:
         stream.close()
         if named_temp is not None:
             with contextlib.suppress(FileNotFoundError):
                 os.unlink(named_temp)
+
+
+def _keep_status_of_path(path: Path, previous: os.stat_result | None) -> None:
+    fd = os.open(path, os.O_RDONLY)
+    try:
+        _keep_status(fd, previous)
+    finally:
+        os.close(fd)
 
 
 def write_bytes_atomic(path: str | Path, data: bytes) -> None:

@@ -3,11 +3,12 @@
 from __future__ import annotations
 
 import argparse
+import contextlib
 import os
 import sys
 from pathlib import Path
 
-from wip_pin.atomic import write_text_atomic
+from wip_pin.atomic import resolve_output_target, write_text_atomic
 from wip_pin.engine.model import WipModel, load_wip
 from wip_pin.exceptions import OutputError, ParameterFileError, StateError, UrdfError
 from wip_pin.robot.parameters import WipParameters, load_parameters
@@ -61,31 +62,38 @@ def input_paths(args: argparse.Namespace) -> list[Path]:
 
 
 def check_output_path(args: argparse.Namespace, path: str) -> Path:
-    """Refuse an output path that is one of the command's inputs."""
+    """Refuse an output path that is not a usable regular file or is one of the command's inputs."""
     out = Path(path)
-    for source in input_paths(args):
-        if out.exists() and source.exists() and os.path.samefile(out, source):
-            raise OutputError(path, f"is an input of this command ({source}); choose another output file")
+    target, existing = resolve_output_target(out)
+    if existing is not None:
+        for source in input_paths(args):
+            with contextlib.suppress(OSError):
+                if os.path.samefile(target, source):
+                    raise OutputError(path, f"is an input of this command ({source}); choose another output file")
     return out
 
 
-def check_output_targets(args: argparse.Namespace, paths: dict[str, str | None]) -> None:
-    """Refuse unusable output files before any work: an input, a missing directory, a directory, one path twice.
+def check_output_targets(args: argparse.Namespace, paths: dict[str, str | None], binary: tuple[str, ...] = ()) -> None:
+    """Refuse unusable output files before any work.
+
+    Refused: an input of the command, a missing directory, a directory, a
+    device, FIFO or other non-regular file, one path given twice, and ``-``
+    for an option in ``binary`` (standard output takes text only).
 
     Args:
         args: The command's arguments (for its inputs).
-        paths: Output file by option name (``--json``...); None or ``-`` (standard output) are skipped.
+        paths: Output file by option name (``--json``...); None is skipped, ``-`` (standard output) is
+            skipped unless the option is in ``binary``.
+        binary: Options whose output is a binary file or a whole document, which cannot go to standard output.
     """
+    for option in binary:
+        if paths.get(option) == "-":
+            raise OutputError("-", f"{option} writes a file and cannot write to standard output; give a file name")
     given = {option: path for option, path in paths.items() if path and path != "-"}
     seen: dict[Path, str] = {}
     for option, path in given.items():
-        target = check_output_path(args, path)
-        directory = target.parent if str(target.parent) else Path(".")
-        if not directory.is_dir():
-            raise OutputError(path, f"directory '{directory}' does not exist")
-        if target.is_dir():
-            raise OutputError(path, "is a directory, expected a file path")
-        resolved = target.resolve()
+        check_output_path(args, path)
+        resolved = resolve_output_target(path)[0].resolve()
         if resolved in seen:
             raise OutputError(path, f"is given for both {seen[resolved]} and {option}; choose different files")
         seen[resolved] = option

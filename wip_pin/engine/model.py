@@ -20,13 +20,13 @@ import math
 import os
 import sys
 import tempfile
-import xml.etree.ElementTree as ET
 from collections.abc import Iterator
 from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 import pinocchio as pin
+from lxml import etree
 
 from wip_pin.engine.coordinates import CoordinateLayout, build_configuration
 from wip_pin.exceptions import NotExpressibleError, ParameterError, StateError, UrdfError
@@ -36,6 +36,7 @@ from wip_pin.robot.urdf_reader import (
     WipStructure,
     inspect_urdf,
     parameters_from_structure,
+    parse_urdf_xml,
     read_urdf_text,
 )
 from wip_pin.robot.urdf_writer import build_urdf
@@ -57,19 +58,70 @@ MASS_MATRIX_CONDITION_LIMIT = 1e12
 
 
 def _axle_at_origin(urdf_text: str, structure: WipStructure) -> str:
-    """URDF text whose root frame is at the axle midpoint (body axes kept)."""
+    """URDF text whose root frame is at the axle midpoint (body axes kept).
+
+    The text is re-read by the reader's one strict parser (the same parser
+    on the same, already accepted bytes), so Pinocchio is given exactly the
+    document the reader inspected, with one link and one fixed joint added.
+    """
     if np.linalg.norm(structure.axle_midpoint) <= GEOMETRY_TOLERANCE:
         return urdf_text
-    root = ET.fromstring(urdf_text)
+    root = parse_urdf_xml("<URDF text>", urdf_text.encode("utf-8"))
     offset = -structure.axle_midpoint
-    link = ET.Element("link", {"name": AXLE_LINK})
-    joint = ET.Element("joint", {"name": f"{AXLE_LINK}_to_{structure.body_link}", "type": "fixed"})
-    ET.SubElement(joint, "parent", {"link": AXLE_LINK})
-    ET.SubElement(joint, "child", {"link": structure.body_link})
-    ET.SubElement(joint, "origin", {"xyz": " ".join(repr(float(x)) for x in offset), "rpy": "0 0 0"})
+    link = etree.Element("link", {"name": AXLE_LINK})
+    joint = etree.Element("joint", {"name": f"{AXLE_LINK}_to_{structure.body_link}", "type": "fixed"})
+    etree.SubElement(joint, "parent", {"link": AXLE_LINK})
+    etree.SubElement(joint, "child", {"link": structure.body_link})
+    etree.SubElement(joint, "origin", {"xyz": " ".join(repr(float(x)) for x in offset), "rpy": "0 0 0"})
     root.insert(0, joint)
     root.insert(0, link)
-    return ET.tostring(root, encoding="unicode")
+    return etree.tostring(root, encoding="unicode")
+
+
+#: Relative slack when comparing the total mass Pinocchio built with the
+#: reader's [-]: both sum the same decimal masses in double precision, so
+#: they agree to rounding (1e-15); a link one reader dropped differs by far more.
+MODEL_AGREEMENT_TOLERANCE = 1e-9
+
+
+def check_models_agree(model: pin.Model, structure: WipStructure, source: str) -> None:
+    """Raise :class:`UrdfError` unless Pinocchio's model is the robot the reader read.
+
+    Compared: the wheel joint names, the fixed joint and link names (as
+    Pinocchio's frames) and the total mass. A URDF the two parsers read
+    differently (a part dropped, a name decoded otherwise) fails here instead
+    of giving a silently different robot.
+    """
+    built = [model.names[j] for j in range(1, model.njoints) if model.names[j] not in (PLANAR_JOINT, PITCH_JOINT)]
+    wheels = [structure.left.joint, structure.right.joint]
+    if sorted(built) != sorted(wheels):
+        raise UrdfError(
+            source, f"Pinocchio read the joints {built} where the URDF reader found the wheel joints {wheels}"
+        )
+    frames = {f.name for f in model.frames if f.type == pin.FrameType.BODY}
+    links = set(structure.link_names) | ({AXLE_LINK} if AXLE_LINK in frames else set())
+    if frames != links:
+        differ = sorted(frames ^ links)
+        raise UrdfError(
+            source,
+            f"Pinocchio built {len(frames)} links where the URDF reader read {len(structure.link_names)} "
+            f"(differing: {', '.join(differ[:5])}): the two parsers disagree on this file",
+        )
+    fixed = {f.name for f in model.frames if f.type == pin.FrameType.FIXED_JOINT and f.name != "universe"}
+    expected_fixed = set(structure.fixed_joint_names) | {n for n in fixed if n.startswith(AXLE_LINK)}
+    if fixed != expected_fixed:
+        raise UrdfError(
+            source,
+            f"Pinocchio read the fixed joints {sorted(fixed)} where the URDF reader read "
+            f"{sorted(structure.fixed_joint_names)}: the two parsers disagree on this file",
+        )
+    mass = float(sum(inertia.mass for inertia in model.inertias))
+    if not abs(mass - structure.total_mass) <= MODEL_AGREEMENT_TOLERANCE * max(abs(structure.total_mass), 1e-300):
+        raise UrdfError(
+            source,
+            f"Pinocchio's model has a total mass of {mass!r} kg where the URDF reader read "
+            f"{structure.total_mass!r} kg: the two parsers disagree on this file",
+        )
 
 
 def build_root_model(wheel_radius: float) -> tuple[pin.Model, int]:
@@ -207,7 +259,8 @@ class WipModel:
         package_dirs: list[str | Path] | None = None,
         base_dir: Path | None = None,
     ):
-        structure = inspect_urdf(urdf, package_dirs=package_dirs, label=source, base_dir=base_dir)
+        # bytes: always URDF content, never a file name (whatever the text holds)
+        structure = inspect_urdf(urdf.encode("utf-8"), package_dirs=package_dirs, label=source, base_dir=base_dir)
         self.structure = structure
         self.source = source
         self.urdf = _axle_at_origin(urdf, structure)
@@ -222,6 +275,7 @@ class WipModel:
                 self.params_unavailable_reason = exc.reason
         self.params = params
         self.model = _load_pinocchio_model(self.urdf, self.wheel_radius, source)
+        check_models_agree(self.model, structure, source)
         self.model.gravity.linear = np.array([0.0, 0.0, -self.gravity])
         self.data = self.model.createData()
         if self.model.nv != 6:

@@ -14,6 +14,7 @@ from typing import Any
 
 from wip_pin.atomic import write_text_atomic
 from wip_pin.exceptions import ParameterError, ParameterFileError
+from wip_pin.input_files import PARAMETER_SIZE_LIMIT, read_regular_file
 
 #: Relative slack allowed in the triangle inequality of principal inertias
 #: [-]. A flat plate sits exactly on the bound (I_zz = I_xx + I_yy); values
@@ -222,7 +223,10 @@ _UNITS = {
 def _check_positive_number(name: str, value: Any, source: str | None) -> float:
     if isinstance(value, bool) or not isinstance(value, (int, float)):
         raise ParameterError(name, value, f"a number ({_UNITS[name]})", source)
-    value = float(value)
+    try:
+        value = float(value)
+    except OverflowError:  # an integer beyond double precision (TOML integers are unbounded)
+        raise ParameterError(name, value, "a finite number (this integer overflows double precision)", source) from None
     if not math.isfinite(value):
         raise ParameterError(name, value, "a finite number", source)
     if value <= 0.0:
@@ -292,18 +296,21 @@ def load_parameters(path: str | Path) -> WipParameters:
         ParameterError: When a field is missing, unknown or invalid.
     """
     path = Path(path)
+    data = read_regular_file(
+        path, PARAMETER_SIZE_LIMIT, "a TOML parameter file", ParameterFileError, "no such parameter file"
+    )
     try:
-        text = path.read_bytes().decode("utf-8")
-    except FileNotFoundError:
-        raise ParameterFileError(str(path), "no such parameter file") from None
-    except IsADirectoryError:
-        raise ParameterFileError(str(path), "is a directory, expected a TOML parameter file") from None
-    except (OSError, UnicodeDecodeError) as exc:
+        text = data.decode("utf-8")
+    except UnicodeDecodeError as exc:
         raise ParameterFileError(str(path), f"cannot read as UTF-8 text: {exc}") from None
     try:
         values = tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
         raise ParameterFileError(str(path), f"not valid TOML ({exc})") from None
+    except RecursionError:  # arrays or tables nested thousands deep
+        raise ParameterFileError(str(path), "not valid TOML for parameters (nested too deeply)") from None
+    except ValueError as exc:  # an integer of more digits than Python converts
+        raise ParameterFileError(str(path), f"not valid TOML for parameters ({exc})") from None
     return WipParameters.from_dict(values, source=str(path))
 
 

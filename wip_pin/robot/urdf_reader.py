@@ -25,16 +25,18 @@ the axle, diagonal inertias, identical wheels) and raises
 
 from __future__ import annotations
 
-import io
+import contextlib
+import logging
 import math
-import xml.etree.ElementTree as ET
 from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 import yourdfpy
+from lxml import etree
 
 from wip_pin.exceptions import NotExpressibleError, ParameterError, UrdfError
+from wip_pin.input_files import URDF_SIZE_LIMIT, read_regular_file
 from wip_pin.robot.parameters import WipParameters, check_parameter_values
 
 #: Geometric slack when comparing positions and axes read from a URDF [m] or
@@ -112,6 +114,9 @@ class WipStructure:
             [m] (N x 3; empty when the body has only meshes or none). Used to
             tell when the tilted body would reach the ground.
         mesh_files: Every mesh file the URDF references, resolved.
+        link_names: Every link, in file order.
+        fixed_joint_names: Every fixed joint, in file order.
+        total_mass: Sum of every link's mass [kg].
     """
 
     robot_name: str
@@ -122,6 +127,9 @@ class WipStructure:
     body: RigidInertia
     body_outline: np.ndarray
     mesh_files: tuple[str, ...]
+    link_names: tuple[str, ...] = ()
+    fixed_joint_names: tuple[str, ...] = ()
+    total_mass: float = 0.0
 
     @property
     def wheel_radius(self) -> float:
@@ -135,20 +143,13 @@ class WipStructure:
 
 
 def read_urdf_bytes(path: str | Path) -> bytes:
-    """The bytes of a URDF file.
+    """The bytes of a URDF file (a regular file of at most :data:`URDF_SIZE_LIMIT` bytes).
 
     Raises:
-        UrdfError: When the file is missing, a directory or unreadable.
+        UrdfError: When the file is missing, a directory, a device or FIFO,
+            unreadable or too large.
     """
-    path = Path(path)
-    try:
-        return path.read_bytes()
-    except FileNotFoundError:
-        raise UrdfError(str(path), "no such URDF file") from None
-    except IsADirectoryError:
-        raise UrdfError(str(path), "is a directory, expected a URDF file") from None
-    except OSError as exc:
-        raise UrdfError(str(path), f"cannot read: {exc.strerror}") from None
+    return read_regular_file(path, URDF_SIZE_LIMIT, "a URDF file", UrdfError, "no such URDF file")
 
 
 def read_urdf_text(path: str | Path) -> str:
@@ -163,29 +164,158 @@ def read_urdf_text(path: str | Path) -> str:
         raise UrdfError(str(path), f"cannot read as UTF-8 text: {exc}") from None
 
 
-def _describe(source: str | Path) -> tuple[str, bytes, Path | None]:
-    """Return (label for messages, URDF bytes, directory for relative files)."""
+def _describe(source: str | Path | bytes) -> tuple[str, bytes, Path | None]:
+    """Return (label for messages, URDF bytes, directory for relative files).
+
+    Bytes are always URDF content; a str is URDF text when it holds ``<``,
+    else a path (as is a :class:`~pathlib.Path`).
+    """
+    if isinstance(source, bytes):
+        return "<URDF text>", source, None
     if isinstance(source, Path) or ("<" not in source):
         path = Path(source)
         return str(path), read_urdf_bytes(path), path.resolve().parent
     return "<URDF text>", source.encode("utf-8"), None
 
 
-def _parse_xml(label: str, data: bytes) -> ET.Element:
+#: The one XML parser of URDF files: strict (no recovery: a document lxml
+#: refuses is refused, never read in part), no entity substitution, no DTD
+#: loading, no network, lxml's default size limits (a text node or comment
+#: over 10 MB, nesting deeper than 256 are refused).
+_STRICT_PARSER_OPTIONS = dict(
+    recover=False,
+    resolve_entities=False,
+    load_dtd=False,
+    dtd_validation=False,
+    no_network=True,
+    huge_tree=False,
+    remove_comments=True,
+    remove_pis=True,
+)
+
+#: Encodings a URDF may declare: Pinocchio's parser (urdfdom, tinyxml2)
+#: reads every file as UTF-8 whatever it declares, so any other declaration
+#: would make the two readers see different names.
+_UTF8_NAMES = ("utf-8", "utf8")
+
+
+def parse_urdf_xml(label: str, data: bytes) -> etree._Element:
+    """Parse URDF bytes once, strictly, and return the ``<robot>`` element.
+
+    Refused, each with one :class:`UrdfError`: bytes that are not UTF-8 or
+    declare another encoding, malformed XML (including what lxml's limits
+    refuse), any DOCTYPE (and so any entity declaration: URDF needs none, and
+    entities are how XML bombs and external-entity reads work), a root that
+    is not ``<robot name=...>``, and link or joint names holding whitespace or
+    control characters (XML parsers normalise those differently).
+    """
     try:
-        root = ET.fromstring(data)
-    except ET.ParseError as exc:
+        data.decode("utf-8")
+    except UnicodeDecodeError as exc:
+        raise UrdfError(label, f"cannot read as UTF-8 text: {exc}") from None
+    if b"<!DOCTYPE" in data or b"<!ENTITY" in data:
+        raise UrdfError(label, "has a DOCTYPE or entity declaration: refused (a URDF needs neither)")
+    parser = etree.XMLParser(**_STRICT_PARSER_OPTIONS)
+    try:
+        tree = etree.ElementTree(etree.fromstring(data, parser=parser))
+    except etree.XMLSyntaxError as exc:
         raise UrdfError(label, f"malformed XML ({exc})") from None
-    if root.tag != "robot":
+    except (ValueError, RecursionError, MemoryError) as exc:
+        raise UrdfError(label, f"malformed XML ({type(exc).__name__}: {exc})") from None
+    docinfo = tree.docinfo
+    if docinfo.doctype or docinfo.internalDTD is not None or docinfo.externalDTD is not None:
+        raise UrdfError(label, "has a DOCTYPE or entity declaration: refused (a URDF needs neither)")
+    if docinfo.encoding and docinfo.encoding.lower() not in _UTF8_NAMES:
+        raise UrdfError(
+            label, f"declares encoding '{docinfo.encoding}': expected UTF-8 (what Pinocchio's parser reads)"
+        )
+    root = tree.getroot()
+    if not isinstance(root.tag, str) or root.tag != "robot":
         raise UrdfError(label, f"not a URDF: root element is <{root.tag}>, expected <robot>")
     if not root.get("name"):
         raise UrdfError(label, "not a URDF: <robot> has no name attribute")
+    for element in root.iter():
+        if not isinstance(element.tag, str):
+            raise UrdfError(label, f"holds an XML node lxml keeps unparsed ({element!r}): refused")
+    _check_names(label, root)
+    _check_inertials(label, root)
+    etree.cleanup_namespaces(root)
     return root
 
 
-def _load_yourdfpy(label: str, data: bytes) -> yourdfpy.URDF:
+def _check_names(label: str, root: etree._Element) -> None:
+    """Refuse link and joint names that the two URDF readers could read differently."""
+    references = [(e.tag, e.get("name")) for e in root.findall("link") + root.findall("joint")]
+    for joint in root.findall("joint"):
+        references += [
+            (f"joint '{joint.get('name')}' {end}", e.get("link"))
+            for end in ("parent", "child")
+            for e in joint.findall(end)
+        ]
+    for where, name in references:
+        if name is None:
+            continue
+        if not name or any(c.isspace() or not c.isprintable() for c in name) or name != name.strip():
+            raise UrdfError(
+                label,
+                f"{where} name {name!r} is empty or holds whitespace or control characters: "
+                "use letters, digits and punctuation (XML parsers normalise such names differently)",
+            )
+    links = [e.get("name") for e in root.findall("link")]
+    duplicates = sorted({n for n in links if links.count(n) > 1})
+    if duplicates:
+        raise UrdfError(label, f"link name '{duplicates[0]}' is used for two links: link names must be unique")
+    children: dict[str, str] = {}
+    for joint in root.findall("joint"):
+        for child in joint.findall("child"):
+            link = child.get("link")
+            if link in children:
+                raise UrdfError(
+                    label,
+                    f"link '{link}' has two parents (joints '{children[link]}' and '{joint.get('name')}'): "
+                    "a URDF is a tree, each link the child of at most one joint",
+                )
+            children[link] = joint.get("name")
+
+
+_INERTIA_ATTRIBUTES = ("ixx", "ixy", "ixz", "iyy", "iyz", "izz")
+
+
+def _check_inertials(label: str, root: etree._Element) -> None:
+    """Refuse an ``<inertial>`` without its mass or one of the six inertia values (urdfdom refuses them too)."""
+    for link in root.findall("link"):
+        for inertial in link.findall("inertial"):
+            mass = inertial.find("mass")
+            if mass is None or mass.get("value") is None:
+                raise UrdfError(label, f"link '{link.get('name')}': <inertial> has no <mass value=...>")
+            inertia = inertial.find("inertia")
+            missing = [a for a in _INERTIA_ATTRIBUTES if inertia is None or inertia.get(a) is None]
+            if missing:
+                raise UrdfError(
+                    label,
+                    f"link '{link.get('name')}': <inertial> has no {', '.join(missing)}: expected "
+                    "<inertia ixx=... ixy=... ixz=... iyy=... iyz=... izz=.../> with all six values",
+                )
+
+
+@contextlib.contextmanager
+def _quiet_yourdfpy():
+    """Keep yourdfpy's log lines off standard error: its findings become our one-line errors."""
+    logger = logging.getLogger("yourdfpy")
+    saved = logger.disabled
+    logger.disabled = True
     try:
-        return yourdfpy.URDF.load(io.BytesIO(data), build_scene_graph=False, load_meshes=False)
+        yield
+    finally:
+        logger.disabled = saved
+
+
+def _load_yourdfpy(label: str, root: etree._Element) -> yourdfpy.URDF:
+    """The yourdfpy model of the already parsed ``<robot>`` element (it parses nothing itself)."""
+    try:
+        with _quiet_yourdfpy(), np.errstate(all="ignore"):
+            robot = yourdfpy.URDF._parse_robot(xml_element=root)
+            return yourdfpy.URDF(robot=robot, build_scene_graph=False, load_meshes=False)
     except Exception as exc:  # yourdfpy raises KeyError, ValueError, TypeError... on bad URDF
         raise UrdfError(label, f"invalid URDF ({type(exc).__name__}: {exc})") from None
 
@@ -376,8 +506,7 @@ def inspect_urdf(
     described, data, file_dir = _describe(source)
     label = label or described
     base_dir = base_dir or file_dir
-    _parse_xml(label, data)
-    urdf = _load_yourdfpy(label, data)
+    urdf = _load_yourdfpy(label, parse_urdf_xml(label, data))
     robot = urdf.robot
     links = {link.name: link for link in robot.links}
     if not links:
@@ -492,6 +621,9 @@ def inspect_urdf(
         body=body,
         body_outline=_outline_points(links, body_group),
         mesh_files=meshes,
+        link_names=tuple(links),
+        fixed_joint_names=tuple(j.name for j in robot.joints if j.type == "fixed"),
+        total_mass=float(sum(float(link.inertial.mass or 0.0) for link in robot.links if link.inertial is not None)),
     )
 
 
