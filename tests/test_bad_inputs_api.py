@@ -21,6 +21,7 @@ import wip_pin
 #: Cases that exist only on the command line (an argparse value, an option
 #: the API does not have, an output path), with the reason.
 COMMAND_LINE_ONLY = {
+    "option_too_many_steps",
     "state_overflowing_speed",
     "option_infinite_torque_limit",
     "option_negative_value_as_flag",
@@ -31,6 +32,15 @@ COMMAND_LINE_ONLY = {
 ARGPARSE_FRAGMENTS = ("argument --", "invalid int value", "--help")
 
 API_CASES = [case for case in BAD_INPUTS if case.api is not None]
+
+#: The command line names the option that set a value; the API names its field.
+API_FIELD_NAMES = {
+    "'--alpha0'": "'alpha'",
+    "'--duration'": "'duration'",
+    "'--dt'": "'dt'",
+    "'--torque-limit'": "'torque_limit'",
+    "'--v-ref'": "'reference.forward_velocity'",
+}
 
 
 @pytest.fixture(scope="module")
@@ -59,6 +69,8 @@ def test_bad_input_raises_the_packages_own_exception(case, trajectory_dir):
     for fragment in case.fragments:
         if any(fragment.startswith(word) for word in ARGPARSE_FRAGMENTS):
             continue
+        for option, field in API_FIELD_NAMES.items():
+            fragment = fragment.replace(option, field)
         assert fragment in message, (case.id, fragment, message)
 
 

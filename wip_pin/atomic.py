@@ -138,6 +138,57 @@ def _copy_to_named(fd: int, target: Path) -> None:
         os.fsync(sink.fileno())
 
 
+class _StagedOutput:
+    """One output being written: an anonymous (or hidden) file beside its target, renamed over it on commit."""
+
+    def __init__(self, path: str | Path):
+        self.name = str(path)
+        self.path = Path(path)
+        self.target, self.previous = resolve_output_target(path)
+        self.directory = self.target.parent if str(self.target.parent) else Path(".")
+        self.named_temp: Path | None = None
+        fd = _open_anonymous(self.directory)
+        try:
+            if fd is None:
+                self.named_temp = _temporary_name(self.directory, self.target)
+                fd = os.open(self.named_temp, os.O_WRONLY | os.O_CREAT | os.O_EXCL, 0o666)
+        except OSError as exc:
+            raise OutputError(self.name, exc.strerror or str(exc)) from None
+        self.stream: BinaryIO = os.fdopen(fd, "wb")
+
+    def finish(self) -> None:
+        """Flush the content to disk and give it a hidden name beside the target."""
+        try:
+            self.stream.flush()
+            _keep_status(self.stream.fileno(), self.previous)
+            os.fsync(self.stream.fileno())
+            if self.named_temp is None:
+                self.named_temp = _temporary_name(self.directory, self.target)
+                if not _link_anonymous(self.stream.fileno(), self.named_temp):
+                    _copy_to_named(self.stream.fileno(), self.named_temp)
+                    _keep_status_of_path(self.named_temp, self.previous)
+        except OSError as exc:
+            raise OutputError(self.name, exc.strerror or str(exc)) from None
+
+    def commit(self) -> None:
+        """Rename the finished file over the target (checked again to be a regular file or absent)."""
+        assert self.named_temp is not None
+        try:
+            resolve_output_target(self.path)
+            os.replace(self.named_temp, self.target)
+        except OSError as exc:
+            raise OutputError(self.name, exc.strerror or str(exc)) from None
+        self.named_temp = None
+
+    def discard(self) -> None:
+        """Close the stream and remove whatever was written (the target is untouched)."""
+        self.stream.close()
+        if self.named_temp is not None:
+            with contextlib.suppress(FileNotFoundError):
+                os.unlink(self.named_temp)
+            self.named_temp = None
+
+
 @contextlib.contextmanager
 def atomic_output(path: str | Path) -> Iterator[BinaryIO]:
     """Open ``path`` for binary writing, replacing it only on success.
@@ -154,38 +205,35 @@ def atomic_output(path: str | Path) -> Iterator[BinaryIO]:
         OutputError: When the target is not a regular file, its directory
             does not exist or is not writable.
     """
-    name = str(path)
-    target, previous = resolve_output_target(path)
-    directory = target.parent if str(target.parent) else Path(".")
-    fd = _open_anonymous(directory)
-    named_temp: Path | None = None
+    with atomic_outputs([path]) as (stream,):
+        yield stream
+
+
+@contextlib.contextmanager
+def atomic_outputs(paths: list[str | Path]) -> Iterator[tuple[BinaryIO, ...]]:
+    """Open several outputs at once: every one is replaced, or none is.
+
+    Each is written beside its target; only when the block has ended without
+    an error and every file is on disk are they renamed over their targets,
+    one after the other (a rename is the only step left that can fail).
+
+    Raises:
+        OutputError: As :func:`atomic_output`, for the first output at fault.
+    """
+    staged: list[_StagedOutput] = []
     try:
-        if fd is None:
-            named_temp = _temporary_name(directory, target)
-            fd = os.open(named_temp, os.O_WRONLY | os.O_CREAT | os.O_EXCL, 0o666)
+        for path in paths:
+            staged.append(_StagedOutput(path))
+        yield tuple(output.stream for output in staged)
+        for output in staged:
+            output.finish()
+        for output in staged:
+            output.commit()
     except OSError as exc:
-        raise OutputError(name, exc.strerror or str(exc)) from None
-    stream = os.fdopen(fd, "wb")
-    try:
-        yield stream  # type: ignore[misc]
-        stream.flush()
-        _keep_status(stream.fileno(), previous)
-        os.fsync(stream.fileno())
-        if named_temp is None:
-            named_temp = _temporary_name(directory, target)
-            if not _link_anonymous(stream.fileno(), named_temp):
-                _copy_to_named(stream.fileno(), named_temp)
-                _keep_status_of_path(named_temp, previous)
-        resolve_output_target(path)  # still a regular file (or absent) just before the rename
-        os.replace(named_temp, target)
-        named_temp = None
-    except OSError as exc:
-        raise OutputError(name, exc.strerror or str(exc)) from None
+        raise OutputError(str(paths[len(staged) - 1] if staged else paths[0]), exc.strerror or str(exc)) from None
     finally:
-        stream.close()
-        if named_temp is not None:
-            with contextlib.suppress(FileNotFoundError):
-                os.unlink(named_temp)
+        for output in staged:
+            output.discard()
 
 
 def _keep_status_of_path(path: Path, previous: os.stat_result | None) -> None:

@@ -499,21 +499,21 @@ BAD_INPUTS: list[BadInput] = [
     BadInput(
         "state_tilt_backwards_through_the_ground",
         ("simulate", "--alpha0", "-1.6", "--controller", "none", *SIMULATE_OUT),
-        ("'alpha' = -1.6", "below the tilt at which the body reaches the ground", "1.571 rad"),
+        ("'--alpha0' = -1.6", "below the tilt at which the body reaches the ground", "1.571 rad"),
         wip_pin.StateError,
         _initial_state(alpha=-1.6),
     ),
     BadInput(
         "state_tilt_minus_inf",
         ("simulate", "--alpha0=-inf", *SIMULATE_OUT),
-        ("'alpha' = -inf", "a finite number"),
+        ("'--alpha0' = -inf", "a finite number"),
         wip_pin.StateError,
         _initial_state(alpha=float("-inf")),
     ),
     BadInput(
         "state_nan_speed",
         ("simulate", "--v-ref", "nan", *SIMULATE_OUT),
-        ("'reference.forward_velocity'", "finite numbers"),
+        ("'--v-ref'", "finite numbers"),
         wip_pin.StateError,
         lambda path: free_scenario(0.1, 1.0, "lqr", float("nan"), 0.0),
     ),
@@ -536,37 +536,37 @@ BAD_INPUTS: list[BadInput] = [
     BadInput(
         "option_negative_duration",
         ("simulate", "--duration", "-60", *SIMULATE_OUT),
-        ("'duration' = -60.0", "a finite number > 0 [s]"),
+        ("'--duration' = -60.0", "a finite number > 0 [s]"),
         wip_pin.StateError,
         lambda path: SimulationOptions(-60.0),
     ),
     BadInput(
         "option_infinite_duration",
         ("simulate", "--duration", "inf", "--controller", "none", *SIMULATE_OUT),
-        ("'duration' = inf", "a finite number > 0 [s]"),
+        ("'--duration' = inf", "a finite number > 0 [s]"),
         wip_pin.StateError,
         lambda path: SimulationOptions(float("inf")),
     ),
     BadInput(
         "option_negative_dt",
         ("simulate", "--dt=-0.01", *SIMULATE_OUT),
-        ("'dt' = -0.01", "a finite number > 0 [s]"),
+        ("'--dt' = -0.01", "a finite number > 0 [s]"),
         wip_pin.StateError,
         lambda path: SimulationOptions(1.0, dt=-0.01),
     ),
     BadInput(
         "option_nan_dt",
         ("simulate", "--dt", "nan", "--integrator", "adaptive", *SIMULATE_OUT),
-        ("'dt' = nan", "a finite number > 0 [s]"),
+        ("'--dt' = nan", "a finite number > 0 [s]"),
         wip_pin.StateError,
         lambda path: SimulationOptions(1.0, dt=float("nan"), integrator="adaptive"),
     ),
     BadInput(
         "option_too_many_steps",
         ("simulate", "--duration", "3600", "--dt", "1e-6", "--controller", "none", *SIMULATE_OUT),
-        ("'dt' = 1e-06", "a step >= duration / 1000000"),
+        ("'--duration' = 3600.0", "at most 1000000 steps", "--dt >= 0.0036 s"),
         wip_pin.StateError,
-        lambda path: SimulationOptions(3600.0, dt=1e-6),
+        None,  # the command line names the option; SimulationOptions' own message is tested in test_simulate.py
     ),
     BadInput(
         "option_unknown_scenario",
@@ -578,7 +578,7 @@ BAD_INPUTS: list[BadInput] = [
     BadInput(
         "option_infinite_torque_limit",
         ("simulate", "--torque-limit", "inf", *SIMULATE_OUT),
-        ("'torque_limit' = inf", "a finite number > 0 [N m]"),
+        ("'--torque-limit' = inf", "a finite number > 0 [N m]"),
         wip_pin.StateError,
         None,  # a command-line option only (the API takes a controller)
     ),

@@ -4,17 +4,30 @@ from __future__ import annotations
 
 import argparse
 import json
+import math
 import sys
-from typing import Any
+from collections.abc import Callable
+from pathlib import Path
+from typing import Any, BinaryIO
 
+import numpy as np
+
+from wip_pin.atomic import atomic_outputs
 from wip_pin.cli.common import add_robot_options, check_output_path, check_output_targets, load_robot
 from wip_pin.exceptions import StateError
 from wip_pin.progress import ProgressBar
 from wip_pin.simulation.control import check_torque_limit, compute_torque_limit
 from wip_pin.simulation.invariants import RunInvariants
 from wip_pin.simulation.scenarios import SCENARIOS, Scenario, ScenarioResult, free_scenario, get_scenario, run_scenario
-from wip_pin.simulation.simulate import DEFAULT_ATOL, DEFAULT_DT, DEFAULT_RTOL, INTEGRATORS, SimulationOptions
-from wip_pin.simulation.trajectory import Trajectory, save_trajectory
+from wip_pin.simulation.simulate import (
+    DEFAULT_ATOL,
+    DEFAULT_DT,
+    DEFAULT_RTOL,
+    INTEGRATORS,
+    MAX_SAMPLES,
+    SimulationOptions,
+)
+from wip_pin.simulation.trajectory import Trajectory, trajectory_format, write_trajectory
 
 #: Defaults of a free run (no --scenario).
 DEFAULT_ALPHA0 = 0.1  # [rad]
@@ -89,8 +102,16 @@ def add_parser(subparsers) -> None:
         help="per-motor torque limit [N m] (default: half the torque that holds the body still at 0.5 rad)",
     )
     out = parser.add_argument_group("output")
-    out.add_argument("--out", metavar="FILE.npz", help="write the trajectory (wip_pin .npz format)")
-    out.add_argument("--plot", metavar="FILE.png", help="write a PNG of alpha, v, yaw rate, torques, energy, p, path")
+    out.add_argument(
+        "--out",
+        metavar="FILE.npz|FILE.csv",
+        help="write the trajectory: .npz (wip_pin format, replayable) or .csv (the samples, one row each)",
+    )
+    out.add_argument(
+        "--plot",
+        metavar="FILE.png",
+        help="write a figure of alpha, v, yaw rate, torques, energy, p, path (.png, .jpg, .pdf or .svg)",
+    )
     out.add_argument(
         "--html", metavar="FILE.html", help="write a standalone HTML replay (plays from file://, no server)"
     )
@@ -131,25 +152,132 @@ def select_scenario(args: argparse.Namespace) -> Scenario:
 
 
 def check_outputs(args: argparse.Namespace) -> None:
-    """Refuse unusable output paths before the run, not after it."""
-    check_output_targets(args, {"--out": args.out, "--plot": args.plot, "--html": args.html})
+    """Refuse unusable output paths and formats before the run, not after it."""
+    check_output_targets(
+        args, {"--out": args.out, "--plot": args.plot, "--html": args.html}, binary=("--out", "--plot", "--html")
+    )
+    if args.out:
+        trajectory_format(args.out)
+    if args.plot:
+        from wip_pin.simulation.plotting import plot_format
+
+        plot_format(args.plot)
+
+
+def check_html_robot(args: argparse.Namespace, wip) -> None:
+    """Load the visual geometry --html needs before the run, so a bad mesh fails before any work."""
+    if args.html:
+        from wip_pin.viewer.scene import build_visual_model
+
+        build_visual_model(wip, package_dirs=args.package_dir)
 
 
 def write_outputs(args: argparse.Namespace, trajectory: Trajectory) -> None:
-    """Write --out and --plot (each atomically)."""
+    """Write --out, --plot and --html: all of them or none.
+
+    Everything is rendered first (the replay page, the figure), then written
+    beside its target and renamed over it only once every file is on disk.
+    """
+    writers: list[tuple[str, Callable[[BinaryIO], None]]] = []
     if args.out:
-        save_trajectory(trajectory, check_output_path(args, args.out))
-        print(f"wrote {args.out}", file=sys.stderr)
+        file_format = trajectory_format(args.out)
+        writers.append((args.out, lambda stream: write_trajectory(trajectory, stream, file_format)))
     if args.plot:
-        from wip_pin.simulation.plotting import write_plot
+        from wip_pin.simulation.plotting import build_figure, plot_format
 
-        write_plot(trajectory, check_output_path(args, args.plot))
-        print(f"wrote {args.plot}", file=sys.stderr)
+        figure, figure_format = build_figure(trajectory), plot_format(args.plot)
+        writers.append((args.plot, lambda stream: figure.savefig(stream, format=figure_format)))
     if args.html:
-        from wip_pin.viewer import export_html
+        from wip_pin.viewer.export import build_html
 
-        export_html(trajectory, check_output_path(args, args.html))
-        print(f"wrote {args.html}", file=sys.stderr)
+        page = build_html(trajectory, title=f"WIP replay: {Path(args.html).name}").encode("utf-8")
+
+        def write_page(stream: BinaryIO) -> None:
+            stream.write(page)
+
+        writers.append((args.html, write_page))
+    if not writers:
+        return
+    paths = [check_output_path(args, path) for path, _ in writers]
+    with atomic_outputs(paths) as streams:  # type: ignore[arg-type]
+        for (_, write), stream in zip(writers, streams, strict=True):
+            write(stream)
+    for path, _ in writers:
+        print(f"wrote {path}", file=sys.stderr)
+
+
+#: Free-run fields of the library's errors, as the options that set them.
+_OPTION_NAMES = {
+    "alpha": "--alpha0",
+    "duration": "--duration",
+    "dt": "--dt",
+    "rtol": "--rtol",
+    "atol": "--atol",
+    "torque_limit": "--torque-limit",
+    "reference.forward_velocity": "--v-ref",
+    "reference.yaw_rate": "--yaw-rate-ref",
+}
+
+
+def _as_option(exc: StateError, args: argparse.Namespace) -> StateError:
+    """The error naming the command-line option that set the value (defaults and scenarios keep their names)."""
+    given = {"alpha": args.alpha0, "duration": args.duration, "reference.forward_velocity": args.v_ref}
+    given["reference.yaw_rate"] = args.yaw_rate_ref
+    if exc.field in given and given[exc.field] is None:
+        return exc
+    option = _OPTION_NAMES.get(exc.field)
+    return exc if option is None else StateError(option, exc.value, exc.expected)
+
+
+#: Largest step accepted, as a fraction of the robot's pendulum time sqrt(b / g)
+#: (b the axle-to-COM distance) [-]. RK4 resolves a motion in four or more
+#: steps per time constant; a longer step reports numbers that are not the
+#: robot's motion (alpha of 1e28 rad after one step), so it is refused.
+MAX_STEP_FRACTION = 0.25
+
+#: Largest torque limit accepted, as a multiple of the robot's default limit
+#: [-]. Far above any motor, and far below what overflows the dynamics.
+MAX_TORQUE_LIMIT_FACTOR = 1e6
+
+
+def check_steps(args: argparse.Namespace, scenario: Scenario) -> None:
+    """Name the option at fault when the run needs more steps than a simulation may take."""
+    duration, dt = scenario.duration, args.dt
+    if not (isinstance(dt, float) and math.isfinite(dt) and dt > 0.0 and math.isfinite(duration) and duration > 0.0):
+        return  # SimulationOptions names the bad value
+    if duration / dt > MAX_SAMPLES and dt <= duration:
+        blamed = "--dt" if args.duration is None and args.scenario is None else "--duration"
+        raise StateError(
+            blamed,
+            args.dt if blamed == "--dt" else duration,
+            f"at most {MAX_SAMPLES} steps: --duration <= {MAX_SAMPLES * dt:g} s at --dt {dt:g} s, "
+            f"or --dt >= {duration / MAX_SAMPLES:g} s for {duration:g} s",
+        )
+
+
+def check_step_resolves(wip, dt: float) -> None:
+    """Refuse a step too long for the integrator to resolve this robot's motion."""
+    com = wip.structure.body.com - wip.structure.axle_midpoint
+    length = max(float(np.linalg.norm(com)), wip.wheel_radius)
+    limit = MAX_STEP_FRACTION * math.sqrt(length / wip.gravity)
+    if dt > limit:
+        raise StateError(
+            "--dt",
+            dt,
+            f"a step <= {limit:.3g} s: a quarter of this robot's pendulum time sqrt(b/g) = "
+            f"{limit / MAX_STEP_FRACTION:.3g} s, below which the integrator resolves its motion",
+        )
+
+
+def check_cli_torque_limit(wip, value: float) -> float:
+    """The --torque-limit, refused when it is not finite and positive or absurdly large for this robot [N m]."""
+    limit = check_torque_limit(value)
+    ceiling = MAX_TORQUE_LIMIT_FACTOR * compute_torque_limit(wip)
+    if limit > ceiling:
+        raise StateError(
+            "--torque-limit", value, f"at most {ceiling:.3g} N m ({MAX_TORQUE_LIMIT_FACTOR:g} times the default limit)"
+        )
+    return limit
 
 
 def summary(trajectory: Trajectory, result: ScenarioResult, source: str) -> dict[str, Any]:
@@ -237,12 +365,20 @@ def print_table(facts: dict[str, Any], scenario: Scenario) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    scenario = select_scenario(args)
-    SimulationOptions(scenario.duration, args.dt, args.integrator, args.rtol, args.atol)  # fail before any work
-    check_outputs(args)
-    wip = load_robot(args)
-    scenario.initial.check(wip)
-    torque_limit = compute_torque_limit(wip) if args.torque_limit is None else check_torque_limit(args.torque_limit)
+    try:
+        scenario = select_scenario(args)
+        check_steps(args, scenario)
+        SimulationOptions(scenario.duration, args.dt, args.integrator, args.rtol, args.atol)  # fail before any work
+        check_outputs(args)
+        wip = load_robot(args)
+        scenario.initial.check(wip)
+        check_step_resolves(wip, args.dt)
+        torque_limit = (
+            compute_torque_limit(wip) if args.torque_limit is None else check_cli_torque_limit(wip, args.torque_limit)
+        )
+        check_html_robot(args, wip)
+    except StateError as exc:
+        raise _as_option(exc, args) from None
     run_options = dict(
         dt=args.dt, integrator=args.integrator, rtol=args.rtol, atol=args.atol, torque_limit=torque_limit
     )

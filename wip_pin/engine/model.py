@@ -469,7 +469,7 @@ class WipModel:
 
 
 def load_wip(
-    source: WipParameters | str | Path,
+    source: WipParameters | str | Path | bytes,
     gravity: float | None = None,
     package_dirs: list[str | Path] | None = None,
     *,
@@ -479,7 +479,9 @@ def load_wip(
 
     Args:
         source: :class:`WipParameters` (the URDF is generated), a path to a
-            URDF file, or URDF text.
+            URDF file, URDF text (a str holding ``<``), or URDF bytes (always
+            content, never a file name: for URDF text from a file such as a
+            trajectory, which must never be taken for a path).
         gravity: Gravitational acceleration [m/s^2]; defaults to the
             parameters' value, or 9.81 for a URDF.
         package_dirs: Directories for ``package://`` mesh paths.
@@ -507,6 +509,12 @@ def load_wip(
             empty = " (it is empty)" if not text.strip() else ""
             raise UrdfError(str(path), f"not a URDF: the file holds no XML{empty}")
         return WipModel(text, label or str(path), g, None, package_dirs, path.resolve().parent)
+    if isinstance(source, bytes):
+        try:
+            text = source.decode("utf-8")
+        except UnicodeDecodeError as exc:
+            raise UrdfError(label or "<URDF text>", f"cannot read as UTF-8 text: {exc}") from None
+        return WipModel(text, label or "<URDF text>", g, None, package_dirs)
     if isinstance(source, str):
         return WipModel(source, label or "<URDF text>", g, None, package_dirs)
     raise TypeError(f"load_wip: source must be WipParameters, a path or URDF text, not {type(source).__name__}")

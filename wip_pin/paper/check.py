@@ -40,6 +40,11 @@ from wip_pin.robot.urdf_writer import build_urdf
 #: is spread over many states (4096 states per chunk was 6% slower).
 CHUNK_STATES = 16384
 
+#: Most states one check evaluates: about six minutes at the check's speed
+#: (docs/performance.md); memory does not grow with the count (one chunk of
+#: CHUNK_STATES at a time), time does.
+MAX_STATES = 10_000_000
+
 #: A printed term smaller than this fraction of its component's scale is
 #: treated as zero by the dimensional analysis (rounding noise has no units).
 ZERO_TERM_FRACTION = 1e-12
@@ -420,8 +425,8 @@ def truth_symmetry_failure(wip: WipModel, samples: int = 8, seed: int = 0) -> st
 
 def check_sizes(states: int, seed: int) -> None:
     """Raise :class:`StateError` unless the sample size and seed are valid."""
-    if isinstance(states, bool) or not isinstance(states, (int, np.integer)) or states < 1:
-        raise StateError("states", states, "a whole number of states >= 1")
+    if isinstance(states, bool) or not isinstance(states, (int, np.integer)) or not 1 <= states <= MAX_STATES:
+        raise StateError("states", states, f"a whole number of states >= 1 and at most {MAX_STATES}")
     if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0:
         raise StateError("seed", seed, "a whole number >= 0")
 
@@ -479,11 +484,10 @@ def run_check(
     component_scales = {e.id: _component_scales(e, scales) for e in evaluable}
     worst = {(e.id, reading): 0.0 for e in evaluable for reading in ALL_READINGS}
     worst_alternative = {e.id: 0.0 for e in evaluable if e.has_alternative}
-    sample = sample_states(states, seed)
     fields: dict[str, set[str]] = {}
     done = 0
-    for chunk_start in range(0, states, CHUNK_STATES):
-        chunk = sample.subset(slice(chunk_start, min(states, chunk_start + CHUNK_STATES)))
+    for chunk_start in range(0, states, CHUNK_STATES):  # each chunk drawn on its own: memory bounded by one chunk
+        chunk = sample_states(states, seed, chunk_start, min(states, chunk_start + CHUNK_STATES))
         truth = Truth(wip, chunk) if evaluable else None
         values: dict[tuple[str, Reading], float] = {}
         for reading in ALL_READINGS:

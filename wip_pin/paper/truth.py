@@ -89,21 +89,56 @@ class StateSample:
         return StateSample(**arrays, units=self.units)
 
 
-def sample_states(n: int, seed: int) -> StateSample:
-    """N random states: alpha in (-1.2, 1.2) rad, velocities and torques of order one."""
-    rng = np.random.default_rng(seed)
+#: The fields of a :class:`StateSample` in the order they are drawn: (name,
+#: columns, low, high). Each field takes n x columns consecutive draws of the
+#: generator, row after row.
+_DRAWS = (
+    ("x", 0, -2.0, 2.0),
+    ("y", 0, -2.0, 2.0),
+    ("theta", 0, -math.pi, math.pi),
+    ("alpha", 0, -PITCH_RANGE, PITCH_RANGE),
+    ("phi_left", 0, -math.pi, math.pi),
+    ("phi_right", 0, -math.pi, math.pi),
+    ("nu", 3, -1.0, 1.0),
+    ("v_free", 6, -1.0, 1.0),
+    ("w_free", 5, -1.0, 1.0),
+    ("tau", 2, -1.0, 1.0),
+    ("group_position", 2, -2.0, 2.0),
+    ("group_angle", 2, -math.pi, math.pi),
+)
+
+
+def sample_states(n: int, seed: int, start: int = 0, stop: int | None = None) -> StateSample:
+    """States ``start`` to ``stop`` of the N random states of ``seed`` (all N by default).
+
+    alpha in (-1.2, 1.2) rad, velocities and torques of order one. A slice
+    drawn on its own holds exactly the rows of the whole sample (the PCG64
+    generator jumps ahead to each field's first row, one 64-bit draw per
+    number), so the check streams its states chunk by chunk in bounded memory
+    and gives the same states, and verdicts, as one sample of N.
+    """
+    stop = n if stop is None else stop
+    rows = stop - start
+    values: dict[str, np.ndarray] = {}
+    offset = 0
+    for name, columns, low, high in _DRAWS:
+        bits = np.random.PCG64(seed)
+        bits.advance(offset + start * max(columns, 1))
+        shape = (rows, columns) if columns else (rows,)
+        values[name] = np.random.Generator(bits).uniform(low, high, shape)
+        offset += n * max(columns, 1)
     return StateSample(
-        x=rng.uniform(-2.0, 2.0, n),
-        y=rng.uniform(-2.0, 2.0, n),
-        theta=rng.uniform(-math.pi, math.pi, n),
-        alpha=rng.uniform(-PITCH_RANGE, PITCH_RANGE, n),
-        phi_left=rng.uniform(-math.pi, math.pi, n),
-        phi_right=rng.uniform(-math.pi, math.pi, n),
-        nu=rng.uniform(-1.0, 1.0, (n, 3)),
-        v_free=rng.uniform(-1.0, 1.0, (n, 6)),
-        w_free=rng.uniform(-1.0, 1.0, (n, 5)),
-        tau=rng.uniform(-1.0, 1.0, (n, 2)),
-        group=np.column_stack([rng.uniform(-2.0, 2.0, (n, 2)), rng.uniform(-math.pi, math.pi, (n, 2))]),
+        x=values["x"],
+        y=values["y"],
+        theta=values["theta"],
+        alpha=values["alpha"],
+        phi_left=values["phi_left"],
+        phi_right=values["phi_right"],
+        nu=values["nu"],
+        v_free=values["v_free"],
+        w_free=values["w_free"],
+        tau=values["tau"],
+        group=np.column_stack([values["group_position"], values["group_angle"]]),
     )
 
 

@@ -422,7 +422,8 @@ def _check_meshes(
                 raise UrdfError(
                     label,
                     f"link '{link.name}' references mesh '{mesh.filename}', which does not exist "
-                    f"({where}; pass package_dirs for package:// paths)",
+                    f"({where}; for package:// paths give the directory holding the package: --package-dir DIR on "
+                    "the command line, package_dirs in the API)",
                 )
             found.append(str(existing[0]))
     return tuple(found)
@@ -479,7 +480,7 @@ def _wheel_radius(label: str, joint_name: str, links: dict, group: dict[str, np.
 
 
 def inspect_urdf(
-    source: str | Path,
+    source: str | Path | bytes,
     package_dirs: list[str | Path] | None = None,
     *,
     label: str | None = None,
@@ -488,7 +489,8 @@ def inspect_urdf(
     """Find the body and the two wheels of a WIP URDF.
 
     Args:
-        source: Path to a URDF file, or URDF text (anything containing ``<``).
+        source: Path to a URDF file, URDF text (a str containing ``<``), or
+            URDF bytes (always content, never a path).
         package_dirs: Directories searched for ``package://`` mesh paths.
         label: Name used in error messages (default: the path, or
             ``<URDF text>``).

@@ -10,11 +10,12 @@ from __future__ import annotations
 
 import textwrap
 from pathlib import Path
-from typing import Any
+from typing import Any, BinaryIO
 
 import numpy as np
 
 from wip_pin.atomic import atomic_output
+from wip_pin.exceptions import OutputError
 from wip_pin.simulation.trajectory import Trajectory
 
 #: Size of the figure [in] and its resolution [dots per inch].
@@ -168,15 +169,40 @@ def build_figure(trajectory: Trajectory):
     return figure
 
 
-def write_plot(trajectory: Trajectory, path: str | Path) -> None:
-    """Write the figure of a run to ``path`` as PNG, atomically.
+#: File extensions of the figure, and the matplotlib format each is written in.
+PLOT_FORMATS = {".png": "png", ".jpg": "jpeg", ".jpeg": "jpeg", ".pdf": "pdf", ".svg": "svg"}
+
+
+def plot_format(path: str | Path) -> str:
+    """The matplotlib format named by the extension of ``path``.
 
     Raises:
-        OutputError: When the file cannot be written.
+        OutputError: For an extension that is not a figure format.
     """
+    suffix = Path(path).suffix.lower()
+    if suffix not in PLOT_FORMATS:
+        raise OutputError(
+            str(path), f"extension '{suffix}' is not a figure format: use one of {', '.join(PLOT_FORMATS)}"
+        )
+    return PLOT_FORMATS[suffix]
+
+
+def render_plot(trajectory: Trajectory, stream: BinaryIO, file_format: str = "png") -> None:
+    """Write the figure of a run to a binary stream in ``file_format`` (see :data:`PLOT_FORMATS`)."""
     figure = build_figure(trajectory)
+    figure.savefig(stream, format=file_format)
+
+
+def write_plot(trajectory: Trajectory, path: str | Path) -> None:
+    """Write the figure of a run to ``path`` atomically, in the format its extension names.
+
+    Raises:
+        OutputError: For an extension that is not a figure format, or when
+            the file cannot be written.
+    """
+    file_format = plot_format(path)
     with atomic_output(path) as stream:
-        figure.savefig(stream, format="png")
+        render_plot(trajectory, stream, file_format)
 
 
-__all__ = ["FIGURE_DPI", "FIGURE_SIZE", "build_figure", "write_plot"]
+__all__ = ["FIGURE_DPI", "FIGURE_SIZE", "PLOT_FORMATS", "build_figure", "plot_format", "render_plot", "write_plot"]

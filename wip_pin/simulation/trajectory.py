@@ -34,12 +34,13 @@ import zipfile
 import zlib
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
+from typing import Any, BinaryIO
 
 import numpy as np
 
 from wip_pin.atomic import atomic_output
-from wip_pin.exceptions import TrajectoryFileError, WipError
+from wip_pin.exceptions import OutputError, TrajectoryFileError, WipError
+from wip_pin.input_files import TRAJECTORY_SIZE_LIMIT, URDF_SIZE_LIMIT, open_regular_file
 from wip_pin.robot.parameters import WipParameters
 
 FORMAT_NAME = "wip_pin.simulation.trajectory"
@@ -56,6 +57,29 @@ _ARRAYS = {
     "constraint_residual": 1,
 }
 _WIDTHS = {"q_paper": 6, "nu": 3, "tau": 2, "momenta": 2}
+
+#: Largest total size of a trajectory file's arrays once decompressed [bytes].
+#: The longest run simulate allows (10^6 steps, 26 numbers a sample) holds
+#: about 210 MB; the bound keeps a zip bomb from reaching memory.
+TRAJECTORY_DATA_LIMIT = 512 * 1024 * 1024
+
+#: Largest text entry (urdf, params_toml, metadata_json) once decompressed
+#: [bytes]: numpy stores text as 4 bytes a character, and a URDF is at most
+#: 16 MiB (wip_pin.input_files.URDF_SIZE_LIMIT).
+TEXT_ENTRY_LIMIT = 4 * URDF_SIZE_LIMIT
+
+#: Most members a trajectory file may have: it has 16.
+MAX_MEMBERS = 64
+
+#: Largest zip central directory read [bytes] (16 members take about 1.5 kB).
+CENTRAL_DIRECTORY_LIMIT = 1024 * 1024
+
+#: Largest magnitude of a number in a trajectory's arrays: no physical run
+#: comes near it, and squares or differences of larger numbers overflow the
+#: replay's arithmetic.
+VALUE_LIMIT = 1e15
+
+_TEXT_ENTRIES = ("format", "urdf", "params_toml", "metadata_json")
 
 
 @dataclass(frozen=True)
@@ -116,25 +140,89 @@ def check_trajectory_arrays(arrays: dict[str, np.ndarray], source: str) -> None:
             raise TrajectoryFileError(source, f"'{name}' has {value.shape[1]} columns: expected {_WIDTHS[name]}")
         if not np.issubdtype(value.dtype, np.floating) or not np.all(np.isfinite(value)):
             raise TrajectoryFileError(source, f"'{name}' holds non-finite or non-float values")
+        if value.size and float(np.max(np.abs(value))) > VALUE_LIMIT:
+            raise TrajectoryFileError(
+                source, f"'{name}' holds {float(np.max(np.abs(value))):.3g}: expected magnitudes below {VALUE_LIMIT:g}"
+            )
     if n > 1 and np.any(np.diff(time) <= 0):
         raise TrajectoryFileError(source, "'time' is not strictly increasing")
 
 
-def save_trajectory(trajectory: Trajectory, path: str | Path) -> None:
-    """Write ``trajectory`` to ``path`` (``.npz``), atomically."""
+#: Columns of the CSV export, in order: time, the paper coordinates, the
+#: reduced velocities, torques, energy, momenta and contact-point speed.
+CSV_COLUMNS = (
+    "time",
+    *("x", "y", "theta", "alpha", "phi1", "phi2"),
+    *("alpha_dot", "v", "theta_dot"),
+    *("tau_left", "tau_right"),
+    "energy",
+    *("p1", "p2"),
+    "constraint_residual",
+)
+
+#: File extensions :func:`save_trajectory` writes, and in which format.
+TRAJECTORY_FORMATS = {".npz": "npz", ".csv": "csv"}
+
+
+def trajectory_format(path: str | Path) -> str:
+    """``npz`` or ``csv`` from the extension of ``path``.
+
+    Raises:
+        OutputError: For any other extension (a file is never written in a
+            format its name does not say).
+    """
+    suffix = Path(path).suffix.lower()
+    if suffix not in TRAJECTORY_FORMATS:
+        raise OutputError(
+            str(path), f"extension '{suffix}' is not a trajectory format: use .npz (replayable) or .csv (samples)"
+        )
+    return TRAJECTORY_FORMATS[suffix]
+
+
+def write_trajectory(trajectory: Trajectory, stream: BinaryIO, file_format: str = "npz") -> None:
+    """Write ``trajectory`` to a binary stream as ``npz`` (the full file) or ``csv`` (its samples only).
+
+    The CSV holds one row a sample with the columns of :data:`CSV_COLUMNS`
+    (SI units, 17 significant digits: exact round trip); it cannot be
+    replayed (it has no robot).
+    """
+    if file_format == "csv":
+        table = np.column_stack(
+            [
+                trajectory.time,
+                trajectory.q_paper,
+                trajectory.nu,
+                trajectory.tau,
+                trajectory.energy,
+                trajectory.momenta,
+                trajectory.constraint_residual,
+            ]
+        )
+        np.savetxt(stream, table, fmt="%.17g", delimiter=",", header=",".join(CSV_COLUMNS), comments="")
+        return
     params_toml = trajectory.params.to_toml() if trajectory.params is not None else ""
     payload: dict[str, Any] = {name: np.asarray(getattr(trajectory, name), dtype=float) for name in _ARRAYS}
+    np.savez_compressed(
+        stream,
+        format=np.array(FORMAT_NAME),
+        format_version=np.array(FORMAT_VERSION),
+        urdf=np.array(trajectory.urdf),
+        params_toml=np.array(params_toml),
+        gravity=np.array(float(trajectory.gravity)),
+        metadata_json=np.array(json.dumps(trajectory.metadata, sort_keys=True)),
+        **payload,
+    )
+
+
+def save_trajectory(trajectory: Trajectory, path: str | Path) -> None:
+    """Write ``trajectory`` to ``path``, atomically: ``.npz`` (replayable) or ``.csv`` (the samples).
+
+    Raises:
+        OutputError: For another extension, or when the file cannot be written.
+    """
+    file_format = trajectory_format(path)
     with atomic_output(path) as stream:
-        np.savez_compressed(
-            stream,
-            format=np.array(FORMAT_NAME),
-            format_version=np.array(FORMAT_VERSION),
-            urdf=np.array(trajectory.urdf),
-            params_toml=np.array(params_toml),
-            gravity=np.array(float(trajectory.gravity)),
-            metadata_json=np.array(json.dumps(trajectory.metadata, sort_keys=True)),
-            **payload,
-        )
+        write_trajectory(trajectory, stream, file_format)
 
 
 def _scalar(contents: dict[str, np.ndarray], key: str, kind: type, source: str) -> Any:
@@ -148,6 +236,96 @@ def _scalar(contents: dict[str, np.ndarray], key: str, kind: type, source: str) 
     return kind(value)
 
 
+def _check_directory_of_archive(stream, source: str) -> None:
+    """Refuse a zip whose central directory is larger than a trajectory's before it is read."""
+    try:
+        end = zipfile._EndRecData(stream)  # type: ignore[attr-defined]  # the directory's end record, as ZipFile reads it
+    except OSError:
+        end = None
+    if not end:
+        raise TrajectoryFileError(source, "not a .npz file (not a zip archive; truncated, or another kind of file)")
+    entries, size = end[getattr(zipfile, "_ECD_ENTRIES_TOTAL", 4)], end[getattr(zipfile, "_ECD_SIZE", 5)]
+    if entries > MAX_MEMBERS or size > CENTRAL_DIRECTORY_LIMIT:
+        raise TrajectoryFileError(
+            source, f"holds {entries} members ({size} bytes of directory): a trajectory has at most {MAX_MEMBERS}"
+        )
+    stream.seek(0)
+
+
+def _read_member(archive: zipfile.ZipFile, info: zipfile.ZipInfo, source: str) -> np.ndarray:
+    """One ``.npy`` member, its header checked against its declared size before its data is read."""
+    key = info.filename[: -len(".npy")]
+    with archive.open(info) as member:
+        version = np.lib.format.read_magic(member)
+        if version == (1, 0):
+            shape, fortran, dtype = np.lib.format.read_array_header_1_0(member)
+        elif version == (2, 0):
+            shape, fortran, dtype = np.lib.format.read_array_header_2_0(member)
+        else:
+            raise TrajectoryFileError(source, f"entry '{key}' is a .npy of version {version}: expected 1.0 or 2.0")
+        if dtype.hasobject or dtype.kind not in "biufcU":
+            raise TrajectoryFileError(source, f"entry '{key}' holds {dtype} values: expected numbers or text")
+        count = math.prod(shape)
+        expected = count * dtype.itemsize
+        if member.tell() + expected != info.file_size:
+            raise TrajectoryFileError(
+                source,
+                f"entry '{key}' declares shape {shape} of {dtype} ({expected} bytes) but holds "
+                f"{info.file_size - member.tell()} bytes",
+            )
+        data = member.read(expected)
+    if len(data) != expected:
+        raise TrajectoryFileError(source, f"entry '{key}' is truncated")
+    return np.frombuffer(data, dtype=dtype, count=count).reshape(shape, order="F" if fortran else "C")
+
+
+def _read_npz(path: Path) -> dict[str, np.ndarray]:
+    """The arrays of a ``.npz`` file, every size checked before anything is decompressed.
+
+    Raises:
+        TrajectoryFileError: When the file is not a regular file, too large,
+            not a zip of ``.npy`` members, or a member is larger than a
+            trajectory's, lies about its size, or is corrupt.
+    """
+    source = str(path)
+    stream, _ = open_regular_file(
+        path, TRAJECTORY_SIZE_LIMIT, "a trajectory file (.npz)", TrajectoryFileError, "no such trajectory file"
+    )
+    with stream:
+        _check_directory_of_archive(stream, source)
+        try:
+            with zipfile.ZipFile(stream) as archive:
+                infos = archive.infolist()
+                total = 0
+                for info in infos:
+                    if not info.filename.endswith(".npy") or info.is_dir():
+                        raise TrajectoryFileError(
+                            source, f"member '{info.filename}' is not a .npy array: not a wip_pin trajectory"
+                        )
+                    if info.compress_type not in (zipfile.ZIP_STORED, zipfile.ZIP_DEFLATED):
+                        raise TrajectoryFileError(
+                            source,
+                            f"member '{info.filename}' uses compression {info.compress_type}: numpy writes "
+                            "stored or deflated members only",
+                        )
+                    key = info.filename[: -len(".npy")]
+                    limit = TEXT_ENTRY_LIMIT if key in _TEXT_ENTRIES else TRAJECTORY_DATA_LIMIT
+                    total += info.file_size
+                    if info.file_size > limit or total > TRAJECTORY_DATA_LIMIT:
+                        raise TrajectoryFileError(
+                            source,
+                            f"entry '{key}' decompresses to {info.file_size} bytes ({total} in all): a trajectory "
+                            f"holds at most {limit} bytes in one entry and {TRAJECTORY_DATA_LIMIT} in all",
+                        )
+                return {info.filename[: -len(".npy")]: _read_member(archive, info, source) for info in infos}
+        except TrajectoryFileError:
+            raise
+        except (zipfile.BadZipFile, EOFError, zlib.error, NotImplementedError) as exc:  # corrupt archive or data
+            raise TrajectoryFileError(source, f"not a readable .npz file (truncated or corrupt: {exc})") from None
+        except (OSError, ValueError, SyntaxError) as exc:  # numpy's header parser: ValueError, SyntaxError...
+            raise TrajectoryFileError(source, f"not a readable .npz file (corrupt .npy header: {exc})") from None
+
+
 def load_trajectory(path: str | Path) -> Trajectory:
     """Read a trajectory written by :func:`save_trajectory`.
 
@@ -157,21 +335,7 @@ def load_trajectory(path: str | Path) -> Trajectory:
     """
     path = Path(path)
     source = str(path)
-    if path.is_dir():
-        raise TrajectoryFileError(source, "is a directory, expected a trajectory file (.npz)")
-    if not path.is_file():
-        raise TrajectoryFileError(source, "no such trajectory file")
-    try:
-        if not zipfile.is_zipfile(path):
-            raise TrajectoryFileError(source, "not a .npz file (not a zip archive; truncated, or another kind of file)")
-        with np.load(path, allow_pickle=False) as npz:
-            contents = {key: npz[key] for key in npz.files}
-    except (zipfile.BadZipFile, EOFError, zlib.error, NotImplementedError) as exc:  # corrupt archive or data
-        raise TrajectoryFileError(source, f"not a readable .npz file (truncated or corrupt: {exc})") from None
-    except (OSError, ValueError) as exc:
-        raise TrajectoryFileError(source, f"not a wip_pin trajectory (.npz) file: {exc}") from None
-    except Exception as exc:  # numpy's .npy header parser raises TokenError, SyntaxError... on corrupt bytes
-        raise TrajectoryFileError(source, f"not a readable .npz file (corrupt: {type(exc).__name__}: {exc})") from None
+    contents = _read_npz(path)
     if "format" not in contents or _scalar(contents, "format", str, source) != FORMAT_NAME:
         raise TrajectoryFileError(source, f"not a wip_pin trajectory: no format '{FORMAT_NAME}' entry")
     version = _scalar(contents, "format_version", int, source) if "format_version" in contents else -1
@@ -187,16 +351,25 @@ def load_trajectory(path: str | Path) -> Trajectory:
         metadata = json.loads(_scalar(contents, "metadata_json", str, source))
     except (tomllib.TOMLDecodeError, json.JSONDecodeError) as exc:
         raise TrajectoryFileError(source, f"corrupt robot parameters or metadata: {exc}") from None
+    except RecursionError:
+        raise TrajectoryFileError(source, "corrupt robot parameters or metadata: nested too deeply") from None
+    except ValueError as exc:  # an integer of more digits than Python converts
+        raise TrajectoryFileError(source, f"corrupt robot parameters or metadata: {exc}") from None
     except WipError as exc:
         raise TrajectoryFileError(source, f"invalid robot parameters inside: {exc}") from None
     if not isinstance(metadata, dict):
         raise TrajectoryFileError(source, f"'metadata_json' holds a JSON {type(metadata).__name__}: expected an object")
+    urdf = _scalar(contents, "urdf", str, source)
+    if "<robot" not in urdf:
+        raise TrajectoryFileError(
+            source, "entry 'urdf' holds no URDF text: a trajectory stores its robot's URDF itself, never a file name"
+        )
     gravity = _scalar(contents, "gravity", float, source)
     if not (math.isfinite(gravity) and gravity > 0):
         raise TrajectoryFileError(source, f"gravity {gravity!r}: expected a positive number")
     return Trajectory(
         **{k: np.array(contents[k], dtype=float) for k in _ARRAYS},
-        urdf=_scalar(contents, "urdf", str, source),
+        urdf=urdf,
         params=params,
         gravity=gravity,
         metadata=metadata,

@@ -49,7 +49,7 @@ def check_speed(speed: float) -> float:
 
 def load_replay_robot(trajectory: Trajectory) -> WipModel:
     """The robot stored in the trajectory (its URDF and gravity)."""
-    return load_wip(trajectory.urdf, gravity=trajectory.gravity)
+    return load_wip(trajectory.urdf.encode("utf-8"), gravity=trajectory.gravity)
 
 
 def build_scene(

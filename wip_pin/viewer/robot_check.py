@@ -100,7 +100,7 @@ def load_trajectory_robot(trajectory: Trajectory, path: str, given: WipModel | N
             fit the configurations, or differs from ``given``.
     """
     try:
-        stored = load_wip(trajectory.urdf, gravity=trajectory.gravity)
+        stored = load_wip(trajectory.urdf.encode("utf-8"), gravity=trajectory.gravity)
     except WipError as exc:
         raise TrajectoryFileError(path, f"the robot stored in it cannot be loaded ({exc})") from None
     if trajectory.q.shape[1] != stored.model.nq:
