@@ -24,7 +24,8 @@ def add_robot_options(parser: argparse.ArgumentParser) -> None:
         metavar="DIR",
         action="append",
         default=None,
-        help="directory holding the packages of package:// mesh paths in --urdf (repeatable)",
+        help="directory holding the packages of package:// mesh paths (of --urdf, or of the robot a replayed "
+        "file stores; repeatable)",
     )
 
 

@@ -10,7 +10,7 @@ import warnings
 import webbrowser
 
 from wip_pin.cli.common import add_robot_options, check_output_path, load_robot
-from wip_pin.exceptions import StateError
+from wip_pin.exceptions import OutputError, StateError
 from wip_pin.simulation.trajectory import load_trajectory
 from wip_pin.viewer.export import DEFAULT_EXPORT_FPS, check_speed, export_html
 from wip_pin.viewer.live import DEFAULT_LIVE_FPS, LiveViewer
@@ -101,8 +101,13 @@ def run(args: argparse.Namespace) -> int:
     options = _check_options(args)
     trajectory = load_trajectory(args.trajectory)
     given = load_robot(args) if (args.params or args.urdf) else None
-    wip = load_trajectory_robot(trajectory, args.trajectory, given)
+    for directory in args.package_dir or []:
+        if not os.path.isdir(directory):
+            raise StateError("--package-dir", directory, "an existing directory")
+    wip = load_trajectory_robot(trajectory, args.trajectory, given, package_dirs=args.package_dir)
     if args.html is not None:
+        if args.html == "-":
+            raise OutputError("-", "--html writes a file and cannot write to standard output; give a file name")
         out = check_output_path(args, args.html)
         fps = args.fps if args.fps is not None else DEFAULT_EXPORT_FPS
         start = time.perf_counter()

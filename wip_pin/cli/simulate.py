@@ -169,10 +169,10 @@ def check_html_robot(args: argparse.Namespace, wip) -> None:
     if args.html:
         from wip_pin.viewer.scene import build_visual_model
 
-        build_visual_model(wip, package_dirs=args.package_dir)
+        build_visual_model(wip)
 
 
-def write_outputs(args: argparse.Namespace, trajectory: Trajectory) -> None:
+def write_outputs(args: argparse.Namespace, trajectory: Trajectory, wip=None) -> None:
     """Write --out, --plot and --html: all of them or none.
 
     Everything is rendered first (the replay page, the figure), then written
@@ -190,7 +190,7 @@ def write_outputs(args: argparse.Namespace, trajectory: Trajectory) -> None:
     if args.html:
         from wip_pin.viewer.export import build_html
 
-        page = build_html(trajectory, title=f"WIP replay: {Path(args.html).name}").encode("utf-8")
+        page = build_html(trajectory, wip=wip, title=f"WIP replay: {Path(args.html).name}").encode("utf-8")
 
         def write_page(stream: BinaryIO) -> None:
             stream.write(page)
@@ -386,7 +386,7 @@ def run(args: argparse.Namespace) -> int:
         trajectory, result = run_scenario(wip, scenario, progress=bar.update, **run_options)
     for event in trajectory.metadata["events"]:
         print(f"wip-pin simulate: {event['message']}", file=sys.stderr)
-    write_outputs(args, trajectory)
+    write_outputs(args, trajectory, wip)
     facts = summary(trajectory, result, wip.source)
     if not args.crosscheck:
         facts["case2_crosscheck_skipped"] = "--no-crosscheck"

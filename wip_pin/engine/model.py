@@ -248,6 +248,8 @@ class WipModel:
         wheel_radius: Rolling radius r [m].
         track_width: Distance between the contact points d [m].
         gravity: Gravitational acceleration g [m/s^2].
+        mesh_dirs: Directories searched for the URDF's mesh files: the
+            package directories it was loaded with, then its file's directory.
     """
 
     def __init__(
@@ -263,6 +265,8 @@ class WipModel:
         structure = inspect_urdf(urdf.encode("utf-8"), package_dirs=package_dirs, label=source, base_dir=base_dir)
         self.structure = structure
         self.source = source
+        # where the viewer finds the meshes, as the reader did: package directories, then the URDF's own
+        self.mesh_dirs = tuple(str(d) for d in (package_dirs or [])) + ((str(base_dir),) if base_dir else ())
         self.urdf = _axle_at_origin(urdf, structure)
         self.wheel_radius = structure.wheel_radius
         self.track_width = structure.track_width

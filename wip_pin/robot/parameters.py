@@ -220,6 +220,12 @@ _UNITS = {
 }
 
 
+#: Largest mass, length, inertia or gravity accepted, in SI units [kg, m,
+#: kg m^2, m/s^2]: no robot comes near it, and the dynamics multiply such
+#: numbers together (a 1e308 inertia overflowed into a LinAlgError).
+MAGNITUDE_LIMIT = 1e12
+
+
 def _check_positive_number(name: str, value: Any, source: str | None) -> float:
     if isinstance(value, bool) or not isinstance(value, (int, float)):
         raise ParameterError(name, value, f"a number ({_UNITS[name]})", source)
@@ -231,6 +237,8 @@ def _check_positive_number(name: str, value: Any, source: str | None) -> float:
         raise ParameterError(name, value, "a finite number", source)
     if value <= 0.0:
         raise ParameterError(name, value, f"a number > 0 ({_UNITS[name]})", source)
+    if value > MAGNITUDE_LIMIT:
+        raise ParameterError(name, value, f"a number <= {MAGNITUDE_LIMIT:g} ({_UNITS[name]})", source)
     return value
 
 

@@ -12,7 +12,9 @@ A URDF is a WIP this tool can model when:
   two wheel centres lie on one line along the body y axis (the axle);
 * every wheel and the body have positive mass, every inertia is a rigid
   body's (principal moments >= 0, each at most the sum of the other two),
-  a ``revolute`` wheel joint has the ``<limit>`` URDF requires, and every
+  a ``revolute`` wheel joint has the ``<limit>`` URDF requires with limits
+  that cannot bind (beyond +-1e9 rad: joint limits are not modelled), no
+  joint has ``<mimic>``, each wheel cylinder is centred on its axle, and every
   mesh file exists.
 
 The axle midpoint need not be the body frame origin: :func:`inspect_urdf`
@@ -37,7 +39,7 @@ from lxml import etree
 
 from wip_pin.exceptions import NotExpressibleError, ParameterError, UrdfError
 from wip_pin.input_files import URDF_SIZE_LIMIT, read_regular_file
-from wip_pin.robot.parameters import WipParameters, check_parameter_values
+from wip_pin.robot.parameters import MAGNITUDE_LIMIT, WipParameters, check_parameter_values
 
 #: Geometric slack when comparing positions and axes read from a URDF [m] or
 #: [-]: a micrometre, well above the rounding of numbers written with six
@@ -55,6 +57,12 @@ INERTIA_RELATIVE_TOLERANCE = 1e-9
 #: digits, whose rounding can cross the bound by a few 1e-6; a real error
 #: (a sign, a swapped digit) crosses it by far more.
 PHYSICAL_INERTIA_SLACK = 1e-5
+
+
+#: Joint limits of a revolute wheel at or beyond which they cannot bind in
+#: any run [rad] (10^6 steps at any wheel speed turn a wheel far less). wip_pin
+#: models no joint limits, so narrower ones would be silently dropped.
+UNBOUNDED_WHEEL_ANGLE = 1e9
 
 
 @dataclass(frozen=True)
@@ -329,12 +337,20 @@ def _link_inertia(label: str, link: yourdfpy.urdf.Link, to_ref: np.ndarray) -> R
     if inertial is None or inertial.mass is None:
         return None
     mass = float(inertial.mass)
-    if not math.isfinite(mass) or mass < 0.0:
-        raise UrdfError(label, f"link '{link.name}' has mass {mass!r}: expected a finite number >= 0")
+    if not math.isfinite(mass) or mass < 0.0 or mass > MAGNITUDE_LIMIT:
+        raise UrdfError(
+            label, f"link '{link.name}' has mass {mass!r}: expected a finite number >= 0 and <= {MAGNITUDE_LIMIT:g}"
+        )
     frame = to_ref @ _origin(inertial.origin)
     local = np.zeros((3, 3)) if inertial.inertia is None else np.asarray(inertial.inertia, dtype=float)
     if not np.all(np.isfinite(local)):
         raise UrdfError(label, f"link '{link.name}' has a non-finite inertia")
+    if np.max(np.abs(local)) > MAGNITUDE_LIMIT:
+        raise UrdfError(
+            label,
+            f"link '{link.name}' has an inertia of {np.max(np.abs(local)):g} kg m^2: expected at most "
+            f"{MAGNITUDE_LIMIT:g} (check its units)",
+        )
     if mass > 0.0:
         _check_physical_inertia(label, link.name, local)
     rotation = frame[:3, :3]
@@ -468,9 +484,22 @@ def _wheel_radius(label: str, joint_name: str, links: dict, group: dict[str, np.
                 frame = to_joint @ _origin(element.origin)
                 cylinder_axis = frame[:3, 2]
                 if abs(abs(cylinder_axis @ axis) - 1.0) < GEOMETRY_TOLERANCE:
+                    centre = frame[:3, 3]
+                    off_axis = centre - (centre @ axis) * axis
+                    if np.linalg.norm(off_axis) > GEOMETRY_TOLERANCE:
+                        raise UrdfError(
+                            label,
+                            f"wheel '{link_name}': its cylinder's axis is {np.linalg.norm(off_axis):.6g} m off the "
+                            f"joint axis of '{joint_name}' (an eccentric wheel): this tool models wheels turning "
+                            "about their own axle",
+                        )
                     radius = float(geometry.cylinder.radius)
-                    if not (math.isfinite(radius) and radius > 0.0):
-                        raise UrdfError(label, f"wheel '{link_name}' has cylinder radius {radius!r}: expected > 0")
+                    if not (math.isfinite(radius) and 0.0 < radius <= MAGNITUDE_LIMIT):
+                        raise UrdfError(
+                            label,
+                            f"wheel '{link_name}' has cylinder radius {radius!r}: expected > 0 and "
+                            f"<= {MAGNITUDE_LIMIT:g} m",
+                        )
                     return radius
     raise UrdfError(
         label,
@@ -526,6 +555,13 @@ def inspect_urdf(
         raise UrdfError(label, f"expected one root link (the body), found {len(roots)}: {', '.join(roots) or 'none'}")
     body_link = roots[0]
 
+    for joint in robot.joints:
+        if joint.mimic is not None:
+            raise UrdfError(
+                label,
+                f"joint '{joint.name}' has <mimic> (it copies joint '{joint.mimic.joint}'): this tool models "
+                "no coupled joints, and would drop the coupling",
+            )
     movable = [j for j in robot.joints if j.type != "fixed"]
     for joint in movable:
         if joint.type not in ("continuous", "revolute"):
@@ -540,6 +576,18 @@ def inspect_urdf(
                 label,
                 f"revolute joint '{joint.name}' has no <limit> with effort and velocity, which URDF requires: "
                 "add <limit lower=... upper=... effort=... velocity=.../> or make it 'continuous'",
+            )
+        if joint.type == "revolute" and not (
+            limit.lower is not None
+            and limit.upper is not None
+            and limit.lower <= -UNBOUNDED_WHEEL_ANGLE
+            and limit.upper >= UNBOUNDED_WHEEL_ANGLE
+        ):
+            raise UrdfError(
+                label,
+                f"revolute wheel joint '{joint.name}' has limits [{limit.lower}, {limit.upper}] rad: this tool "
+                "models no joint limits (a wheel turns freely) and would drop them; make it 'continuous', or give "
+                f"limits beyond +-{UNBOUNDED_WHEEL_ANGLE:g} rad",
             )
     if len(movable) != 2:
         names = ", ".join(f"'{j.name}'" for j in movable) or "none"

@@ -10,6 +10,7 @@ placements, inertias, wheel geometry).
 from __future__ import annotations
 
 import dataclasses
+from pathlib import Path
 
 import numpy as np
 
@@ -84,13 +85,17 @@ def _check_unit_pairs(trajectory: Trajectory, path: str, wip: WipModel) -> None:
             )
 
 
-def load_trajectory_robot(trajectory: Trajectory, path: str, given: WipModel | None = None) -> WipModel:
+def load_trajectory_robot(
+    trajectory: Trajectory, path: str, given: WipModel | None = None, package_dirs: list[str | Path] | None = None
+) -> WipModel:
     """The robot to replay ``trajectory`` (read from ``path``) with.
 
     Args:
         trajectory: The loaded trajectory.
         path: Its file, for messages.
         given: The robot the user named, or None for the one stored in the file.
+        package_dirs: Directories for the stored robot's ``package://`` (and
+            relative) mesh paths.
 
     Returns:
         ``given`` when it is the file's robot, else the stored robot.
@@ -100,7 +105,7 @@ def load_trajectory_robot(trajectory: Trajectory, path: str, given: WipModel | N
             fit the configurations, or differs from ``given``.
     """
     try:
-        stored = load_wip(trajectory.urdf.encode("utf-8"), gravity=trajectory.gravity)
+        stored = load_wip(trajectory.urdf.encode("utf-8"), gravity=trajectory.gravity, package_dirs=package_dirs)
     except WipError as exc:
         raise TrajectoryFileError(path, f"the robot stored in it cannot be loaded ({exc})") from None
     if trajectory.q.shape[1] != stored.model.nq:

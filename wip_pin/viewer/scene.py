@@ -133,9 +133,14 @@ class _ShiftedCylinder(mg.Cylinder):
 
 
 def build_visual_model(wip: WipModel, package_dirs: list[str] | None = None) -> pin.GeometryModel:
-    """The robot's visual geometry, parsed by Pinocchio from its URDF."""
+    """The robot's visual geometry, parsed by Pinocchio from its URDF.
+
+    Meshes are looked for in ``package_dirs``, by default where the robot's
+    loading found them (:attr:`WipModel.mesh_dirs`).
+    """
+    dirs = list(wip.mesh_dirs) if package_dirs is None else package_dirs
     try:
-        return pin.buildGeomFromUrdfString(wip.model, wip.urdf, pin.GeometryType.VISUAL, package_dirs=package_dirs)
+        return pin.buildGeomFromUrdfString(wip.model, wip.urdf, pin.GeometryType.VISUAL, package_dirs=dirs)
     except (RuntimeError, ValueError) as exc:
         raise UrdfError(wip.source, f"Pinocchio cannot load the visual geometry ({exc})") from None
 
