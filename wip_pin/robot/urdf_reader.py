@@ -416,7 +416,8 @@ def _resolve_mesh(filename: str, base_dir: Path | None, package_dirs: list[Path]
     candidate = Path(filename)
     if candidate.is_absolute():
         return [candidate]
-    return [(base_dir or Path.cwd()) / candidate]
+    # the URDF's directory first, then the package directories (as Pinocchio searches them)
+    return [(base_dir or Path.cwd()) / candidate, *(d / candidate for d in package_dirs)]
 
 
 def _check_meshes(
