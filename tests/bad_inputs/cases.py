@@ -301,9 +301,9 @@ BAD_INPUTS: list[BadInput] = [
     BadInput(
         "params_overflow",
         ("check", "--params", "CORPUS/params/overflow.toml", "--states", "3", *CHECK_OUT),
-        ("overflow.toml", "mass matrix", "check their units"),
-        wip_pin.UrdfError,  # the API names the generated robot; the command line re-raises it for the file
-        _params_robot("overflow.toml"),
+        ("overflow.toml", "'body_mass' = 1e+300", "a number <= 1e+12"),
+        wip_pin.ParameterError,  # refused as read, before its products overflow the mass matrix
+        _params_file("overflow.toml"),
     ),
     BadInput(
         "params_body_below_ground",
