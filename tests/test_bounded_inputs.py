@@ -10,7 +10,7 @@ import math
 
 import numpy as np
 import pytest
-from bad_inputs.hostile import robot_text
+from bad_inputs.hostile_files import robot_text
 
 import wip_pin
 import wip_pin.paper.check as check_module

@@ -19,7 +19,8 @@ import sys
 from pathlib import Path
 
 import pytest
-from bad_inputs.hostile import HOSTILE_CASES, MEMORY_LIMIT_KIB, HostileCase, make_reference_trajectory, robot_text
+from bad_inputs.hostile import HOSTILE_CASES, MEMORY_LIMIT_KIB, HostileCase, make_reference_trajectory
+from bad_inputs.hostile_files import robot_text
 
 from wip_pin.atomic import TEMP_PREFIX
 from wip_pin.simulation.simulate import DEFAULT_DT

@@ -7,8 +7,8 @@ import sys
 from pathlib import Path
 
 from wip_pin.cli.common import load_robot_parameters, write_text_output
-from wip_pin.robot.urdf_reader import read_urdf_text
 from wip_pin.robot.urdf_writer import build_urdf
+from wip_pin.robot.urdf_xml import read_urdf_text
 
 
 def add_parser(subparsers) -> None:

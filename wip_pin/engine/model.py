@@ -36,10 +36,9 @@ from wip_pin.robot.urdf_reader import (
     WipStructure,
     inspect_urdf,
     parameters_from_structure,
-    parse_urdf_xml,
-    read_urdf_text,
 )
 from wip_pin.robot.urdf_writer import build_urdf
+from wip_pin.robot.urdf_xml import parse_urdf_xml, read_urdf_text
 
 #: Names of the root joints in the Pinocchio model.
 PLANAR_JOINT = "root_planar"
