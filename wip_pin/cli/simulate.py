@@ -246,12 +246,12 @@ def check_steps(args: argparse.Namespace, scenario: Scenario) -> None:
     if not (isinstance(dt, float) and math.isfinite(dt) and dt > 0.0 and math.isfinite(duration) and duration > 0.0):
         return  # SimulationOptions names the bad value
     if duration / dt > MAX_SAMPLES and dt <= duration:
-        blamed = "--dt" if args.duration is None and args.scenario is None else "--duration"
+        blamed = "--duration" if args.duration is not None else "--dt"  # a scenario's duration is not an option
+        shorter = "" if args.scenario is not None else f"--duration <= {MAX_SAMPLES * dt:g} s at --dt {dt:g} s, or "
         raise StateError(
             blamed,
             args.dt if blamed == "--dt" else duration,
-            f"at most {MAX_SAMPLES} steps: --duration <= {MAX_SAMPLES * dt:g} s at --dt {dt:g} s, "
-            f"or --dt >= {duration / MAX_SAMPLES:g} s for {duration:g} s",
+            f"at most {MAX_SAMPLES} steps: {shorter}--dt >= {duration / MAX_SAMPLES:g} s for {duration:g} s",
         )
 
 
