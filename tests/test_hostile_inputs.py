@@ -91,7 +91,7 @@ def test_hostile_input_fails_closed(case: HostileCase, tmp_path):
             cwd=tmp_path,
         )
     else:
-        with open(_resolve(case.stdout, directory), "w") as stream:
+        with open(_resolve(case.stdout, directory), "a") as stream:  # appending: the file keeps its bytes
             result = run_wip_pin(argv, stream, tmp_path)
     err = result.stderr
     assert result.returncode == case.code, (case.id, result.returncode, err)

@@ -13,7 +13,9 @@ The target must be a regular file, a symbolic link to one (the file it names
 is replaced, the link kept) or a new name. A device, FIFO, socket or
 directory is refused with :class:`~wip_pin.exceptions.OutputError` ("not a
 regular file", as ``sed -i`` says): renaming over ``/dev/null`` or
-``/dev/stdout`` would replace the system's node with a regular file. A file
+``/dev/stdout`` would replace the system's node with a regular file. So is
+a path that leads through /proc (``/dev/stdout`` when standard output is a
+regular file): it names a file a process has open. A file
 replaced keeps its permission bits (and its owner, where the process may set
 it). A hard-linked target is replaced, not written through: its other names
 keep the old content.
@@ -59,6 +61,12 @@ def resolve_output_target(path: str | Path) -> tuple[Path, os.stat_result | None
     name = str(path)
     if len(os.fsencode(path.name)) > NAME_MAX:
         raise OutputError(name, f"file name longer than {NAME_MAX} bytes")
+    if _reaches_through_proc(path):
+        raise OutputError(
+            name,
+            "reaches a process's open file through /proc (as /dev/stdout does): wip_pin never writes through "
+            "such a link; use '-' for standard output where the option takes it, or name the file itself",
+        )
     try:
         info: os.stat_result | None = os.stat(path)  # follows symbolic links
     except FileNotFoundError:
@@ -80,6 +88,26 @@ def resolve_output_target(path: str | Path) -> tuple[Path, os.stat_result | None
     if not directory.is_dir():
         raise OutputError(name, f"directory '{directory}' does not exist")
     return target, info
+
+
+#: Most symbolic links followed when looking for /proc on the way (the kernel's own limit).
+_MAX_LINK_HOPS = 40
+
+
+def _reaches_through_proc(path: Path) -> bool:
+    """Whether ``path`` leads through /proc (``/dev/stdout``, ``/proc/self/fd/1``, ``/dev/fd/1``, a link to one).
+
+    Such a path names a file some process has open: renaming over the file
+    it resolves to would leave that process writing into a deleted file.
+    """
+    current = os.path.abspath(path)
+    for _ in range(_MAX_LINK_HOPS):
+        if current.startswith("/proc/") or os.path.realpath(os.path.dirname(current)).startswith("/proc"):
+            return True
+        if not os.path.islink(current):
+            return False
+        current = os.path.normpath(os.path.join(os.path.dirname(current), os.readlink(current)))
+    return True  # a loop of links: refused too
 
 
 def _temporary_name(directory: Path, target: Path) -> Path:

@@ -120,9 +120,25 @@ HOSTILE_CASES: list[HostileCase] = [
     HostileCase(
         "out_symlink_to_stdout",
         ("params", "--out", "DIR/fake_stdout"),
-        ("fake_stdout", "not a regular file"),
+        ("fake_stdout", "through /proc"),
         make_symlink("fake_stdout", "/proc/self/fd/1"),
         ("DIR/fake_stdout",),
+    ),
+    HostileCase(
+        "out_symlink_to_stdout_redirected_to_a_file",
+        ("params", "--out", "DIR/fake_stdout"),
+        ("fake_stdout", "through /proc"),
+        make_all(make_symlink("fake_stdout", "/proc/self/fd/1"), make_write("captured.txt", b"shell output\n")),
+        ("DIR/fake_stdout", "DIR/captured.txt"),
+        stdout="DIR/captured.txt",
+    ),
+    HostileCase(
+        "out_dev_fd_path",
+        ("urdf", "--out", "/dev/fd/1"),
+        ("/dev/fd/1", "through /proc"),
+        make_write("captured.txt", b"shell output\n"),
+        ("DIR/captured.txt",),
+        stdout="DIR/captured.txt",
     ),
     HostileCase(
         "json_symlink_to_device",
