@@ -277,17 +277,19 @@ def report_rows(markdown):
 
 
 @pytest.mark.parametrize("name", ["paper_case2", "nxtway_gs", "broken"])
-def test_committed_reports_are_current(name, monkeypatch):
+def test_committed_reports_are_current(name, monkeypatch, tmp_path, capsys):
     """Fails when docs/equations/NAME.md is stale: regenerate with
-    `wip-pin check --equations examples/equations/NAME.py --markdown docs/equations/NAME.md` (from the root)."""
-    from wip_pin.equations.report import report_to_markdown
+    `wip-pin check --equations examples/equations/NAME.py --markdown docs/equations/NAME.md` (from the root),
+    the command this test runs."""
+    from wip_pin.cli import main
 
     monkeypatch.chdir(ROOT)
     committed = (ROOT / "docs" / "equations" / f"{name}.md").read_text()
-    report = run_equations_check(
-        load_equation_file(f"examples/equations/{name}.py"), wip_pin.WipParameters.default(), states=2000, seed=0
-    )
-    current = report_to_markdown(report)
+    out = tmp_path / f"{name}.md"
+    code = main(["check", "--equations", f"examples/equations/{name}.py", "--markdown", str(out)])
+    capsys.readouterr()
+    assert code in (0, 1)  # 1: a statement fails (the NXTway-GS yaw equation, the broken file)
+    current = out.read_text()
     assert report_rows(committed) == report_rows(current) and len(report_rows(current)) >= 3
     strip = re.compile(r"\d\.\de[+-]\d\d")  # residual digits may differ by rounding between machines
     assert strip.sub("R", committed) == strip.sub("R", current)

@@ -15,11 +15,14 @@ import wip_pin
 
 PACKAGE = Path(wip_pin.__file__).parent
 
+#: The package's base modules, usable by every layer: errors, bounded input
+#: reads, atomic outputs.
+BASE = ("wip_pin.exceptions", "wip_pin.input_files", "wip_pin.atomic")
 #: What each layer may import from the package, besides itself. The robot
 #: description is below the engine; the engine is below everything else.
 ALLOWED = {
-    "wip_pin.robot": ("wip_pin.exceptions", "wip_pin.atomic"),
-    "wip_pin.engine": ("wip_pin.robot", "wip_pin.exceptions"),
+    "wip_pin.robot": BASE,
+    "wip_pin.engine": ("wip_pin.robot", *BASE),
 }
 #: Layers the engine must never import.
 ABOVE_THE_ENGINE = ("wip_pin.paper", "wip_pin.simulation", "wip_pin.viewer", "wip_pin.cli", "wip_pin.bench")

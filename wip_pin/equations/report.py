@@ -34,6 +34,7 @@ from pathlib import Path
 from wip_pin.equations.check import EquationsReport, StatementResult
 from wip_pin.equations.readings import ALL_EQUATION_READINGS, FIELDS, describe
 from wip_pin.paper.entry import HOLDS_TOLERANCE
+from wip_pin.paper.report import robot_description
 from wip_pin.version import __version__
 
 SCHEMA_VERSION = 1
@@ -227,10 +228,19 @@ perturbed one; the corrected form is then printed and its residual given.
 
 
 def _parameters_table(report: EquationsReport) -> list[str]:
-    lines = [f"Robot: `{report.robot_source}`", "", "| parameter | value |", "|---|---|"]
+    lines = [f"Robot: {robot_description(report.robot_source, report.robot)}", "", "| parameter | value |", "|---|---|"]
     for name, value in report.robot.to_dict().items():
-        lines.append(f"| `{name}` | {value} |")
+        lines.append(f"| `{name}` | {_decimal_text(value)} |")
     return lines + [""]
+
+
+def _decimal_text(value: object) -> str:
+    """A parameter as written in a TOML file: 15 significant digits, so that 0.00445 is not 0.004450000000000001."""
+    if isinstance(value, float):
+        return f"{value:.15g}"
+    if isinstance(value, (list, tuple)):
+        return "[" + ", ".join(_decimal_text(v) for v in value) + "]"
+    return str(value)
 
 
 def _anchor(ident: str) -> str:

@@ -120,7 +120,7 @@ def _findings_markdown(report: CheckReport) -> list[str]:
 
 
 def _parameters_table(report: CheckReport) -> str:
-    source = robot_description(report)
+    source = robot_description(report.robot_source, report.robot)
     if report.robot is None:
         return f"Robot: {source} (not expressible as WipParameters: {report.not_evaluable_reason}).\n"
     lines = ["| parameter | symbol | value | units |", "|---|---|---|---|"]

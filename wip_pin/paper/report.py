@@ -97,11 +97,11 @@ def describe_readings(readings: list[Reading]) -> str:
     return "; ".join(parts)
 
 
-def robot_description(report: CheckReport) -> str:
+def robot_description(robot_source: str, robot: WipParameters | None) -> str:
     """Where the robot came from, in words: a file, or parameters given in Python (the default robot named)."""
-    if report.robot_source != "<WipParameters>":
-        return f"`{report.robot_source}`"
-    if report.robot == WipParameters.default():
+    if robot_source != "<WipParameters>":
+        return f"`{robot_source}`"
+    if robot == WipParameters.default():
         return "the default robot (`WipParameters.default()`, written by `wip-pin params`)"
     return "parameters given in Python (`WipParameters`)"
 

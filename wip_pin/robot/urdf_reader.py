@@ -12,7 +12,9 @@ A URDF is a WIP this tool can model when:
   two wheel centres lie on one line along the body y axis (the axle);
 * every wheel and the body have positive mass, every inertia is a rigid
   body's (principal moments >= 0, each at most the sum of the other two),
-  a ``revolute`` wheel joint has the ``<limit>`` URDF requires, and every
+  a ``revolute`` wheel joint has the ``<limit>`` URDF requires with limits
+  that cannot bind (beyond +-1e9 rad: joint limits are not modelled), no
+  joint has ``<mimic>``, each wheel cylinder is centred on its axle, and every
   mesh file exists.
 
 The axle midpoint need not be the body frame origin: :func:`inspect_urdf`
@@ -25,9 +27,7 @@ the axle, diagonal inertias, identical wheels) and raises
 
 from __future__ import annotations
 
-import io
 import math
-import xml.etree.ElementTree as ET
 from dataclasses import dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING
@@ -35,7 +35,8 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from wip_pin.exceptions import NotExpressibleError, ParameterError, UrdfError
-from wip_pin.robot.parameters import WipParameters, check_parameter_values
+from wip_pin.robot.parameters import MAGNITUDE_LIMIT, WipParameters, check_parameter_values
+from wip_pin.robot.urdf_xml import describe_source, load_yourdfpy, parse_urdf_xml
 
 if TYPE_CHECKING:
     import yourdfpy
@@ -56,6 +57,12 @@ INERTIA_RELATIVE_TOLERANCE = 1e-9
 #: digits, whose rounding can cross the bound by a few 1e-6; a real error
 #: (a sign, a swapped digit) crosses it by far more.
 PHYSICAL_INERTIA_SLACK = 1e-5
+
+
+#: Joint limits of a revolute wheel at or beyond which they cannot bind in
+#: any run [rad] (10^6 steps at any wheel speed turn a wheel far less). wip_pin
+#: models no joint limits, so narrower ones would be silently dropped.
+UNBOUNDED_WHEEL_ANGLE = 1e9
 
 
 @dataclass(frozen=True)
@@ -115,6 +122,9 @@ class WipStructure:
             [m] (N x 3; empty when the body has only meshes or none). Used to
             tell when the tilted body would reach the ground.
         mesh_files: Every mesh file the URDF references, resolved.
+        link_names: Every link, in file order.
+        fixed_joint_names: Every fixed joint, in file order.
+        total_mass: Sum of every link's mass [kg].
     """
 
     robot_name: str
@@ -125,6 +135,9 @@ class WipStructure:
     body: RigidInertia
     body_outline: np.ndarray
     mesh_files: tuple[str, ...]
+    link_names: tuple[str, ...] = ()
+    fixed_joint_names: tuple[str, ...] = ()
+    total_mass: float = 0.0
 
     @property
     def wheel_radius(self) -> float:
@@ -137,64 +150,6 @@ class WipStructure:
         return float(self.left.center[1] - self.right.center[1])
 
 
-def read_urdf_bytes(path: str | Path) -> bytes:
-    """The bytes of a URDF file.
-
-    Raises:
-        UrdfError: When the file is missing, a directory or unreadable.
-    """
-    path = Path(path)
-    try:
-        return path.read_bytes()
-    except FileNotFoundError:
-        raise UrdfError(str(path), "no such URDF file") from None
-    except IsADirectoryError:
-        raise UrdfError(str(path), "is a directory, expected a URDF file") from None
-    except OSError as exc:
-        raise UrdfError(str(path), f"cannot read: {exc.strerror}") from None
-
-
-def read_urdf_text(path: str | Path) -> str:
-    """The text of a URDF file (UTF-8).
-
-    Raises:
-        UrdfError: When the file is missing, a directory, unreadable or not UTF-8.
-    """
-    try:
-        return read_urdf_bytes(path).decode("utf-8")
-    except UnicodeDecodeError as exc:
-        raise UrdfError(str(path), f"cannot read as UTF-8 text: {exc}") from None
-
-
-def _describe(source: str | Path) -> tuple[str, bytes, Path | None]:
-    """Return (label for messages, URDF bytes, directory for relative files)."""
-    if isinstance(source, Path) or ("<" not in source):
-        path = Path(source)
-        return str(path), read_urdf_bytes(path), path.resolve().parent
-    return "<URDF text>", source.encode("utf-8"), None
-
-
-def _parse_xml(label: str, data: bytes) -> ET.Element:
-    try:
-        root = ET.fromstring(data)
-    except ET.ParseError as exc:
-        raise UrdfError(label, f"malformed XML ({exc})") from None
-    if root.tag != "robot":
-        raise UrdfError(label, f"not a URDF: root element is <{root.tag}>, expected <robot>")
-    if not root.get("name"):
-        raise UrdfError(label, "not a URDF: <robot> has no name attribute")
-    return root
-
-
-def _load_yourdfpy(label: str, data: bytes) -> yourdfpy.URDF:
-    import yourdfpy  # it imports trimesh, slow to load: only when a URDF is read
-
-    try:
-        return yourdfpy.URDF.load(io.BytesIO(data), build_scene_graph=False, load_meshes=False)
-    except Exception as exc:  # yourdfpy raises KeyError, ValueError, TypeError... on bad URDF
-        raise UrdfError(label, f"invalid URDF ({type(exc).__name__}: {exc})") from None
-
-
 def _origin(matrix: np.ndarray | None) -> np.ndarray:
     return np.eye(4) if matrix is None else np.asarray(matrix, dtype=float)
 
@@ -204,12 +159,20 @@ def _link_inertia(label: str, link: yourdfpy.urdf.Link, to_ref: np.ndarray) -> R
     if inertial is None or inertial.mass is None:
         return None
     mass = float(inertial.mass)
-    if not math.isfinite(mass) or mass < 0.0:
-        raise UrdfError(label, f"link '{link.name}' has mass {mass!r}: expected a finite number >= 0")
+    if not math.isfinite(mass) or mass < 0.0 or mass > MAGNITUDE_LIMIT:
+        raise UrdfError(
+            label, f"link '{link.name}' has mass {mass!r}: expected a finite number >= 0 and <= {MAGNITUDE_LIMIT:g}"
+        )
     frame = to_ref @ _origin(inertial.origin)
     local = np.zeros((3, 3)) if inertial.inertia is None else np.asarray(inertial.inertia, dtype=float)
     if not np.all(np.isfinite(local)):
         raise UrdfError(label, f"link '{link.name}' has a non-finite inertia")
+    if np.max(np.abs(local)) > MAGNITUDE_LIMIT:
+        raise UrdfError(
+            label,
+            f"link '{link.name}' has an inertia of {np.max(np.abs(local)):g} kg m^2: expected at most "
+            f"{MAGNITUDE_LIMIT:g} (check its units)",
+        )
     if mass > 0.0:
         _check_physical_inertia(label, link.name, local)
     rotation = frame[:3, :3]
@@ -275,7 +238,8 @@ def _resolve_mesh(filename: str, base_dir: Path | None, package_dirs: list[Path]
     candidate = Path(filename)
     if candidate.is_absolute():
         return [candidate]
-    return [(base_dir or Path.cwd()) / candidate]
+    # the URDF's directory first, then the package directories (as Pinocchio searches them)
+    return [(base_dir or Path.cwd()) / candidate, *(d / candidate for d in package_dirs)]
 
 
 def _check_meshes(
@@ -297,7 +261,8 @@ def _check_meshes(
                 raise UrdfError(
                     label,
                     f"link '{link.name}' references mesh '{mesh.filename}', which does not exist "
-                    f"({where}; pass package_dirs for package:// paths)",
+                    f"({where}; for package:// paths give the directory holding the package: --package-dir DIR on "
+                    "the command line, package_dirs in the API)",
                 )
             found.append(str(existing[0]))
     return tuple(found)
@@ -342,9 +307,22 @@ def _wheel_radius(label: str, joint_name: str, links: dict, group: dict[str, np.
                 frame = to_joint @ _origin(element.origin)
                 cylinder_axis = frame[:3, 2]
                 if abs(abs(cylinder_axis @ axis) - 1.0) < GEOMETRY_TOLERANCE:
+                    centre = frame[:3, 3]
+                    off_axis = centre - (centre @ axis) * axis
+                    if np.linalg.norm(off_axis) > GEOMETRY_TOLERANCE:
+                        raise UrdfError(
+                            label,
+                            f"wheel '{link_name}': its cylinder's axis is {np.linalg.norm(off_axis):.6g} m off the "
+                            f"joint axis of '{joint_name}' (an eccentric wheel): this tool models wheels turning "
+                            "about their own axle",
+                        )
                     radius = float(geometry.cylinder.radius)
-                    if not (math.isfinite(radius) and radius > 0.0):
-                        raise UrdfError(label, f"wheel '{link_name}' has cylinder radius {radius!r}: expected > 0")
+                    if not (math.isfinite(radius) and 0.0 < radius <= MAGNITUDE_LIMIT):
+                        raise UrdfError(
+                            label,
+                            f"wheel '{link_name}' has cylinder radius {radius!r}: expected > 0 and "
+                            f"<= {MAGNITUDE_LIMIT:g} m",
+                        )
                     return radius
     raise UrdfError(
         label,
@@ -354,7 +332,7 @@ def _wheel_radius(label: str, joint_name: str, links: dict, group: dict[str, np.
 
 
 def inspect_urdf(
-    source: str | Path,
+    source: str | Path | bytes,
     package_dirs: list[str | Path] | None = None,
     *,
     label: str | None = None,
@@ -363,7 +341,8 @@ def inspect_urdf(
     """Find the body and the two wheels of a WIP URDF.
 
     Args:
-        source: Path to a URDF file, or URDF text (anything containing ``<``).
+        source: Path to a URDF file, URDF text (a str containing ``<``), or
+            URDF bytes (always content, never a path).
         package_dirs: Directories searched for ``package://`` mesh paths.
         label: Name used in error messages (default: the path, or
             ``<URDF text>``).
@@ -378,11 +357,10 @@ def inspect_urdf(
             this tool can model; the message says what was found and what
             is needed.
     """
-    described, data, file_dir = _describe(source)
+    described, data, file_dir = describe_source(source)
     label = label or described
     base_dir = base_dir or file_dir
-    _parse_xml(label, data)
-    urdf = _load_yourdfpy(label, data)
+    urdf = load_yourdfpy(label, parse_urdf_xml(label, data))
     robot = urdf.robot
     links = {link.name: link for link in robot.links}
     if not links:
@@ -400,6 +378,13 @@ def inspect_urdf(
         raise UrdfError(label, f"expected one root link (the body), found {len(roots)}: {', '.join(roots) or 'none'}")
     body_link = roots[0]
 
+    for joint in robot.joints:
+        if joint.mimic is not None:
+            raise UrdfError(
+                label,
+                f"joint '{joint.name}' has <mimic> (it copies joint '{joint.mimic.joint}'): this tool models "
+                "no coupled joints, and would drop the coupling",
+            )
     movable = [j for j in robot.joints if j.type != "fixed"]
     for joint in movable:
         if joint.type not in ("continuous", "revolute"):
@@ -414,6 +399,18 @@ def inspect_urdf(
                 label,
                 f"revolute joint '{joint.name}' has no <limit> with effort and velocity, which URDF requires: "
                 "add <limit lower=... upper=... effort=... velocity=.../> or make it 'continuous'",
+            )
+        if joint.type == "revolute" and not (
+            limit.lower is not None
+            and limit.upper is not None
+            and limit.lower <= -UNBOUNDED_WHEEL_ANGLE
+            and limit.upper >= UNBOUNDED_WHEEL_ANGLE
+        ):
+            raise UrdfError(
+                label,
+                f"revolute wheel joint '{joint.name}' has limits [{limit.lower}, {limit.upper}] rad: this tool "
+                "models no joint limits (a wheel turns freely) and would drop them; make it 'continuous', or give "
+                f"limits beyond +-{UNBOUNDED_WHEEL_ANGLE:g} rad",
             )
     if len(movable) != 2:
         names = ", ".join(f"'{j.name}'" for j in movable) or "none"
@@ -497,6 +494,9 @@ def inspect_urdf(
         body=body,
         body_outline=_outline_points(links, body_group),
         mesh_files=meshes,
+        link_names=tuple(links),
+        fixed_joint_names=tuple(j.name for j in robot.joints if j.type == "fixed"),
+        total_mass=float(sum(float(link.inertial.mass or 0.0) for link in robot.links if link.inertial is not None)),
     )
 
 

@@ -14,7 +14,6 @@ and the HTML export need (``draw``, ``show_frame``, ``animation``,
 from __future__ import annotations
 
 import math
-import zipfile
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -24,6 +23,7 @@ import pinocchio as pin
 from pinocchio.visualize import MeshcatVisualizer
 
 from wip_pin.exceptions import TrajectoryFileError, UrdfError
+from wip_pin.simulation.trajectory import read_npz_arrays
 from wip_pin.viewer.framing import Framing, camera_position_property, compute_framing
 from wip_pin.viewer.scene import BACKGROUND, COLOURS, GRID_CELLS, GRID_SIZE, GROUND, ROBOT_ROOT, robot_node_path
 from wip_pin.viewer.tracks import NodeTrack, build_animation, continuous_quaternions
@@ -62,43 +62,39 @@ class RollingRunFile:
         return float(self.t[-1] - self.t[0])
 
 
-def _open_archive(path: str | Path):
-    """``np.load`` of ``path`` when it is an ``.npz`` archive, else None (an ``.npy`` array, whatever its name)."""
-    loaded = np.load(path, allow_pickle=False)
-    return loaded if isinstance(loaded, np.lib.npyio.NpzFile) else None
-
-
 def is_rolling_run(path: str | Path) -> bool:
-    """Whether ``path`` is an ``.npz`` holding a rolling run's keys (False for anything else, unreadable included)."""
+    """Whether ``path`` is an ``.npz`` holding a rolling run's keys (False for anything else, unreadable included).
+
+    The file is read as every trajectory is (:func:`read_npz_arrays`: a regular file, sizes checked before
+    anything is decompressed), so that a device, a FIFO or a zip bomb is refused here too.
+    """
     try:
-        archive = _open_archive(path)
-    except (OSError, ValueError, EOFError, zipfile.BadZipFile):
+        arrays = read_npz_arrays(path)
+    except TrajectoryFileError:
         return False
-    if archive is None:
-        return False
-    with archive:
-        return all(key in archive.files for key in ROLLING_RUN_KEYS)
+    return all(key in arrays for key in ROLLING_RUN_KEYS)
 
 
 def load_rolling_run(path: str | Path) -> RollingRunFile:
     """Read a rolling run file (see the module docstring).
 
     Raises:
-        TrajectoryFileError: A missing key, inconsistent sizes, non-finite values or an unknown root.
+        TrajectoryFileError: An unreadable or oversized file, a missing key, inconsistent sizes, non-finite
+            values or an unknown root.
     """
     name = str(path)
+    arrays = read_npz_arrays(path)
+    missing = [key for key in ROLLING_RUN_KEYS if key not in arrays]
+    if missing:
+        raise TrajectoryFileError(name, f"not a rolling run: missing {', '.join(missing)}")
+    urdf_entry, root_entry = arrays["urdf"], arrays["root"]
+    if urdf_entry.shape != () or urdf_entry.dtype.kind != "U" or root_entry.shape != () or root_entry.dtype.kind != "U":
+        raise TrajectoryFileError(name, "entries 'urdf' and 'root' must each be one text")
     try:
-        archive = _open_archive(path)
-        if archive is None:
-            raise TrajectoryFileError(name, "not a rolling run: a single array, not an .npz archive")
-        with archive:
-            missing = [key for key in ROLLING_RUN_KEYS if key not in archive.files]
-            if missing:
-                raise TrajectoryFileError(name, f"not a rolling run: missing {', '.join(missing)}")
-            t, q = np.asarray(archive["t"], dtype=float), np.asarray(archive["q"], dtype=float)
-            urdf, root = str(archive["urdf"]), str(archive["root"])
-    except (OSError, ValueError, EOFError, zipfile.BadZipFile) as exc:
-        raise TrajectoryFileError(name, f"cannot read as a NumPy .npz archive ({exc})") from None
+        t, q = np.asarray(arrays["t"], dtype=float), np.asarray(arrays["q"], dtype=float)
+    except (TypeError, ValueError) as exc:
+        raise TrajectoryFileError(name, f"entries 't' and 'q' must be numbers ({exc})") from None
+    urdf, root = str(urdf_entry), str(root_entry)
     if root not in ROOT_JOINTS:
         raise TrajectoryFileError(name, f"root '{root}': expected one of {', '.join(ROOT_JOINTS)}")
     if t.ndim != 1 or q.ndim != 2 or len(t) != len(q) or len(t) < 1:
