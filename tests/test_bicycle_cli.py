@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import os
 
 import numpy as np
 import pytest
@@ -121,3 +122,11 @@ def test_write_params_round_trips_and_never_overwrites_the_input(tmp_path, capsy
     assert main(["bicycle", "--params", str(written), "--write-params", str(written)]) == 2
     assert "is an input" in _one_line_error(capsys)
     assert written.read_text() == before
+
+
+def test_parameter_file_that_is_not_a_regular_file_exits_2(tmp_path, capsys):
+    fifo = tmp_path / "bike.toml"
+    os.mkfifo(fifo)  # no writer: an unbounded read would hang
+    assert main(["bicycle", "--params", str(fifo)]) == 2
+    line = _one_line_error(capsys)
+    assert "bike.toml" in line and "regular file" in line

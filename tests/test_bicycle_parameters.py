@@ -108,7 +108,7 @@ def test_urdf_file_round_trip_and_errors(tmp_path):
     assert read_whipple_parameters(path) == params
     with pytest.raises(UrdfError, match="no such URDF"):
         read_whipple_parameters(tmp_path / "none.urdf")
-    with pytest.raises(UrdfError, match="not valid XML"):
+    with pytest.raises(UrdfError, match="malformed XML"):
         read_whipple_parameters("<robot")
     with pytest.raises(UrdfError, match="no link 'rear_frame'"):
         read_whipple_parameters('<robot name="x"/>')

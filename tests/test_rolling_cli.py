@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import json
 import math
+import os
 from pathlib import Path
 
 import numpy as np
@@ -71,7 +72,7 @@ def test_cart_on_a_free_flyer_is_a_wip(capsys):
 @pytest.mark.parametrize(
     ("arguments", "needles"),
     [
-        (["--urdf", "no_such_file.urdf"], ["no_such_file.urdf", "cannot read"]),
+        (["--urdf", "no_such_file.urdf"], ["no_such_file.urdf", "no such URDF file"]),
         (["--urdf", str(ROBOTS / "cart_without_cylinders.urdf")], ["no wheel found", "no link has a cylinder"]),
         (
             ["--urdf", str(ROBOTS / "cart_without_cylinders.urdf"), "--wheels", "left_wheel_joint"],
@@ -135,3 +136,18 @@ def test_wheels_named_with_their_radius_need_no_cylinder(capsys):
             full, data_full, pin.integrate(full.model, pin.neutral(full.model), 0.3 * rng.normal(size=full.model.nv))
         )
         assert np.max(np.abs(constraint_matrix(bare, data_bare, q) - constraint_matrix(full, data_full, q))) < 1e-14
+
+
+def test_hostile_urdf_files_are_refused_before_any_parse(tmp_path, capsys):
+    """The rolling engine reads a URDF as every reader does: a regular file of bounded size, parsed strictly."""
+    fifo = tmp_path / "robot.urdf"
+    os.mkfifo(fifo)  # a FIFO with no writer: an unbounded read would hang here
+    assert main(["rolling", "--urdf", str(fifo)]) == 2
+    _one_line_error(capsys, "robot.urdf", "a FIFO", "regular file")
+    bomb = tmp_path / "entities.urdf"
+    text = (ROBOTS / "cart.urdf").read_text()
+    bomb.write_text('<?xml version="1.0"?>\n<!DOCTYPE robot [<!ENTITY a "aaaaaaaaaa">]>\n' + text.split("?>", 1)[-1])
+    before = bomb.read_bytes()
+    assert main(["rolling", "--urdf", str(bomb)]) == 2
+    _one_line_error(capsys, "entities.urdf", "DOCTYPE")
+    assert bomb.read_bytes() == before

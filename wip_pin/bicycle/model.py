@@ -34,6 +34,7 @@ from wip_pin.engine.rolling import (
     load_rolling_model,
 )
 from wip_pin.exceptions import StateError
+from wip_pin.robot.urdf_xml import read_urdf_text
 
 #: Largest front contact height accepted from the pitch solve [m]: Brent's
 #: method stops at a few ulps of the pitch (~1e-16 rad), i.e. ~1e-16 m.
@@ -218,7 +219,7 @@ def load_whipple(source: WhippleParameters | str | Path | None = None) -> Whippl
         if isinstance(source, str) and "<robot" not in source:
             source = Path(source)
         params = read_whipple_parameters(source)
-        urdf = source.read_text(encoding="utf-8") if isinstance(source, Path) else source
+        urdf = read_urdf_text(source) if isinstance(source, Path) else source
     rolling = load_rolling_model(urdf, wheels="auto", root="free-flyer", gravity=params.g)
     model = rolling.model
 

@@ -21,6 +21,7 @@ import numpy as np
 
 from wip_pin.atomic import write_text_atomic
 from wip_pin.exceptions import ParameterError, ParameterFileError
+from wip_pin.input_files import PARAMETER_SIZE_LIMIT, read_regular_file
 
 #: Relative slack allowed in the triangle inequality of principal inertias
 #: [-]: a thin disc sits exactly on the bound (I_yy = 2 I_xx), and values
@@ -285,13 +286,12 @@ def load_whipple_parameters(path: str | Path) -> WhippleParameters:
         ParameterError: When a field is missing, unknown or invalid.
     """
     path = Path(path)
+    data = read_regular_file(
+        path, PARAMETER_SIZE_LIMIT, "a TOML parameter file", ParameterFileError, "no such parameter file"
+    )
     try:
-        text = path.read_bytes().decode("utf-8")
-    except FileNotFoundError:
-        raise ParameterFileError(str(path), "no such parameter file") from None
-    except IsADirectoryError:
-        raise ParameterFileError(str(path), "is a directory, expected a TOML parameter file") from None
-    except (OSError, UnicodeDecodeError) as exc:
+        text = data.decode("utf-8")
+    except UnicodeDecodeError as exc:
         raise ParameterFileError(str(path), f"cannot read as UTF-8 text: {exc}") from None
     try:
         values = tomllib.loads(text)

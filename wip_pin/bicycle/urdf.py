@@ -36,12 +36,14 @@ lambda to the last bit.
 from __future__ import annotations
 
 import math
-import xml.etree.ElementTree as ET
 from collections.abc import Callable
 from pathlib import Path
 
+from lxml import etree
+
 from wip_pin.bicycle.parameters import WhippleParameters, check_whipple_values
 from wip_pin.exceptions import UrdfError
+from wip_pin.robot.urdf_xml import parse_urdf_xml, read_urdf_text
 
 REAR_FRAME_LINK = "rear_frame"
 REAR_WHEEL_LINK = "rear_wheel"
@@ -203,7 +205,7 @@ def build_whipple_urdf(params: WhippleParameters) -> str:
     return "".join(parts)
 
 
-def _floats(element: ET.Element | None, attribute: str, count: int, source: str, where: str) -> list[float]:
+def _floats(element: etree._Element | None, attribute: str, count: int, source: str, where: str) -> list[float]:
     if element is None or element.get(attribute) is None:
         raise UrdfError(source, f"{where}: missing '{attribute}' (expected a URDF from build_whipple_urdf)")
     try:
@@ -215,7 +217,7 @@ def _floats(element: ET.Element | None, attribute: str, count: int, source: str,
     return values
 
 
-def _link_inertial(root: ET.Element, name: str, source: str) -> tuple[float, list[float], dict[str, float]]:
+def _link_inertial(root: etree._Element, name: str, source: str) -> tuple[float, list[float], dict[str, float]]:
     link = root.find(f"link[@name='{name}']")
     if link is None:
         raise UrdfError(
@@ -240,7 +242,9 @@ def _link_inertial(root: ET.Element, name: str, source: str) -> tuple[float, lis
     return mass, xyz, inertia
 
 
-def _joint_origin(root: ET.Element, name: str, parent: str, child: str, source: str) -> tuple[list[float], list[float]]:
+def _joint_origin(
+    root: etree._Element, name: str, parent: str, child: str, source: str
+) -> tuple[list[float], list[float]]:
     joint = root.find(f"joint[@name='{name}']")
     if joint is None:
         raise UrdfError(source, f"no joint '{name}' (expected a URDF from build_whipple_urdf)")
@@ -257,7 +261,7 @@ def _joint_origin(root: ET.Element, name: str, parent: str, child: str, source: 
     return xyz, _floats(joint.find("axis"), "xyz", 3, source, where)
 
 
-def _wheel_radius(root: ET.Element, name: str, source: str) -> float:
+def _wheel_radius(root: etree._Element, name: str, source: str) -> float:
     cylinder = root.find(f"link[@name='{name}']/collision/geometry/cylinder")
     if cylinder is None:
         cylinder = root.find(f"link[@name='{name}']/visual/geometry/cylinder")
@@ -280,19 +284,10 @@ def read_whipple_parameters(urdf: str | Path, gravity: float = 9.81) -> WhippleP
         ParameterError: When the values read are not a valid bicycle.
     """
     if isinstance(urdf, Path):
-        source = str(urdf)
-        try:
-            text = urdf.read_text(encoding="utf-8")
-        except FileNotFoundError:
-            raise UrdfError(source, "no such URDF file") from None
-        except (OSError, UnicodeDecodeError) as exc:
-            raise UrdfError(source, f"cannot read as UTF-8 text: {exc}") from None
+        source, text = str(urdf), read_urdf_text(urdf)  # a regular file of bounded size, UTF-8
     else:
         source, text = "URDF text", urdf
-    try:
-        root = ET.fromstring(text)
-    except ET.ParseError as exc:
-        raise UrdfError(source, f"not valid XML ({exc})") from None
+    root = parse_urdf_xml(source, text.encode("utf-8"))  # the strict parse every URDF reader shares
     m_B, com_B, i_B = _link_inertial(root, REAR_FRAME_LINK, source)
     m_R, com_R, i_R = _link_inertial(root, REAR_WHEEL_LINK, source)
     m_H, com_H, i_H = _link_inertial(root, FRONT_FRAME_LINK, source)

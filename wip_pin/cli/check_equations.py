@@ -9,6 +9,11 @@ from wip_pin.cli.common import check_output_targets, load_robot, write_text_outp
 from wip_pin.exceptions import StateError
 from wip_pin.progress import ProgressBar
 
+#: Most states an equation file is checked at [-]: its statements are evaluated over all the
+#: states at once (no streaming, unlike the paper's check), at about 17 kB of memory per state
+#: (docs/performance.md), so this keeps a run under about 1 GB.
+MAX_EQUATION_STATES = 50_000
+
 #: Options of ``wip-pin check`` that belong to the paper's check only.
 PAPER_ONLY_OPTIONS = ("only",)
 
@@ -26,6 +31,8 @@ def run_equations(args: argparse.Namespace) -> int:
                 f"--{option}", getattr(args, option), "no --only with --equations (it names paper entries)"
             )
     check_sizes(args.states, args.seed)
+    if args.states > MAX_EQUATION_STATES:
+        raise StateError("--states", args.states, f"at most {MAX_EQUATION_STATES} with --equations (held at once)")
     args.check = args.equations  # an input: never overwritten by --json / --markdown
     check_output_targets(args, {"--json": args.json, "--markdown": args.markdown})
     wip = load_robot(args)

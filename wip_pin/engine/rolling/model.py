@@ -31,6 +31,7 @@ from wip_pin.engine.rolling.wheels import (
     read_cylinders,
 )
 from wip_pin.exceptions import ChoiceError, ConstraintError, UrdfError
+from wip_pin.robot.urdf_xml import read_urdf_text
 
 #: Relative distance of a row to the span of the rows kept before it below
 #: which it counts as dependent [-]: dependent rows agree to rounding
@@ -252,10 +253,7 @@ def _read_source(source: object) -> tuple[str | None, pin.Model | None, str]:
         return None, source, "model"
     if isinstance(source, Path) or (isinstance(source, str) and "<robot" not in source):
         path = Path(source)
-        try:
-            return path.read_text(encoding="utf-8"), None, str(path)
-        except (OSError, UnicodeDecodeError) as exc:
-            raise UrdfError(str(path), f"cannot read: {exc.__class__.__name__}: {exc}") from None
+        return read_urdf_text(path), None, str(path)  # a regular file of bounded size, UTF-8
     return str(source), None, "URDF text"
 
 

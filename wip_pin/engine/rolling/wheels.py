@@ -15,13 +15,14 @@ taken (:class:`WheelReport`).
 from __future__ import annotations
 
 import math
-import xml.etree.ElementTree as ET
 from dataclasses import dataclass, field
 
 import numpy as np
 import pinocchio as pin
+from lxml import etree
 
 from wip_pin.exceptions import ConstraintError, UrdfError
+from wip_pin.robot.urdf_xml import parse_urdf_xml
 
 #: Largest |sin| of the angle between a cylinder's axis and its joint's axis
 #: for the joint to turn the cylinder about its own axis [-]: URDF angles are
@@ -114,10 +115,7 @@ def read_cylinders(urdf_text: str, source: str = "URDF") -> dict[str, _Cylinder]
     Raises:
         UrdfError: When the text is not XML, or a cylinder has no valid radius.
     """
-    try:
-        root = ET.fromstring(urdf_text)
-    except ET.ParseError as exc:
-        raise UrdfError(source, f"not valid XML ({exc})") from None
+    root = parse_urdf_xml(source, urdf_text.encode("utf-8"))  # the strict parse every URDF reader shares
     cylinders: dict[str, _Cylinder] = {}
     for link in root.findall("link"):
         name = link.get("name", "")
@@ -129,7 +127,7 @@ def read_cylinders(urdf_text: str, source: str = "URDF") -> dict[str, _Cylinder]
     return cylinders
 
 
-def _first_cylinder(link: ET.Element, kind: str, name: str, source: str) -> _Cylinder | None:
+def _first_cylinder(link: etree._Element, kind: str, name: str, source: str) -> _Cylinder | None:
     for element in link.findall(kind):
         cylinder = element.find("geometry/cylinder")
         if cylinder is None:
