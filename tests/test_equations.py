@@ -476,7 +476,7 @@ def test_too_many_states_for_an_equation_file_is_a_one_line_error(capsys):
     from wip_pin.cli import main
     from wip_pin.cli.check_equations import MAX_EQUATION_STATES
 
-    code = main(["check", "--equations", str(ROOT / "examples/equations/paper_case2.py"), "--states", "100000000"])
+    code = main(["check", "--equations", str(ROOT / "examples/equations/paper_case2.py"), "--states", "1000000"])
     err = capsys.readouterr().err.strip().splitlines()
     assert code == 2 and len(err) == 1, err
     assert "'--states'" in err[0] and str(MAX_EQUATION_STATES) in err[0]
