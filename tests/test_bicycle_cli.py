@@ -130,3 +130,11 @@ def test_parameter_file_that_is_not_a_regular_file_exits_2(tmp_path, capsys):
     assert main(["bicycle", "--params", str(fifo)]) == 2
     line = _one_line_error(capsys)
     assert "bike.toml" in line and "regular file" in line
+
+
+def test_parameter_file_nested_too_deeply_exits_2(tmp_path, capsys):
+    path = tmp_path / "deep.toml"
+    path.write_text("w = " + "[" * 100_000 + "]" * 100_000 + "\n")
+    assert main(["bicycle", "--params", str(path)]) == 2
+    line = _one_line_error(capsys)
+    assert "deep.toml" in line and "nested too deeply" in line

@@ -12,7 +12,6 @@ B, the front frame (fork and handlebar) H, the front wheel F.
 from __future__ import annotations
 
 import math
-import tomllib
 from dataclasses import dataclass, fields
 from pathlib import Path
 from typing import Any
@@ -20,8 +19,8 @@ from typing import Any
 import numpy as np
 
 from wip_pin.atomic import write_text_atomic
-from wip_pin.exceptions import ParameterError, ParameterFileError
-from wip_pin.input_files import PARAMETER_SIZE_LIMIT, read_regular_file
+from wip_pin.exceptions import ParameterError
+from wip_pin.robot.parameters import read_parameter_toml
 
 #: Relative slack allowed in the triangle inequality of principal inertias
 #: [-]: a thin disc sits exactly on the bound (I_yy = 2 I_xx), and values
@@ -285,19 +284,7 @@ def load_whipple_parameters(path: str | Path) -> WhippleParameters:
         ParameterFileError: When the file is missing, unreadable or not TOML.
         ParameterError: When a field is missing, unknown or invalid.
     """
-    path = Path(path)
-    data = read_regular_file(
-        path, PARAMETER_SIZE_LIMIT, "a TOML parameter file", ParameterFileError, "no such parameter file"
-    )
-    try:
-        text = data.decode("utf-8")
-    except UnicodeDecodeError as exc:
-        raise ParameterFileError(str(path), f"cannot read as UTF-8 text: {exc}") from None
-    try:
-        values = tomllib.loads(text)
-    except tomllib.TOMLDecodeError as exc:
-        raise ParameterFileError(str(path), f"not valid TOML ({exc})") from None
-    return WhippleParameters.from_dict(values, source=str(path))
+    return WhippleParameters.from_dict(read_parameter_toml(path), source=str(path))
 
 
 def save_whipple_parameters(params: WhippleParameters, path: str | Path) -> None:

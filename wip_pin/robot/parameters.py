@@ -318,6 +318,16 @@ def load_parameters(path: str | Path) -> WipParameters:
         ParameterFileError: When the file is missing, unreadable or not TOML.
         ParameterError: When a field is missing, unknown or invalid.
     """
+    return WipParameters.from_dict(read_parameter_toml(path), source=str(path))
+
+
+def read_parameter_toml(path: str | Path) -> dict[str, Any]:
+    """The table of a TOML parameter file: a regular file of at most :data:`PARAMETER_SIZE_LIMIT` bytes, UTF-8.
+
+    Raises:
+        ParameterFileError: When the file is missing, not a regular file, too large, not UTF-8, not TOML,
+            nested too deeply, or holds an integer too long to convert.
+    """
     path = Path(path)
     data = read_regular_file(
         path, PARAMETER_SIZE_LIMIT, "a TOML parameter file", ParameterFileError, "no such parameter file"
@@ -334,7 +344,7 @@ def load_parameters(path: str | Path) -> WipParameters:
         raise ParameterFileError(str(path), "not valid TOML for parameters (nested too deeply)") from None
     except ValueError as exc:  # an integer of more digits than Python converts
         raise ParameterFileError(str(path), f"not valid TOML for parameters ({exc})") from None
-    return WipParameters.from_dict(values, source=str(path))
+    return values
 
 
 def save_parameters(params: WipParameters, path: str | Path) -> None:
