@@ -136,7 +136,8 @@ def test_broken_file_reports_every_kind_of_error(capsys):
         assert text in result.error.message, (line, result.error.message)
     # the file's own frames only, with the file's name as given
     trace = by_line[line_of("math.sin(tilt)")].error.traceback
-    assert "yaw_inertia" in trace and "wip_pin/" not in trace
+    package = str(Path(wip_pin.__file__).parent) + "/"  # no frame of the package itself, wherever the clone lies
+    assert "yaw_inertia" in trace and package not in trace
     doubled = report.result("rolling, doubled")
     assert doubled.verdict == "fails" and "off by a factor 1/2" in doubled.diagnosis
     assert report.result("pendulum, not an identity").verdict == "fails"

@@ -26,7 +26,7 @@ from wip_pin.exceptions import TrajectoryFileError, UrdfError
 from wip_pin.simulation.trajectory import read_npz_arrays
 from wip_pin.viewer.framing import Framing, camera_position_property, compute_framing
 from wip_pin.viewer.scene import BACKGROUND, COLOURS, GRID_CELLS, GRID_SIZE, GROUND, ROBOT_ROOT, robot_node_path
-from wip_pin.viewer.tracks import NodeTrack, build_animation, continuous_quaternions
+from wip_pin.viewer.tracks import NodeTrack, TrackedScene, continuous_quaternions
 
 #: Root joints a rolling run may name, as Pinocchio joint models (None: the URDF's root is fixed).
 ROOT_JOINTS = {"free-flyer": pin.JointModelFreeFlyer, "planar": pin.JointModelPlanar, "fixed": None}
@@ -123,7 +123,7 @@ def build_rolling_models(run: RollingRunFile) -> tuple[pin.Model, pin.GeometryMo
     return model, visuals
 
 
-class RollingReplayScene:
+class RollingReplayScene(TrackedScene):
     """The nodes of one rolling run and their poses at every frame.
 
     Args:
@@ -222,20 +222,6 @@ class RollingReplayScene:
         camera.set_property("far", self.framing.camera_far)
         camera.set_property("fov", self.framing.field_of_view)
         self.show_frame(visualizer, 0)
-
-    def show_frame(self, visualizer, k: int) -> None:
-        """Place every node at frame ``k``."""
-        for track in self.tracks:
-            visualizer[track.path].set_transform(track.matrix(k))
-
-    def animation(self):
-        """The motion as a meshcat ``Animation`` (clip time = run time)."""
-        return build_animation(self.tracks, self.times, self.fps)
-
-    @property
-    def duration(self) -> float:
-        """Length of the replay [s]."""
-        return float(self.times[-1])
 
 
 def _bounding_radius(geometry: pin.GeometryObject) -> float:

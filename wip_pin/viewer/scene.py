@@ -45,7 +45,7 @@ from wip_pin.simulation.trajectory import Trajectory
 from wip_pin.viewer.framing import Framing, camera_position_property, compute_framing
 from wip_pin.viewer.hud import HUD_NODE, hud_texts
 from wip_pin.viewer.sampling import compute_frame_times, sample_trajectory
-from wip_pin.viewer.tracks import NodeTrack, build_animation, continuous_quaternions
+from wip_pin.viewer.tracks import NodeTrack, TrackedScene, continuous_quaternions
 
 #: Root node name of the robot (``MeshcatVisualizer.loadViewerModel``'s default).
 ROBOT_ROOT = "pinocchio"
@@ -177,7 +177,7 @@ def _direction_quaternion(direction: np.ndarray, previous: np.ndarray | None) ->
     return pin.Quaternion.FromTwoVectors(np.array([0.0, 1.0, 0.0]), target).coeffs().copy()
 
 
-class ReplayScene:
+class ReplayScene(TrackedScene):
     """Everything drawn for one trajectory, with each node's pose at every frame.
 
     Args:
@@ -468,20 +468,6 @@ class ReplayScene:
         i = 2 * np.arange(len(points) - 1)
         faces = np.concatenate([np.column_stack([i, i + 1, i + 2]), np.column_stack([i + 1, i + 3, i + 2])])
         return mg.TriangularMeshGeometry(vertices, faces)
-
-    def show_frame(self, visualizer, k: int) -> None:
-        """Place every node at frame ``k`` (one ``set_transform`` each)."""
-        for track in self.tracks:
-            visualizer[track.path].set_transform(track.matrix(k))
-
-    def animation(self):
-        """The motion as a meshcat ``Animation`` (clip time = trajectory time from its start)."""
-        return build_animation(self.tracks, self.times, self.fps)
-
-    @property
-    def duration(self) -> float:
-        """Length of the replay [s]."""
-        return float(self.times[-1])
 
 
 def _rotation_x_quarter() -> np.ndarray:

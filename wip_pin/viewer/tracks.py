@@ -131,7 +131,34 @@ class SetAnimationAfterScene(SetAnimation):
         return data
 
 
+class TrackedScene:
+    """What every replay scene does with its node tracks: place them at a frame, animate them, say how long.
+
+    A subclass sets ``tracks`` (one :class:`NodeTrack` per node), ``times`` (the frame times [s], from 0)
+    and ``fps`` [1/s].
+    """
+
+    tracks: list[NodeTrack]
+    times: np.ndarray
+    fps: float
+
+    def show_frame(self, visualizer, k: int) -> None:
+        """Place every node at frame ``k`` (one ``set_transform`` each)."""
+        for track in self.tracks:
+            visualizer[track.path].set_transform(track.matrix(k))
+
+    def animation(self):
+        """The motion as a meshcat ``Animation`` (clip time = replay time from its start)."""
+        return build_animation(self.tracks, self.times, self.fps)
+
+    @property
+    def duration(self) -> float:
+        """Length of the replay [s]."""
+        return float(self.times[-1])
+
+
 __all__ = [
+    "TrackedScene",
     "ANIMATION_NODE",
     "NodeTrack",
     "SetAnimationAfterScene",
