@@ -51,25 +51,11 @@ from wip_pin.equations.readings import (
 from wip_pin.equations.symbols import fields_of
 from wip_pin.equations.values import EvaluationError, StateValues
 from wip_pin.exceptions import StateError
-from wip_pin.paper.check import UNIT_STATES, ZERO_TERM_FRACTION, check_sizes
+from wip_pin.paper.check import UNIT_STATES, ZERO_TERM_FRACTION, TermUnits, check_sizes
 from wip_pin.paper.entry import HOLDS_TOLERANCE
 from wip_pin.paper.truth import sample_states
 from wip_pin.paper.units import RESCALE_FACTORS, characteristic_scale, format_units, measure_exponents_many
 from wip_pin.robot.parameters import WipParameters
-
-
-@dataclass
-class ComponentUnits:
-    """Measured units of a component's terms (``expected``: the truth's, else the most common)."""
-
-    component: str
-    expected: str
-    terms: list[str]
-
-    @property
-    def consistent(self) -> bool:
-        """Every term in the expected units (vanishing terms excepted)."""
-        return all(t in (self.expected, "0") for t in self.terms)
 
 
 @dataclass
@@ -81,7 +67,7 @@ class StatementResult:
     readings: dict[EquationReading, float] = field(default_factory=dict)
     allowed: list[EquationReading] = field(default_factory=list)
     fields: set[str] = field(default_factory=set)
-    units: list[ComponentUnits] = field(default_factory=list)
+    units: list[TermUnits] = field(default_factory=list)
     diagnosis: str = ""
     corrected: str | None = None
     corrected_max_rel_residual: float | None = None
@@ -211,7 +197,7 @@ def statement_fields(statement: Statement) -> set[str]:
 
 
 def _units(statement: Statement, reading: EquationReading, base: Evaluation, scaled: list[Evaluation]):
-    """(ComponentUnits per component, exponents per component) from the base and rescaled robots."""
+    """(TermUnits per component, exponents per component) from the base and rescaled robots."""
     measurements: list[tuple] = []
     layout = []
     for component in statement.components:
@@ -240,7 +226,7 @@ def _units(statement: Statement, reading: EquationReading, base: Evaluation, sca
         else:
             expected = (0, 0, 0)
         user_texts = texts[:-1] if has_truth else texts
-        units.append(ComponentUnits(component.name, format_units(expected), user_texts))
+        units.append(TermUnits(component.name, format_units(expected), user_texts))
         exponents.append(expected)
     return units, exponents
 

@@ -109,7 +109,7 @@ def entry_to_dict(result: StatementResult) -> dict:
         "corrected": result.corrected,
         "corrected_max_rel_residual": _finite(result.corrected_max_rel_residual),
         "dimensionally_consistent": result.dimensionally_consistent,
-        "term_units": [{"component": u.component, "declared": u.expected, "terms": u.terms} for u in result.units],
+        "term_units": [{"component": u.component, "declared": u.declared, "terms": u.terms} for u in result.units],
         "notes": result.notes,
         "error": None
         if error is None
@@ -314,7 +314,7 @@ def _statement_markdown(report: EquationsReport, r: StatementResult) -> list[str
     for u in r.units:
         label = f"{u.component}: " if u.component else ""
         flag = "" if u.consistent else " ✗"
-        units.append(label + ", ".join(f"`{t}`" for t in u.terms) + f" (expected `{u.expected}`){flag}")
+        units.append(label + ", ".join(f"`{t}`" for t in u.terms) + f" (expected `{u.declared}`){flag}")
     consistent = r.dimensionally_consistent
     verdict = "not measured" if consistent is None else ("consistent" if consistent else "**inconsistent**")
     lines.append(f"- Units: {verdict} — " + "; ".join(units) + ".")
