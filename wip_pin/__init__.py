@@ -12,9 +12,9 @@ nothing, and ``import wip_pin.engine.model`` does not load the simulator.
 
 from __future__ import annotations
 
-import importlib
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING
 
+from wip_pin.lazy_exports import lazy_exports
 from wip_pin.version import __version__
 
 #: Where each public name lives.
@@ -182,19 +182,7 @@ if TYPE_CHECKING:
     )
 
 
-def __getattr__(name: str) -> Any:
-    """Import a public name's module on first use."""
-    module = _EXPORTS.get(name)
-    if module is None:
-        raise AttributeError(f"module 'wip_pin' has no attribute {name!r}")
-    value = getattr(importlib.import_module(module), name)
-    globals()[name] = value
-    return value
-
-
-def __dir__() -> list[str]:
-    return sorted([*globals(), *_EXPORTS])
-
+__getattr__, __dir__ = lazy_exports("wip_pin", _EXPORTS, globals())
 
 __all__ = [
     "BASES",

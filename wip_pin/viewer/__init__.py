@@ -20,9 +20,10 @@ midpoint's trail, the wheel contact points, the centre of mass and velocity
 arrows (see :class:`SceneOptions`), framed by the camera.
 """
 
-import importlib
 import warnings
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING
+
+from wip_pin.lazy_exports import lazy_exports
 
 # meshcat 0.3.2 imports pyzmq's deprecated zmq.eventloop.ioloop: its business,
 # not our users'. The viewer's modules import meshcat on first use.
@@ -60,19 +61,7 @@ if TYPE_CHECKING:
     from wip_pin.viewer.server import LOOPBACK_HOST, MeshcatServer, RemoteViewerWarning, check_host
 
 
-def __getattr__(name: str) -> Any:
-    """Import a public name's module on first use."""
-    module = _EXPORTS.get(name)
-    if module is None:
-        raise AttributeError(f"module 'wip_pin.viewer' has no attribute {name!r}")
-    value = getattr(importlib.import_module(module), name)
-    globals()[name] = value
-    return value
-
-
-def __dir__() -> list[str]:
-    return sorted([*globals(), *_EXPORTS])
-
+__getattr__, __dir__ = lazy_exports("wip_pin.viewer", _EXPORTS, globals())
 
 __all__ = [
     "DEFAULT_EXPORT_FPS",
