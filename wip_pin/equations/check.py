@@ -14,7 +14,7 @@ statement:
    single change that makes it hold (:mod:`wip_pin.equations.diagnosis`).
 
 A statement holds when, under some allowed reading, its largest relative
-residual stays below :data:`~wip_pin.paper.entry.HOLDS_TOLERANCE` at every
+residual stays below :data:`~wip_pin.paper.residuals.HOLDS_TOLERANCE` at every
 sampled state and component.
 """
 
@@ -52,8 +52,8 @@ from wip_pin.equations.symbols import fields_of
 from wip_pin.equations.values import EvaluationError, StateValues
 from wip_pin.exceptions import StateError
 from wip_pin.paper.check import UNIT_STATES, ZERO_TERM_FRACTION, TermUnits, check_sizes
-from wip_pin.paper.entry import HOLDS_TOLERANCE
-from wip_pin.paper.truth import sample_states
+from wip_pin.paper.residuals import HOLDS_TOLERANCE
+from wip_pin.paper.truth.sample import sample_states
 from wip_pin.paper.units import RESCALE_FACTORS, characteristic_scale, format_units, measure_exponents_many
 from wip_pin.robot.parameters import WipParameters
 

@@ -47,8 +47,8 @@ from wip_pin.equations.readings import EquationReading
 from wip_pin.equations.symbols import PARAMETERS, SYMBOLS
 from wip_pin.equations.values import EvaluationError
 from wip_pin.exceptions import WipError
-from wip_pin.paper.entry import HOLDS_TOLERANCE, component_max_residual
-from wip_pin.paper.truth import sample_states
+from wip_pin.paper.residuals import HOLDS_TOLERANCE, component_max_residual
+from wip_pin.paper.truth.sample import sample_states
 from wip_pin.paper.units import characteristic_scale
 from wip_pin.robot.parameters import WipParameters
 

@@ -1,6 +1,6 @@
 """One robot's samples and truths, and the evaluation of a statement's components on them.
 
-The residual of a component is the paper's (:func:`wip_pin.paper.entry.component_max_residual`):
+The residual of a component is the paper's (:func:`wip_pin.paper.residuals.component_max_residual`):
 ``|sum of terms| / max(sum of |terms|, S)`` per state, S the component's
 characteristic scale from its measured units.
 """
@@ -17,9 +17,11 @@ from wip_pin.equations.expr import Expr, UndefinedSymbolError, to_text
 from wip_pin.equations.linearization import COMPLEX_STEP, LinearSample, LinearTruth, upright_values
 from wip_pin.equations.readings import EquationReading
 from wip_pin.equations.values import EvaluationError, StateValues, Values
-from wip_pin.paper.context import Context
-from wip_pin.paper.entry import component_max_residual, true
-from wip_pin.paper.truth import StateSample, Truth, rescale_parameters, rescale_sample
+from wip_pin.paper.printed.entry import true
+from wip_pin.paper.residuals import component_max_residual
+from wip_pin.paper.truth.context import Context
+from wip_pin.paper.truth.pinocchio import Truth
+from wip_pin.paper.truth.sample import StateSample, rescale_parameters, rescale_sample
 
 
 @dataclass
@@ -31,6 +33,8 @@ class Evaluation:
     linear: LinearTruth
     _contexts: dict = field(default_factory=dict)
     _values: dict = field(default_factory=dict)
+    #: The truth quantities of the paper's contexts, shared by every reading (see paper.truth.context).
+    _quantities: dict = field(default_factory=dict)
 
     @classmethod
     def build(cls, wip: WipModel, sample: StateSample, perturbations: LinearSample, rescaled: bool = False):
@@ -58,7 +62,7 @@ class Evaluation:
             else:
                 paper = reading.paper
                 if paper not in self._contexts:
-                    self._contexts[paper] = Context(self.truth, paper)
+                    self._contexts[paper] = Context(self.truth, paper, self._quantities)
                 self._values[key] = StateValues(self.truth, self._contexts[paper], reading, domain)
         return self._values[key]
 

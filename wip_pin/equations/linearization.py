@@ -29,7 +29,7 @@ from wip_pin.engine.model import WipModel
 from wip_pin.equations.readings import EquationReading
 from wip_pin.equations.values import UprightValues, parameter_values
 from wip_pin.paper.readings import Reading
-from wip_pin.paper.truth import rates_matrices
+from wip_pin.paper.truth.rates import rates_matrices
 
 #: Complex step [-]: second-order parts are real and third-order parts scale
 #: with h^2 relative, so any small h gives the first-order part to rounding.

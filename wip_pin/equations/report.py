@@ -33,7 +33,7 @@ from pathlib import Path
 
 from wip_pin.equations.check import EquationsReport, StatementResult
 from wip_pin.equations.readings import ALL_EQUATION_READINGS, FIELDS, describe
-from wip_pin.paper.entry import HOLDS_TOLERANCE
+from wip_pin.paper.residuals import HOLDS_TOLERANCE
 from wip_pin.paper.report import robot_description
 from wip_pin.version import __version__
 

@@ -3,7 +3,7 @@ r"""The values of the user's symbols under one reading, and Pinocchio's side of 
 Three domains (:data:`wip_pin.equations.declarations.DOMAINS`):
 
 * ``D``: random states on the constraint distribution, with the true
-  accelerations (the paper's :class:`~wip_pin.paper.context.Context`);
+  accelerations (the paper's :class:`~wip_pin.paper.truth.context.Context`);
 * ``TQ``: the same configurations with velocities off D (the context's
   ``*_f`` rates), for unconstrained energies and mass matrices;
 * ``upright``: first order about upright at rest (:mod:`wip_pin.equations.linearization`):
@@ -26,8 +26,8 @@ from wip_pin.engine.coordinates import V_FORWARD
 from wip_pin.equations.expr import Expr, evaluate, free_symbols, to_text
 from wip_pin.equations.readings import EquationReading
 from wip_pin.equations.symbols import COORDINATES, RATES
-from wip_pin.paper.context import Context
-from wip_pin.paper.truth import Truth
+from wip_pin.paper.truth.context import Context
+from wip_pin.paper.truth.pinocchio import Truth
 
 #: Largest deviation of a speed from linearity in the rates, relative to its
 #: size, for a mass matrix's speeds [-] (rounding: ~1e-15).

@@ -1,9 +1,12 @@
 r"""Run every paper entry under every reading against the Pinocchio truth.
 
 :func:`run_check` samples states, computes the truth once per chunk of
-states (:class:`~wip_pin.paper.truth.Truth`), evaluates every entry's printed
-form under the twelve readings and its corrected form under the primary
+states (:class:`~wip_pin.paper.truth.pinocchio.Truth`), evaluates every
+entry's printed form under the twelve readings (once for each combination of
+the reading fields it declares) and its corrected form under the primary
 reading, and measures the units of every printed term on a rescaled robot.
+The truth quantities of a chunk are computed once, in one cache shared by the
+contexts of every reading (:class:`~wip_pin.paper.truth.context.Context`).
 """
 
 from __future__ import annotations
@@ -18,19 +21,14 @@ import pinocchio as pin
 
 from wip_pin.engine.model import WipModel, load_wip
 from wip_pin.exceptions import StateError
-from wip_pin.paper import entries as _entries  # noqa: F401  (registers every entry, in the paper's order)
-from wip_pin.paper.context import SHARED_DEPENDENCIES, Context
-from wip_pin.paper.entry import (
-    HOLDS_TOLERANCE,
-    REGISTRY,
-    SECTIONS,
-    Entry,
-    NonFiniteTermError,
-    TrueTerm,
-    component_max_residual,
-)
+from wip_pin.paper.printed.entry import REGISTRY, SECTIONS, Entry, TrueTerm
+from wip_pin.paper.printed.symmetry import printed_action
 from wip_pin.paper.readings import ALL_READINGS, Reading, primary_reading
-from wip_pin.paper.truth import StateSample, Truth, rescale_parameters, rescale_sample, sample_states
+from wip_pin.paper.residuals import HOLDS_TOLERANCE, NonFiniteTermError, component_max_residual
+from wip_pin.paper.truth.context import Context
+from wip_pin.paper.truth.pinocchio import Truth
+from wip_pin.paper.truth.quantity import READING_FIELDS, UndeclaredDependencyError
+from wip_pin.paper.truth.sample import StateSample, rescale_parameters, rescale_sample, sample_states
 from wip_pin.paper.units import RESCALE_FACTORS, characteristic_scale, format_units, measure_exponents_many, parse_units
 from wip_pin.robot.parameters import WipParameters
 from wip_pin.robot.urdf_writer import build_urdf
@@ -66,10 +64,11 @@ PAPER_SYMBOLS = frozenset({"m_b", "m_W", "b", "I_Bxx", "I_Byy", "I_Bzz", "I_Wyy"
 
 def _needs_paper_symbols(entry: Entry, ctx) -> bool:
     """Whether ``entry`` reads a robot symbol that ``ctx`` lacks (r and d every robot has)."""
+    view = entry_context(entry, ctx)
     try:
-        entry.terms(ctx, False)
+        entry.terms(view, False)
         if entry.has_alternative:
-            entry.terms(ctx, True)
+            entry.terms(view, True)
     except AttributeError as exc:
         if exc.name in PAPER_SYMBOLS:
             return True
@@ -206,122 +205,21 @@ def _scales(wip: WipModel) -> tuple[float, float, float]:
     return mass, max(length, wip.wheel_radius), wip.gravity
 
 
-#: Context attributes whose values depend on the torque reading.
-_TORQUE_ATTRIBUTES = frozenset(
-    {
-        "tau1",
-        "tau2",
-        "xddot",
-        "yddot",
-        "thetaddot",
-        "alphaddot",
-        "phi1ddot",
-        "phi2ddot",
-        "phiddot",
-        "qddot",
-        "true_pdot",
-        "true_generalized_force",
-        "reduced",
-    }
-)
+def readings_for(fields: frozenset[str]) -> dict[Reading, list[Reading]]:
+    """The readings an entry that depends on ``fields`` is evaluated under, each with the readings it stands for.
 
-#: Context attributes whose values are the same under both wheel-angle readings:
-#: the parameters, the truth (a reading reaches it only through ``reading``), the
-#: coordinates other than the wheel angles and their rates (rows x, y, theta,
-#: alpha of q_dot = P v do not involve the wheel columns), the body velocity but
-#: phi_dot, and the torques. Anything not listed (the wheel angles, P, the
-#: bases, the methods that read the reading) counts as depending on the wheel
-#: angles; shared properties declare their own dependencies.
-_WHEEL_ANGLE_FREE_ATTRIBUTES = frozenset(
-    {
-        "truth",
-        "r",
-        "d",
-        "m_b",
-        "m_W",
-        "b",
-        "I_Bxx",
-        "I_Byy",
-        "I_Bzz",
-        "I_Wyy",
-        "I_Wzz",
-        "g",
-        "m_total",
-        "rate_unit",
-        "speed_unit",
-        "x",
-        "y",
-        "theta",
-        "alpha",
-        "xdot",
-        "ydot",
-        "thetadot",
-        "alphadot",
-        "xddot",
-        "yddot",
-        "thetaddot",
-        "alphaddot",
-        "xi1",
-        "xi2",
-        "xi3",
-        "tau1",
-        "tau2",
-        "xdot_f",
-        "ydot_f",
-        "thetadot_f",
-        "alphadot_f",
-    }
-)
-
-
-class _Recorder:
-    """A view of a context that records which attributes an entry reads."""
-
-    memo = None  # expressions are not cached through the recorder
-    velocity_memo = None
-
-    def __init__(self, ctx):
-        object.__setattr__(self, "_ctx", ctx)
-        object.__setattr__(self, "names", set())
-
-    def __getattr__(self, name):
-        self.names.add(name)
-        return getattr(self._ctx, name)
-
-
-def _relevant_fields(names: set[str]) -> set[str]:
-    """Reading fields an entry depends on, from the attributes it read.
-
-    Conservative: the wheel angles count unless every attribute read is
-    known not to depend on them (:data:`_WHEEL_ANGLE_FREE_ATTRIBUTES`); the
-    track when ``d`` was read; the torque when a torque-dependent attribute
-    was; all three when the entry looked at the reading itself. Shared
-    properties declare their own dependencies
-    (:data:`wip_pin.paper.context.SHARED_DEPENDENCIES`).
+    A field the entry does not depend on takes its value in the reference
+    reading (full track, absolute wheel angles, zero torque); the readings
+    that differ from one of these in such fields only get its result.
     """
-    if "reading" in names:
-        return {"track", "wheel_angles", "torque"}
-    fields = set()
-    if "d" in names:
-        fields.add("track")
-    if names & _TORQUE_ATTRIBUTES:
-        fields.add("torque")
-    for name in names:
-        if name in SHARED_DEPENDENCIES:
-            fields.update(SHARED_DEPENDENCIES[name])
-        elif name not in _WHEEL_ANGLE_FREE_ATTRIBUTES:
-            fields.add("wheel_angles")
-    return fields
-
-
-def _representative(reading: Reading, fields: set[str]) -> Reading:
-    """The reading whose result stands for ``reading`` when only ``fields`` matter."""
-    reference = Reading("full", "absolute", "zero")
-    return Reading(
-        reading.track if "track" in fields else reference.track,
-        reading.wheel_angles if "wheel_angles" in fields else reference.wheel_angles,
-        reading.torque if "torque" in fields else reference.torque,
-    )
+    reference = ALL_READINGS[0]
+    groups: dict[Reading, list[Reading]] = {}
+    for reading in ALL_READINGS:
+        representative = Reading(
+            *(getattr(reading if name in fields else reference, name) for name in READING_FIELDS)
+        )
+        groups.setdefault(representative, []).append(reading)
+    return groups
 
 
 class _Scales:
@@ -344,11 +242,18 @@ def _component_scales(entry: Entry, scales) -> _Scales:
     return _Scales(entry, scales)
 
 
-def _evaluate(entry: Entry, ctx, corrected: bool, scales: _Scales) -> float:
+def entry_context(entry: Entry, ctx: Context) -> Context:
+    """The view of ``ctx`` an entry is evaluated with: it sees only the reading fields it declares."""
+    return ctx.view(entry.depends_on, for_entry=True)
+
+
+def _evaluate(entry: Entry, ctx: Context, corrected: bool, scales: _Scales) -> float:
     try:
-        components = entry.terms(ctx, corrected)
+        components = entry.terms(entry_context(entry, ctx), corrected)
     except NonFiniteTermError:
         raise CheckError(f"{entry.id}: a term is not finite") from None
+    except UndeclaredDependencyError as exc:
+        raise CheckError(f"{entry.id}: {exc}") from None
     worst = 0.0
     for name, terms in components.items():
         try:
@@ -373,19 +278,19 @@ def _unit_analysis(
 ) -> dict[str, list[TermUnits]]:
     """Measured units of each printed term, from the base and three rescaled robots."""
     base = Truth(_unit_robot(wip, params), sample)  # tests that the constraints are constant
-    contexts = [Context(base, UNIT_READING)]
+    contexts = [Context(base, UNIT_READING, {}, printed_action)]
     for axis, factor in enumerate(RESCALE_FACTORS):
         units = [1.0, 1.0, 1.0]
         units[axis] = factor
         scaled = Truth(
             load_wip(rescale_parameters(params, *units)), rescale_sample(sample, *units), constant_constraints=True
         )
-        contexts.append(Context(scaled, UNIT_READING))
+        contexts.append(Context(scaled, UNIT_READING, {}, printed_action))
     # every printed term's values on the four robots, measured in one batch
     measurements: list[tuple[np.ndarray, list[np.ndarray], float]] = []
     layout: dict[str, list[tuple[str, str, list[int]]]] = {}
     for entry in entries:
-        evaluations = [entry.terms(ctx, False) for ctx in contexts]
+        evaluations = [entry.terms(entry_context(entry, ctx), False) for ctx in contexts]
         component_scales = _Scales(entry, scales)
         rows = []
         for name, terms in evaluations[0].items():
@@ -491,7 +396,7 @@ def run_check(
             for e in selected:
                 results[e.id].not_evaluable = f"the truth side needs M to depend on the pitch only: {symmetry}"
         else:  # an explicit entry that reads only r, d and the motion (constraint_eqn1...) is still evaluated
-            probe = Context(Truth(wip, sample_states(2, seed)), primary_reading(False))
+            probe = Context(Truth(wip, sample_states(2, seed)), primary_reading(False), {}, printed_action)
             for e in selected:
                 if e.explicit and _needs_paper_symbols(e, probe):
                     results[e.id].not_evaluable = NEEDS_PAPER_SYMBOLS
@@ -500,31 +405,26 @@ def run_check(
     component_scales = {e.id: _component_scales(e, scales) for e in evaluable}
     worst = {(e.id, reading): 0.0 for e in evaluable for reading in ALL_READINGS}
     worst_alternative = {e.id: 0.0 for e in evaluable if e.has_alternative}
-    fields: dict[str, set[str]] = {}
+    plans = {e.id: readings_for(e.depends_on) for e in evaluable}
     done = 0
     for chunk_start in range(0, states, CHUNK_STATES):  # each chunk drawn on its own: memory bounded by one chunk
         chunk = sample_states(states, seed, chunk_start, min(states, chunk_start + CHUNK_STATES))
-        truth = Truth(wip, chunk) if evaluable else None
-        values: dict[tuple[str, Reading], float] = {}
-        for reading in ALL_READINGS:
-            if truth is None:
-                break
-            ctx = Context(truth, reading)
+        if evaluable:
+            truth = Truth(wip, chunk)
+            cache: dict = {}  # the truth quantities of this chunk, shared by every reading
+            contexts = {reading: Context(truth, reading, cache, printed_action) for reading in ALL_READINGS}
             for e in evaluable:
-                if e.id not in fields:
-                    recorder = _Recorder(ctx)
-                    value = _evaluate(e, recorder, False, component_scales[e.id])
-                    fields[e.id] = _relevant_fields(recorder.names)
-                    values[(e.id, _representative(reading, fields[e.id]))] = value
-                key = (e.id, _representative(reading, fields[e.id]))
-                if key not in values:
-                    values[key] = _evaluate(e, ctx, False, component_scales[e.id])
-                worst[(e.id, reading)] = max(worst[(e.id, reading)], values[key])
-                if e.has_alternative and (
-                    reading == primary_reading(e.has_inputs) or (e.alternative_with_inputs and reading == UNIT_READING)
-                ):
-                    value = _evaluate(e, ctx, True, component_scales[e.id])
-                    worst_alternative[e.id] = max(worst_alternative[e.id], value)
+                for representative, readings in plans[e.id].items():
+                    value = _evaluate(e, contexts[representative], False, component_scales[e.id])
+                    for reading in readings:
+                        worst[(e.id, reading)] = max(worst[(e.id, reading)], value)
+                if e.has_alternative:
+                    alternative_readings = {primary_reading(e.has_inputs)}
+                    if e.alternative_with_inputs:
+                        alternative_readings.add(UNIT_READING)
+                    for reading in sorted(alternative_readings):
+                        value = _evaluate(e, contexts[reading], True, component_scales[e.id])
+                        worst_alternative[e.id] = max(worst_alternative[e.id], value)
         done += len(chunk)
         if progress is not None:
             progress(done, states)

@@ -11,8 +11,9 @@ from __future__ import annotations
 
 from wip_pin.paper import PAPER_TITLE
 from wip_pin.paper.check import CheckReport, EntryResult
-from wip_pin.paper.entry import HOLDS_TOLERANCE, SECTIONS
-from wip_pin.paper.figures import upright_pitch_text
+from wip_pin.paper.printed.entry import SECTIONS
+from wip_pin.paper.residuals import HOLDS_TOLERANCE
+from wip_pin.paper.figures import ENTRY_FIGURES, upright_pitch_text
 from wip_pin.paper.findings import FINDINGS, Finding
 from wip_pin.paper.notation import to_math
 from wip_pin.paper.numbering import equation_number, paper_section
@@ -212,8 +213,9 @@ def _entry_markdown(r: EntryResult, report: CheckReport) -> list[str]:
     )
     lines.append(f"- Holds under: {holds_under_text(r)}.")
     lines.append(f"- Diagnosis: {to_math(e.diagnosis)}.")
-    if e.figures is not None and report.robot is not None:
-        lines.append(f"- Figures (this robot): {e.figures(report.robot)}.")
+    figures = ENTRY_FIGURES.get(e.id)
+    if figures is not None and report.robot is not None:
+        lines.append(f"- Figures (this robot): {figures(report.robot)}.")
     lines.append(f"- Units: {_units_text(r)}.")
     lines.append(
         f"- Evaluation: {'explicit (the paper’s symbols)' if e.explicit else 'general form (Pinocchio ingredients)'}."

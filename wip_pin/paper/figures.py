@@ -13,7 +13,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from wip_pin.paper.truth import rescale_parameters
+from wip_pin.paper.truth.sample import rescale_parameters
 from wip_pin.robot.parameters import WipParameters
 
 #: SI to cgs: grams per kilogram and centimetres per metre.
@@ -80,3 +80,7 @@ def upright_pitch_text(params: WipParameters) -> str:
         f"{f.printed_rate_cgs:+.3g} s⁻² in cgs ({_stability(f.printed_rate_cgs)}); the true equation gives "
         f"{f.true_rate:+.3g} s⁻² ({_stability(f.true_rate)})"
     )
+
+
+#: The figures the errata quote beside an entry's diagnosis, by entry id.
+ENTRY_FIGURES = {"shape_dynamics_eqn": upright_pitch_text, "eqn:8": upright_pitch_text}

@@ -174,7 +174,7 @@ def _symbols(text: str) -> str:
 
 def reference_numbers() -> dict[str, str]:
     """Entry ids and equation labels of the paper -> typeset equation numbers."""
-    from wip_pin.paper.entry import REGISTRY
+    from wip_pin.paper.printed.entry import REGISTRY
     from wip_pin.paper.numbering import EQUATION_NUMBERS
 
     numbers = {entry_id: number for entry_id, (number, _) in EQUATION_NUMBERS.items()}

@@ -37,7 +37,7 @@ import math
 from wip_pin.engine.coordinates import WHEEL_ANGLE_CONVENTIONS
 from wip_pin.paper import PAPER_TITLE
 from wip_pin.paper.check import CheckReport, EntryResult
-from wip_pin.paper.entry import HOLDS_TOLERANCE
+from wip_pin.paper.residuals import HOLDS_TOLERANCE
 from wip_pin.paper.notation import to_math
 from wip_pin.paper.numbering import equation_number, paper_section
 from wip_pin.paper.readings import ALL_READINGS, TORQUE_READINGS, Reading

@@ -4,38 +4,16 @@ from __future__ import annotations
 
 import numpy as np
 
-from wip_pin.paper.entries_reduced import _eqn3, _xi_state
-from wip_pin.paper.entries_reduced import bracket as se2_bracket
-from wip_pin.paper.entry import entry, true
-from wip_pin.paper.se2 import compose, spatial_to_body
-from wip_pin.paper.symbols import cos, sin  # np.cos and np.sin, once per coordinate array
+from wip_pin.paper.printed.entry import entry, true
+from wip_pin.paper.printed.reduced import shape_equation_terms
+from wip_pin.paper.printed.symmetry import printed_action
 
 AP = "Appendix"
 
 
-def _body_basis(c) -> np.ndarray:
-    """e_i(r) (N, 2, 4), shared by every reading (see :func:`_compute_body_basis`)."""
-    key = ("body_basis",)
-    if key not in c.truth.shared:
-        c.truth.shared[key] = _compute_body_basis(c)
-    return c.truth.shared[key]
-
-
-def _compute_body_basis(c) -> np.ndarray:
-    r"""e_i(r) = Ad_{g^-1} xi_i^q (N, 2, 4): body representation of the sections.
-
-    xi_1^q = (r cos(theta), r sin(theta), 0, 1) and xi_2^q = (y, -x, 1, 0), as printed (xi.case2,
-    which holds) in the spatial parametrisation of the action (rotation about the world origin).
-    """
-    g = np.column_stack([c.x, c.y, c.theta])
-    one, zero = np.ones_like(c.x), np.zeros_like(c.x)
-    first = spatial_to_body(g, np.column_stack([c.r * cos(c.theta), c.r * sin(c.theta), zero]))
-    second = spatial_to_body(g, np.column_stack([c.y, -c.x, one]))
-    return np.stack([np.column_stack([first, one]), np.column_stack([second, zero])], axis=1)
-
-
 @entry(
     "momentum_formula1",
+    depends_on=("wheel_angles",),
     section=AP,
     label="momentum_formula1",
     title="momentum in the body representation",
@@ -48,25 +26,14 @@ def _compute_body_basis(c) -> np.ndarray:
     " <dL/dq_dot, (xi_i)_Q> from Pinocchio.",
 )
 def _momentum_formula1(c, corrected):
-    basis = _body_basis(c)
+    basis = c.true_body_basis
     mu = c.true_dl_dxi
     return {f"p{k + 1}": [true(np.einsum("ni,ni->n", mu, basis[:, k, :])), true(-c.true_p[:, k])] for k in range(2)}
 
 
-def moment_pairings(c) -> np.ndarray:
-    """<dl/dxi, [xi, e_k(r)]> (N, 2) from Pinocchio (shared per wheel convention: ``c.true_moment_pairings``)."""
-    basis = _body_basis(c)
-    mu = c.true_dl_dxi
-    xi = _xi_state(c)
-    pairings = np.empty((len(xi), 2))
-    for k in range(2):
-        bracket = se2_bracket(xi[:, 0:3], basis[:, k, 0:3])
-        pairings[:, k] = np.einsum("ni,ni->n", mu[:, 0:3], bracket)
-    return pairings
-
-
 @entry(
     "general_moment",
+    depends_on=("wheel_angles", "torque"),
     section=AP,
     label="general_moment",
     title="generalized momentum equation, body representation",
@@ -85,14 +52,14 @@ def _general_moment(c, corrected):
     for k in range(2):
         terms = [true(c.true_pdot[:, k]), true(-pairings[:, k])]
         if corrected:
-            force = c.truth.generalized_force(c.reading.torque) @ c.truth.generators[:, k]
-            terms.append(true(-force))
+            terms.append(true(-c.true_generator_forces[k]))
         out[f"p{k + 1}"] = terms
     return out
 
 
 @entry(
     "shape_dynamics",
+    depends_on=("wheel_angles", "torque"),
     section=AP,
     label="shape_dynamics",
     title="reduced nonholonomic shape equation, general form",
@@ -112,11 +79,12 @@ def _general_moment(c, corrected):
     "alpha_dot for r_dot. Ingredients as in eqn:3.",
 )
 def _shape_general(c, corrected):
-    return _eqn3(c, corrected, literal_product=True)
+    return shape_equation_terms(c, corrected, literal_product=True)
 
 
 @entry(
     "appendix.action",
+    depends_on=(),
     section=AP,
     title="the SE(2) action is a left action",
     printed=r"\Phi(e,q)= q,\ \Phi(g,\Phi(h,q))=(gh,q)",
@@ -129,16 +97,11 @@ def _shape_general(c, corrected):
     "as printed in section 3. The identity part holds trivially.",
 )
 def _action(c, corrected):
-    from wip_pin.paper.entries_symmetry import printed_action
-
-    group = c.truth.sample.group
-    g = group[:, 0:3]
-    h = np.column_stack([group[:, 1], -group[:, 0], 0.5 * group[:, 2]])
-    gh = compose(g, h)
+    g, h, gh = c.group_pair  # gh: their product in SE(2)
 
     def act(element, x, y, theta):
         full = np.column_stack([element, np.zeros(len(element))])
-        ax, ay, at, _, _ = printed_action(c, x, y, theta, 0.0 * x, 0.0 * x, full, False)
+        ax, ay, at, _, _ = printed_action(x, y, theta, 0.0 * x, 0.0 * x, full, False)
         return ax, ay, at
 
     inner = act(h, c.x, c.y, c.theta)

@@ -20,18 +20,13 @@ from collections.abc import Callable
 
 import numpy as np
 
-from wip_pin.paper.symbols import reusing
+from wip_pin.paper.complex_step import COMPLEX_STEP
 
-#: Complex step [same unit as the variable]: far below rounding of any term.
-COMPLEX_STEP = 1e-30
+__all__ = ["COMPLEX_STEP", "Override", "d_dcoordinate", "d_dvelocity"]
 
 
 class Override:
     """A view of ``base`` with some attributes replaced."""
-
-    #: Never cache expressions on a view: its symbols differ from its base's.
-    memo = None
-    velocity_memo = None
 
     def __init__(self, base, **values):
         object.__setattr__(self, "_base", base)
@@ -41,21 +36,15 @@ class Override:
     def __getattr__(self, name):
         return getattr(self._base, name)
 
-
-def _add_step(value):
-    return value + 1j * COMPLEX_STEP
-
-
-#: value + i h; for a read-only coordinate array, one read-only array per chunk, so that every
-#: complex-step derivative in that coordinate sees the same array and the formulas' sin and cos
-#: of it are computed once (symbols.reusing).
-_stepped = reusing(_add_step)
+    def evaluate_expression(self, fn, fields, args):
+        """A shared expression of the replaced symbols: computed anew (never the base's value)."""
+        return fn(self, *args)
 
 
 def d_dcoordinate(fn: Callable, ctx, name: str) -> np.ndarray:
     """D fn / d ctx.<name> by the complex step."""
     value = getattr(ctx, name)
-    shifted = fn(Override(ctx, **{name: _stepped(value)}))
+    shifted = fn(Override(ctx, **{name: value + 1j * COMPLEX_STEP}))
     return np.imag(shifted) / COMPLEX_STEP
 
 

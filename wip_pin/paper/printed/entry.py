@@ -5,31 +5,22 @@ for each component of the equation, the list of its additive terms moved to
 one side, so that the equation says their sum is zero. Printed terms are
 plain arrays (over the sampled states); terms that come from Pinocchio are
 wrapped with :func:`true` so that the dimensional analysis knows them apart.
-
-Relative residual of a component at a state (documented in the report)::
-
-    |sum of terms| / max(sum of |terms|, S)
-
-where S is the equation's characteristic scale: its declared units evaluated
-with the robot's mass (total mass), length (b) and time (sqrt(b/g)) scales.
-A true identity gives rounding-level values (1e-16..1e-12); an equation
-whose terms all vanish (0 = 0) gives 0 instead of 0/0; a wrong equation
-gives a number of order one. "holds" means below :data:`HOLDS_TOLERANCE`
-at every state and component. A non-finite term is an error, never a pass.
+``ctx`` gives the paper's symbols and the true quantities by name; an entry
+declares (``depends_on``) the reading fields its terms depend on, and reads
+only quantities that depend on no others (the check enforces it). The
+residual of the terms is :mod:`wip_pin.paper.residuals`'.
 """
 
 from __future__ import annotations
 
-import math
+import functools
 from collections.abc import Callable
 from dataclasses import dataclass, field
-from typing import Any
 
 import numpy as np
 
-#: An equation holds when its relative residual stays below this at every
-#: sampled state [-] (the issue's threshold; rounding gives ~1e-13).
-HOLDS_TOLERANCE = 1e-9
+#: The fields of a reading an entry may depend on (see :mod:`wip_pin.paper.readings`).
+READING_FIELDS = ("track", "wheel_angles", "torque")
 
 SECTIONS = (
     "2 System description",
@@ -60,28 +51,6 @@ def term_value(term) -> np.ndarray:
 
 
 Terms = dict[str, list]
-
-
-class SharedComponent(tuple):
-    """The terms of a component that several entries evaluate (a memoized expression's, read-only arrays).
-
-    Its residual against a scale is computed once (:func:`component_max_residual`):
-    D = span{X1, X2, X3} is X1, X2 and X3 in D, the same components term for
-    term. Only a memo may make one, from terms that no caller changes.
-    """
-
-    def __new__(cls, terms):
-        """The terms, their arrays made read-only."""
-        for term in terms:
-            value = term.value if isinstance(term, TrueTerm) else term
-            if isinstance(value, np.ndarray):
-                value.flags.writeable = False
-        return super().__new__(cls, terms)
-
-    def __init__(self, terms):
-        super().__init__()
-        #: Largest residual of these terms, by scale.
-        self.residuals: dict[float, float] = {}
 
 
 @dataclass(frozen=True)
@@ -116,11 +85,12 @@ class Entry:
         vacuous_without_torque: With zero torque every term of the printed
             form vanishes (0 = 0), so holding there says nothing; the report
             says so beside that reading.
-        figures: ``figures(params) -> str``: figures of this robot that the
-            diagnosis refers to (None when it refers to none).
         term_labels: For each component, the printed terms in the paper's
             notation, in the order ``terms`` returns them (moved to one side),
             so that the units line names the term that carries each unit.
+        depends_on: The reading fields (``track``, ``wheel_angles``,
+            ``torque``) the printed and the corrected terms depend on; under
+            readings that differ in other fields only they are the same.
     """
 
     id: str
@@ -138,8 +108,8 @@ class Entry:
     notes: str = ""
     label: str | None = None
     vacuous_without_torque: bool = False
-    figures: Callable[[Any], str] | None = None
     term_labels: dict[str, tuple[str, ...]] = field(default_factory=dict)
+    depends_on: frozenset[str] = frozenset()
 
     def units_of(self, component: str) -> str:
         """Declared units of a component (a single declaration covers them all)."""
@@ -165,9 +135,39 @@ class Entry:
         return self.extended_latex is not None or self.corrected_inputs
 
 
+def _reading_fields(fields: tuple[str, ...], entry_id: str) -> frozenset[str]:
+    unknown = sorted(set(fields) - set(READING_FIELDS))
+    if unknown:
+        raise ValueError(f"{entry_id}: unknown reading fields {unknown} (valid: {', '.join(READING_FIELDS)})")
+    return frozenset(fields)
+
+
+def shared_expression(*depends_on: str):
+    """Declare ``fn(ctx, *args)`` an expression that several entries (or readings) evaluate alike.
+
+    Its value depends on the parameters, the sampled states and the reading
+    fields ``depends_on`` only: a context that keeps values (the check's)
+    computes it once per batch of states and value of those fields, giving
+    ``fn`` a view of itself restricted to them, so that reading anything else
+    raises. A view that replaces symbols (a complex step) computes it anew.
+    """
+
+    def decorate(fn):
+        fields = _reading_fields(depends_on, fn.__qualname__)
+
+        @functools.wraps(fn)
+        def evaluate(ctx, *args):
+            return ctx.evaluate_expression(fn, fields, args)
+
+        evaluate.depends_on = fields  # type: ignore[attr-defined]
+        return evaluate
+
+    return decorate
+
+
 @dataclass
 class Registry:
-    """The ordered list of entries, filled by the ``entries_*`` modules."""
+    """The ordered list of entries, filled by the modules of :mod:`wip_pin.paper.printed`."""
 
     entries: list[Entry] = field(default_factory=list)
 
@@ -200,8 +200,8 @@ def entry(
     notes: str = "",
     label: str | None = None,
     vacuous_without_torque: bool = False,
-    figures: Callable[[Any], str] | None = None,
     term_labels: dict[str, tuple[str, ...]] | None = None,
+    depends_on: tuple[str, ...] = (),
 ):
     """Decorator registering ``fn(ctx, corrected)`` as a paper entry.
 
@@ -232,8 +232,8 @@ def entry(
                 notes=notes,
                 label=label,
                 vacuous_without_torque=vacuous_without_torque,
-                figures=figures,
                 term_labels=term_labels or {},
+                depends_on=_reading_fields(depends_on, id),
             )
         )
         return fn
@@ -241,87 +241,3 @@ def entry(
     return register
 
 
-class NonFiniteTermError(ArithmeticError):
-    """A term of an entry is NaN or infinite: a bug of ours, never a verdict."""
-
-
-def _check_finite(values: list[np.ndarray]) -> None:
-    """Raise :class:`NonFiniteTermError` when a term is NaN or infinite.
-
-    Finite terms whose magnitudes overflow are not an error here (as before).
-    """
-    if not all(np.isfinite(v).all() for v in values):
-        raise NonFiniteTermError("non-finite term")
-
-
-def _sums(terms: list) -> tuple[list[np.ndarray], np.ndarray, np.ndarray]:
-    """(terms as arrays, sum of terms, sum of |terms|) over the broadcast shape.
-
-    The sums are accumulated term by term from zero, in the terms' order (the
-    first addition to zero is exact, so the first two terms are simply added).
-    """
-    values = [np.asarray(term_value(t), dtype=float) for t in terms]
-    shape = np.broadcast_shapes(*[np.shape(v) for v in values])
-    # in the first term's memory order when it has the full shape (a states-last view runs along the states)
-    like = values[0] if values[0].shape == shape else None
-    total = np.empty(shape) if like is None else np.empty_like(like)
-    magnitude = np.empty(shape) if like is None else np.empty_like(like)
-    np.abs(values[0], out=magnitude)
-    if len(values) == 1:
-        np.copyto(total, values[0])
-        return values, total, magnitude
-    np.add(values[0], values[1], out=total)
-    scratch = np.empty(shape) if like is None else np.empty_like(like)
-    np.abs(values[1], out=scratch)
-    magnitude += scratch
-    for v in values[2:]:
-        total += v
-        np.abs(v, out=scratch)
-        magnitude += scratch
-    return values, total, magnitude
-
-
-def component_residual(terms: list, scale: float) -> np.ndarray:
-    """Relative residual per state of one component (see the module docstring).
-
-    Args:
-        terms: Additive terms (arrays broadcastable to (N, ...)); their sum
-            should vanish.
-        scale: The characteristic scale S of the component [its units].
-
-    Returns:
-        (N,) residuals, the maximum over any non-state axes.
-    """
-    values, total, magnitude = _sums(terms)
-    if not np.isfinite(magnitude).all():  # a NaN or infinite term shows in its magnitude
-        _check_finite(values)
-    residual = np.abs(total) / np.maximum(magnitude, scale)
-    if residual.ndim == 0:
-        return residual.reshape(1)
-    return residual.reshape(residual.shape[0], -1).max(axis=1)
-
-
-def component_max_residual(terms: list, scale: float) -> float:
-    """The largest of :func:`component_residual` over the states (NaN if any is), without the per-state array.
-
-    A NaN or infinite term makes its state's residual NaN (inf / inf, or NaN),
-    so the terms need a finiteness test only when the largest residual is not
-    finite.
-    """
-    if isinstance(terms, SharedComponent):
-        if scale not in terms.residuals:
-            terms.residuals[scale] = _max_residual(terms, scale)  # a non-finite term raises, uncached
-        return terms.residuals[scale]
-    return _max_residual(terms, scale)
-
-
-def _max_residual(terms, scale: float) -> float:
-    values, total, magnitude = _sums(terms)
-    np.abs(total, out=total)
-    np.maximum(magnitude, scale, out=magnitude)
-    with np.errstate(invalid="ignore"):  # inf / inf of a non-finite term: raised below, not warned
-        np.divide(total, magnitude, out=total)
-    worst = float(np.max(total))
-    if not math.isfinite(worst):
-        _check_finite(values)
-    return worst

@@ -8,12 +8,11 @@ from __future__ import annotations
 
 import numpy as np
 
-from wip_pin.engine.coordinates import V_FORWARD, V_LATERAL
-from wip_pin.paper import symbols as sym
-from wip_pin.paper.calculus import COMPLEX_STEP
-from wip_pin.paper.entry import SharedComponent, entry, true
-from wip_pin.paper.symbols import cos, sin  # np.cos and np.sin, once per coordinate array
-from wip_pin.paper.truth import configurations_from_paper
+from wip_pin.paper.printed.calculus import COMPLEX_STEP
+from wip_pin.paper.printed.entry import entry, true
+from wip_pin.paper.printed.section2 import printed_connection
+
+cos, sin = np.cos, np.sin
 
 C1 = "3 Case I: SE(2)"
 C2 = "3 Case II: SE(2) x S^1"
@@ -24,14 +23,14 @@ _ROWS = ("left", "right", "lateral")
 # -- group actions ---------------------------------------------------------------------------
 
 
-def printed_action(c, x, y, theta, phi1, phi2, group, with_phi: bool, corrected_lift: bool = False):
+def printed_action(x, y, theta, phi1, phi2, group, with_phi: bool):
     """The paper's action of (x_bar, y_bar, theta_bar[, phi_bar]) on (x, y, theta, alpha, phi1, phi2).
 
     Case II acts on phi = (phi1 + phi2)/2 by phi + phi_bar: both wheels turn by phi_bar.
     """
     xb, yb, tb, pb = group[:, 0], group[:, 1], group[:, 2], group[:, 3]
     shift = pb if with_phi else 0.0
-    cos_tb, sin_tb = cos(tb), sin(tb)  # each once: tb is a fresh column view, which symbols.cos cannot reuse
+    cos_tb, sin_tb = cos(tb), sin(tb)
     return (
         x * cos_tb - y * sin_tb + xb,
         x * sin_tb + y * cos_tb + yb,
@@ -41,56 +40,12 @@ def printed_action(c, x, y, theta, phi1, phi2, group, with_phi: bool, corrected_
     )
 
 
-def _moved_state(c, with_phi: bool, *velocity_sets):
-    """Configuration moved by the printed action, and each velocity moved with it (exact derivative).
-
-    One moved configuration and one P^-1 at the moved heading serve every velocity set.
-    """
-    from wip_pin.paper.truth import rates_inverse
-
-    group = c.truth.sample.group
-    moved = printed_action(c, c.x, c.y, c.theta, c.phi1, c.phi2, group, with_phi)
-    x, y, theta, phi1, phi2 = moved
-    q = configurations_from_paper(c.truth.wip.layout, x, y, theta, c.alpha, phi1, phi2, c.reading.wheel_angles)
-    inverse = rates_inverse(theta, c.reading.wheel_angles, c.truth.wip.layout)
-    h = COMPLEX_STEP
-    velocities = []
-    for xd, yd, thd, ald, p1d, p2d in velocity_sets:
-        stepped = printed_action(
-            c,
-            c.x + 1j * h * xd,
-            c.y + 1j * h * yd,
-            c.theta + 1j * h * thd,
-            c.phi1 + 1j * h * p1d,
-            c.phi2 + 1j * h * p2d,
-            group,
-            with_phi,
-        )
-        rates = [np.imag(s) / h for s in stepped]
-        qdot = np.column_stack([rates[0], rates[1], rates[2], ald, rates[3], rates[4]])
-        velocities.append(np.matmul(inverse, qdot[..., None])[..., 0])
-    return q, velocities
-
-
 def _invariance(c, with_phi: bool):
-    moved = c.moved_by_g2 if with_phi else c.moved_by_g1
-    kinetic, potential, v_d = moved
+    kinetic, potential, rows = c.moved_by_g2 if with_phi else c.moved_by_g1
     out = {"lagrangian": [true(kinetic - potential), true(-c.true_lagrangian_free)]}
-    A = c.truth.A_pin
-    for i, row in enumerate(_ROWS):
-        out[f"distribution.{row}"] = [true(A[i, j] * v_d[:, j]) for j in range(6) if A[i, j] != 0.0]
+    for row, terms in zip(_ROWS, rows, strict=True):
+        out[f"distribution.{row}"] = [true(term) for term in terms]
     return out
-
-
-def moved_energies(c, with_phi: bool):
-    """(T, V - V_upright, v in D moved) after the printed action: Pinocchio at the moved states."""
-    free = (c.xdot_f, c.ydot_f, c.thetadot_f, c.alphadot_f, c.phi1dot_f, c.phi2dot_f)
-    constrained = (c.xdot, c.ydot, c.thetadot, c.alphadot, c.phi1dot, c.phi2dot)
-    q, (v, v_d) = _moved_state(c, with_phi, free, constrained)
-    # the moved configuration is the same physical state in both wheel-angle conventions
-    key = f"{'G2' if with_phi else 'G1'}/free"
-    kinetic, potential = c.truth.energies_at(key, q, v)
-    return kinetic, potential, v_d
 
 
 _INVARIANCE_DIMS = {"lagrangian": "kg m^2 s^-2", **{f"distribution.{r}": "m s^-1" for r in _ROWS}}
@@ -98,6 +53,7 @@ _INVARIANCE_DIMS = {"lagrangian": "kg m^2 s^-2", **{f"distribution.{r}": "m s^-1
 
 @entry(
     "case1.invariance",
+    depends_on=(),
     section=C1,
     title="L and D invariant under the SE(2) action",
     printed=r"(x,y,\theta, \alpha, \phi_{1}, \phi_{2}) \longmapsto (x \cos \bar{\theta} - y \sin \bar{\theta} +"
@@ -115,6 +71,7 @@ def _case1_invariance(c, corrected):
 
 @entry(
     "case2.invariance",
+    depends_on=(),
     section=C2,
     title="L and D invariant under the SE(2) x S^1 action",
     printed=r"\Phi:(x,y,\theta, \alpha, \phi) \longmapsto (x \cos \bar{\theta} - y \sin \bar{\theta} + \bar{x}, "
@@ -130,6 +87,7 @@ def _case2_invariance(c, corrected):
 
 @entry(
     "case2.tangent_lift",
+    depends_on=("wheel_angles",),
     section=C2,
     title="tangent lift of the SE(2) x S^1 action",
     printed=r"(\dot{x}\cos \bar{\theta} - \dot{y}\sin \bar{\theta}, \dot{x}\sin \bar{\theta} + \dot{y}\cos \theta, "
@@ -142,11 +100,10 @@ def _case2_invariance(c, corrected):
     notes="Truth: the exact derivative (complex step) of the printed action.",
 )
 def _tangent_lift(c, corrected):
-    group = c.truth.sample.group
+    group = c.group
     tb = group[:, 2]
     h = COMPLEX_STEP
     stepped = printed_action(
-        c,
         c.x + 1j * h * c.xdot,
         c.y + 1j * h * c.ydot,
         c.theta + 1j * h * c.thetadot,
@@ -178,23 +135,14 @@ def _membership(c, field, unit):
     return out
 
 
-@sym.memo_velocities
 def _field_membership(c, corrected, which: str):
-    """:func:`_membership` of X1, X2 or X3 (case1), shared by X1-X3.case1 and D_q.case1.
-
-    Per track and wheel-angle reading (the fields read d and theta, the one-forms
-    the wheel angles); the components are :class:`SharedComponent`, so D_q.case1
-    reuses the residuals of X1-X3.case1 instead of recomputing them.
-    """
+    """:func:`_membership` of X1 (with a unit speed), X2 or X3 (with a unit rate), case1 (X1-X3.case1, D_q.case1)."""
     field, unit = {
         "X1": (_x1_case1, c.speed_unit),
         "X2": (_x2, c.rate_unit),
         "X3": (_x3_case1, c.rate_unit),
     }[which]
-    components = _membership(c, field(c, corrected), unit)
-    if getattr(c, "velocity_memo", None) is None:  # not memoized: plain lists
-        return components
-    return {row: SharedComponent(terms) for row, terms in components.items()}
+    return _membership(c, field(c, corrected), unit)
 
 
 def _x1_case1(c, corrected):
@@ -219,6 +167,7 @@ _MEMBER_DIMS = dict.fromkeys(_ROWS, "m s^-1")
 
 @entry(
     "X1.case1",
+    depends_on=("wheel_angles",),
     section=C1,
     title="X1 lies in D",
     printed=r"X_{1} = \cos \theta \frac{\partial}{\partial x} - \sin \theta \frac{\partial}{\partial y} + \frac{1}{r} "
@@ -231,11 +180,12 @@ _MEMBER_DIMS = dict.fromkeys(_ROWS, "m s^-1")
     notes="Tested against Pinocchio's rolling constraint one-forms; X1 is scaled by a unit speed.",
 )
 def _x1(c, corrected):
-    return _field_membership(c, corrected, "X1")  # _membership(c, _x1_case1(c, corrected), c.speed_unit)
+    return _field_membership(c, corrected, "X1")
 
 
 @entry(
     "X2.case1",
+    depends_on=("wheel_angles",),
     section=C1,
     title="X2 lies in D",
     printed=r"X_{2} = \frac{\partial}{\partial \alpha}",
@@ -243,11 +193,12 @@ def _x1(c, corrected):
     diagnosis="holds with absolute wheel angles (pitching with the wheels held relative to the body rolls the robot)",
 )
 def _x2_entry(c, corrected):
-    return _field_membership(c, corrected, "X2")  # _membership(c, _x2(c, corrected), c.rate_unit)
+    return _field_membership(c, corrected, "X2")
 
 
 @entry(
     "X3.case1",
+    depends_on=("track", "wheel_angles"),
     section=C1,
     title="X3 lies in D",
     printed=r"X_{3} = \frac{\partial}{\partial \theta} + \frac{d}{r} \frac{\partial}{\partial \phi_{1}} - \frac{d}{r} "
@@ -260,11 +211,12 @@ def _x2_entry(c, corrected):
     "magnitude is d/(2r) with the full track",
 )
 def _x3(c, corrected):
-    return _field_membership(c, corrected, "X3")  # _membership(c, _x3_case1(c, corrected), c.rate_unit)
+    return _field_membership(c, corrected, "X3")
 
 
 @entry(
     "D_q.case1",
+    depends_on=("track", "wheel_angles"),
     section=C1,
     title="D = span{X1, X2, X3}",
     printed=r"\mathcal{D}_{q} = \mbox{span} \lbrace X_{1}, X_{2}, X_{3} \rbrace",
@@ -280,46 +232,9 @@ def _dq_case1(c, corrected):
     return out
 
 
-def _intersection_dimension(lifts: np.ndarray, orbit_axes: tuple[int, ...]) -> np.ndarray:
-    r"""dim(span(lifts) n span of coordinate axes) per state.
-
-    With O the coordinate axes ``orbit_axes``, rank([X | O]) = |O| + rank(X
-    without the rows of O), so the dimension is rank(X) - rank(X without those rows).
-    """
-    others = [k for k in range(lifts.shape[1]) if k not in orbit_axes]
-    return _rank(lifts) - _rank(lifts[:, others, :])
-
-
-#: A Gram determinant below this fraction of the product of the squared column
-#: norms counts as rank deficient [-] (rounding gives ~1e-16 for independent columns).
-RANK_GRAM_TOLERANCE = 1e-12
-
-
-def _det3(m: np.ndarray) -> np.ndarray:
-    """Determinants of a stack of 3 x 3 matrices by cofactors (LAPACK's batched LU is 10x slower here).
-
-    Rounding error ~1e-16 of the product of the magnitudes, far below the rank test's tolerance.
-    """
-    a, b, c = m[:, 0, 0], m[:, 0, 1], m[:, 0, 2]
-    d, e, f = m[:, 1, 0], m[:, 1, 1], m[:, 1, 2]
-    g, h, i = m[:, 2, 0], m[:, 2, 1], m[:, 2, 2]
-    return a * (e * i - f * h) - b * (d * i - f * g) + c * (d * h - e * g)
-
-
-def _rank(matrices: np.ndarray) -> np.ndarray:
-    """Ranks of a stack of (n x k) matrices, n >= k: a Gram-determinant test, SVD where it is not full."""
-    gram = np.matmul(np.ascontiguousarray(np.swapaxes(matrices, 1, 2)), matrices)
-    norms = np.prod(np.einsum("nii->ni", gram), axis=1)
-    det = _det3(gram) if gram.shape[1:] == (3, 3) else np.linalg.det(gram)
-    full = det > RANK_GRAM_TOLERANCE * norms
-    ranks = np.full(len(matrices), matrices.shape[2])
-    if not np.all(full):
-        ranks[~full] = np.linalg.matrix_rank(matrices[~full])
-    return ranks
-
-
 @entry(
     "S_q.case1",
+    depends_on=("wheel_angles",),
     section=C1,
     title="D meets the SE(2) orbit directions only in 0",
     printed=r"\mathcal{S}_{q}=\mathcal{D}_{q} \cap T_{q}\mbox{Orb}(q) = \lbrace 0 \rbrace",
@@ -335,6 +250,7 @@ def _sq_case1(c, corrected):
 
 @entry(
     "reconstruction.case1",
+    depends_on=("track", "wheel_angles"),
     section=C1,
     title="reconstruction s_dot = -A r_dot",
     printed=r"\dot{s} = - A(s,r)\dot{r}",
@@ -343,9 +259,7 @@ def _sq_case1(c, corrected):
     diagnosis="with the printed A the x, y rates are twice too large (missing 1/2)",
 )
 def _reconstruction_case1(c, corrected):
-    from wip_pin.paper.entries_section2 import _printed_connection
-
-    A = _printed_connection(c, corrected)
+    A = printed_connection(c, corrected)
     rates = (c.alphadot, c.phi1dot, c.phi2dot)
     out = {}
     for row, (name, sdot) in enumerate((("x", c.xdot), ("y", c.ydot), ("theta", c.thetadot))):
@@ -358,6 +272,7 @@ def _reconstruction_case1(c, corrected):
 
 @entry(
     "case2.phi_sum",
+    depends_on=("wheel_angles",),
     section=C2,
     title="phi = phi1 + phi2 gives the forward distance r phi",
     printed=r"q=(x,y,\theta, \alpha, \phi = \phi_{1} + \phi_{2}),\ \text{forward distance } r \phi",
@@ -373,6 +288,7 @@ def _phi_sum(c, corrected):
 
 @entry(
     "case2.phi_mean",
+    depends_on=("wheel_angles",),
     section=C2,
     title="phi_dot = (phi1_dot + phi2_dot)/2 gives the forward velocity r phi_dot",
     printed=r"\dot{\phi} = \left( \frac{\dot{\phi}_{1} + \dot{\phi}_{2}}{2} \right),\ \text{forward velocity } r"
@@ -386,6 +302,7 @@ def _phi_mean(c, corrected):
 
 @entry(
     "case2.yaw_difference",
+    depends_on=("track", "wheel_angles"),
     section=C2,
     title="the wheel-angle difference represents the yaw",
     printed=r"\alpha = \phi_{1} - \phi_{2}\ \text{(the yaw angle)}",
@@ -402,6 +319,7 @@ def _yaw_difference(c, corrected):
 
 @entry(
     "new_constraint.x",
+    depends_on=("wheel_angles",),
     section=C2,
     label="new_constraint",
     title="Case II rolling constraint, x",
@@ -415,6 +333,7 @@ def _new_constraint_x(c, corrected):
 
 @entry(
     "new_constraint.y",
+    depends_on=("wheel_angles",),
     section=C2,
     label="new_constraint",
     title="Case II rolling constraint, y",
@@ -434,7 +353,7 @@ def _five_to_w(c, field5):
 
 def _membership_case2(c, field5, unit):
     w = _five_to_w(c, field5)
-    AW = c.truth.A_pin @ c.case2_embedding  # (3, 5)
+    AW = c.true_case2_constraint_forms  # (3, 5)
     return {row: [AW[i, k] * w[k] * unit for k in range(5)] for i, row in enumerate(_ROWS)}
 
 
@@ -446,6 +365,7 @@ def _x1_case2(c, corrected):
 
 @entry(
     "X1.case2",
+    depends_on=("wheel_angles",),
     section=C2,
     title="X1 (Case II) lies in D",
     printed=r"X_{1} = \cos \theta \frac{\partial}{\partial x} - \sin \theta \frac{\partial}{\partial y} + \frac{1}{r} "
@@ -463,6 +383,7 @@ def _x1_c2(c, corrected):
 
 @entry(
     "X2.case2",
+    depends_on=("wheel_angles",),
     section=C2,
     title="X2 (Case II) lies in D",
     printed=r"X_{2} = \frac{\partial}{\partial \alpha}",
@@ -476,6 +397,7 @@ def _x2_c2(c, corrected):
 
 @entry(
     "X3.case2",
+    depends_on=("wheel_angles",),
     section=C2,
     title="X3 (Case II) lies in D",
     printed=r"X_{3} = \frac{\partial}{\partial \theta}",
@@ -489,6 +411,7 @@ def _x3_c2(c, corrected):
 
 @entry(
     "S_q.case2",
+    depends_on=("wheel_angles",),
     section=C2,
     title="D meets the orbit directions in span{r-rolling, yaw}",
     printed=r"\mathcal{S}_{q} = \mathcal{D}_{q} \cap T_{q}\mbox{Orb}(q) = \lbrace \cos \theta"
@@ -504,11 +427,7 @@ def _sq_case2(c, corrected):
     yaw = _membership_case2(c, [0 * one, 0 * one, one, 0 * one, 0 * one], c.rate_unit)
     out = {f"rolling.{k}": v for k, v in rolling.items()}
     out.update({f"yaw.{k}": v for k, v in yaw.items()})
-    # dimension of D n T Orb on the 5-D space (orbit: every direction but alpha)
-    AW = c.truth.A_pin @ c.case2_embedding
-    null = np.linalg.svd(AW)[2][np.linalg.matrix_rank(AW) :].T  # (5, 3) basis of D in w coordinates
-    orbit = np.eye(5)[:, 1:]
-    dimension = float(np.linalg.matrix_rank(null) + 4 - np.linalg.matrix_rank(np.hstack([null, orbit])))
+    dimension = c.true_case2_orbit_intersection  # on the 5-D space (orbit: every direction but alpha)
     out["dimension"] = [true(dimension + 0.0 * c.theta), -2.0 + 0.0 * c.theta]
     return out
 
@@ -533,7 +452,7 @@ def _action_generators(c):
     for k in range(4):
         group = np.zeros((n, 4), dtype=complex)
         group[:, k] = 1j * h
-        x, y, theta, phi1, phi2 = printed_action(c, c.x, c.y, c.theta, c.phi1, c.phi2, group, True)
+        x, y, theta, phi1, phi2 = printed_action(c.x, c.y, c.theta, c.phi1, c.phi2, group, True)
         out.append(
             (np.imag(x) / h, np.imag(y) / h, np.imag(theta) / h, 0.0 * c.theta, np.imag(0.5 * (phi1 + phi2)) / h)
         )
@@ -545,6 +464,7 @@ _COORDS5 = ("x", "y", "theta", "alpha", "phi")
 
 @entry(
     "generators.case2",
+    depends_on=("wheel_angles",),
     section=C2,
     title="infinitesimal generators of the SE(2) x S^1 action",
     printed=r"(1,0,0,0)_{Q}=\frac{\partial}{\partial x},\ (0,1,0,0)_{Q}=\frac{\partial}{\partial y},\ (0,0,1,0)_{Q}="
@@ -568,21 +488,12 @@ def _generators(c, corrected):
     return out
 
 
-def _true_generators_5d(c):
-    """(xi_1)_Q, (xi_2)_Q from Pinocchio (case2 basis columns) as 5-D paper rates."""
-    G = c.truth.generators  # (6, 2) Pinocchio velocities
-    rates = np.matmul(c.P, G)  # (N, 6, 2) paper rates
-    return [
-        (rates[:, 0, k], rates[:, 1, k], rates[:, 2, k], rates[:, 3, k], 0.5 * (rates[:, 4, k] + rates[:, 5, k]))
-        for k in range(2)
-    ]
-
-
 _XIQ_DIMS = {f"xi{i}.{q}": ("m" if (i == 1 and q in ("x", "y")) else "1") for i in (1, 2) for q in _COORDS5}
 
 
 @entry(
     "xi_Q.case2",
+    depends_on=("wheel_angles",),
     section=C2,
     title="the sections (xi_1)_Q, (xi_2)_Q of S_q",
     printed=r"(\xi^{q}_{1})_{Q} = r \cos \theta \frac{\partial}{\partial x} + r \sin \theta \frac{\partial}{\partial"
@@ -606,6 +517,7 @@ def _xi_q(c, corrected):
 
 @entry(
     "xi.case2",
+    depends_on=("wheel_angles",),
     section=C2,
     title="Lie algebra elements of the sections",
     printed=r"\xi^{q}_{1} = \left( r \cos \theta, r \sin \theta,0,1 \right) \mbox{ and } \xi^{q}_{2} = ( y, -x,1, 0 )",
@@ -629,6 +541,7 @@ def _xi(c, corrected):
 
 @entry(
     "body_velocity",
+    depends_on=(),
     section=C2,
     title="body velocity xi = g^{-1} g_dot",
     printed=r"\begin{bmatrix} \xi_{1} \\ \xi_{2} \\ \xi_{3} \\ \xi_{4} \end{bmatrix} = \begin{bmatrix} \cos \theta"
@@ -641,15 +554,16 @@ def _xi(c, corrected):
     "joint's velocity (xi3, xi4 are identities).",
 )
 def _body_velocity(c, corrected):
-    axle = c.truth.axle_velocity
+    axle = c.true_axle_velocity
     return {
-        "xi1": [cos(c.theta) * axle[:, 0] + sin(c.theta) * axle[:, 1], true(-c.truth.v[:, V_FORWARD])],
-        "xi2": [-sin(c.theta) * axle[:, 0] + cos(c.theta) * axle[:, 1], true(-c.truth.v[:, V_LATERAL])],
+        "xi1": [cos(c.theta) * axle[:, 0] + sin(c.theta) * axle[:, 1], true(-c.xi1)],
+        "xi2": [-sin(c.theta) * axle[:, 0] + cos(c.theta) * axle[:, 1], true(-c.xi2)],
     }
 
 
 @entry(
     "body_velocity.constraint",
+    depends_on=("wheel_angles",),
     section=C2,
     title="rolling constraint in body velocity",
     printed=r"\xi_{1} = r\xi_{4}; \quad \quad \quad \xi_{2} = 0",

@@ -4,10 +4,10 @@ from __future__ import annotations
 
 import numpy as np
 
-from wip_pin.paper import symbols as sym
-from wip_pin.paper.entry import entry, true
+from wip_pin.paper.printed import symbols as sym
+from wip_pin.paper.printed.entry import entry, true
 
-cos, sin = sym.cos, sym.sin  # np.cos and np.sin, once per coordinate array
+cos, sin = np.cos, np.sin
 C2 = "3 Case II: SE(2) x S^1"
 
 _POTENTIAL_NOTE = "Lagrangians are compared up to their additive constant (both sides minus their rest value)."
@@ -15,24 +15,18 @@ _F_DIAGNOSIS = (
     "f(alpha) mixes conventions: its I_theta reads d as half-track (2 m_W d^2) while d^2/(2 r^2) I_Wyy reads d as "
     "the full track, so no single reading of d makes it right"
 )
-_F_CORRECTED = (
+F_CORRECTED = (
     r"f(\alpha) = I_{\theta}(\alpha) + \frac{d^{2}}{2r^{2}} I_{W_{yy}},\ I_\theta \text{ with } \frac{1}{2} m_W d^2"
 )
 
 
-def _free_five(c):
+def free_five(c):
     """The Case II free velocity as (alpha_dot, xi1..xi4) and as 5-D paper rates."""
-    w = c.truth.sample.w_free
+    w = c.w_free
     ald, x1, x2, x3, x4 = w.T
     xd = cos(c.theta) * x1 - sin(c.theta) * x2
     yd = sin(c.theta) * x1 + cos(c.theta) * x2
     return w, (xd, yd, x3, ald, x4)
-
-
-def _true_lagrangian_five(c, w):
-    """Pinocchio's L at the Case II velocity w = (alpha_dot, xi1, xi2, xi3, xi4), minus its rest value."""
-    kinetic = 0.5 * np.einsum("na,nab,nb->n", w, c.case2_metric, w)
-    return kinetic - c.truth.V
 
 
 def lagrangian2(c, xd, yd, thd, ald, phd, corrected=False):
@@ -61,23 +55,25 @@ _L2_LATEX = (
 
 @entry(
     "lagrangian2",
+    depends_on=("track", "wheel_angles"),
     section=C2,
     label="lagrangian2",
     title="the Lagrangian on the Case II space (x, y, theta, alpha, phi)",
     printed=_L2_LATEX,
-    corrected=_L2_LATEX + r",\ " + _F_CORRECTED,
+    corrected=_L2_LATEX + r",\ " + F_CORRECTED,
     dims="kg m^2 s^-2",
     diagnosis=_F_DIAGNOSIS,
     notes=_POTENTIAL_NOTE + " The 5-D space holds the wheel-angle difference to the yaw (holonomic part of D). "
     "Evaluated at velocities off the constraint.",
 )
 def _lagrangian2(c, corrected):
-    _, rates = _free_five(c)
+    _, rates = free_five(c)
     return [lagrangian2(c, *rates, corrected=corrected), true(-c.true_lagrangian_free_five)]
 
 
 @entry(
     "L_c.case2",
+    depends_on=("track", "wheel_angles"),
     section=C2,
     title="constrained Lagrangian, Case II",
     printed=r"L_{c} = (m_{b} + 2m_{W})r^{2} \dot{\phi}^{2} + rm_{b}b \cos \alpha \dot{\phi} \dot{\alpha} +"
@@ -135,21 +131,9 @@ def _dL_dqdot_printed(c, xd, yd, thd, ald, phd, corrected):
     )
 
 
-def _true_dL_dqdot_five(c):
-    """Pinocchio's dL/dq_dot on the 5-D space at w_free, in (x_dot, y_dot, theta_dot, alpha_dot, phi_dot)."""
-    dl_dw = c.true_dl_dw_free  # d/d(alpha_dot, xi1, xi2, xi3, xi4)
-    ct, st = cos(c.theta), sin(c.theta)
-    return (
-        ct * dl_dw[:, 1] - st * dl_dw[:, 2],
-        st * dl_dw[:, 1] + ct * dl_dw[:, 2],
-        dl_dw[:, 3],
-        dl_dw[:, 0],
-        dl_dw[:, 4],
-    )
-
-
 @entry(
     "momentum_1.covector",
+    depends_on=("track", "wheel_angles"),
     section=C2,
     label="momentum_1",
     title="dL/dq_dot as printed in momentum_1 and momentum_2",
@@ -163,7 +147,7 @@ def _true_dL_dqdot_five(c):
     notes="Evaluated at velocities off the constraint, against Pinocchio's M on the 5-D Case II space.",
 )
 def _covector(c, corrected):
-    _, rates = _free_five(c)
+    _, rates = free_five(c)
     printed = _dL_dqdot_printed(c, *rates, corrected)
     actual = c.true_dL_dqdot_free_five  # shared by the readings with one wheel-angle convention
     return {q: [printed[k], true(-actual[k])] for k, q in enumerate(("x", "y", "theta", "alpha", "phi"))}
@@ -171,6 +155,7 @@ def _covector(c, corrected):
 
 @entry(
     "momentum_1",
+    depends_on=("wheel_angles",),
     section=C2,
     label="momentum_1",
     title="forward nonholonomic momentum p1",
@@ -184,11 +169,12 @@ def _momentum_1(c, corrected):
 
 @entry(
     "momentum_2",
+    depends_on=("track",),
     section=C2,
     label="momentum_2",
     title="yaw nonholonomic momentum p2",
     printed=r"p_{2} = \left[ I_{\theta}(\alpha) + \frac{d^{2}}{2r^{2}}I_{W_{yy}} \right] \dot{\theta}",
-    corrected=r"p_{2} = f(\alpha) \dot{\theta},\ " + _F_CORRECTED,
+    corrected=r"p_{2} = f(\alpha) \dot{\theta},\ " + F_CORRECTED,
     dims="kg m^2 s^-1",
     diagnosis=_F_DIAGNOSIS,
 )
@@ -198,6 +184,7 @@ def _momentum_2(c, corrected):
 
 @entry(
     "h",
+    depends_on=("wheel_angles",),
     section=C2,
     title="h, the forward inertia",
     printed=r"h = \left( (m_{b} + 2 m_{w})r^{2} + 2I_{W_{yy}} \right)",
@@ -206,22 +193,23 @@ def _momentum_2(c, corrected):
     notes="Truth: p1 = h phi_dot + ... : the (phi, phi) entry of the metric restricted to D (case2 basis).",
 )
 def _h(c, corrected):
-    K, _, _ = c.metric("case2")
+    K, _, _ = c.true_case2_metric
     return [sym.h_forward(c), true(-K[:, 1, 1])]
 
 
 @entry(
     "f_alpha",
+    depends_on=("track", "wheel_angles"),
     section=C2,
     title="f(alpha), the yaw inertia on D",
     printed=r"f(\alpha) = \left( I_{\theta}(\alpha) + \frac{d^{2}}{2r^{2}} I_{W_{yy}} \right)",
-    corrected=_F_CORRECTED,
+    corrected=F_CORRECTED,
     dims="kg m^2",
     diagnosis=_F_DIAGNOSIS,
     notes="Truth: the (theta, theta) entry of the metric restricted to D (case2 basis).",
 )
 def _f(c, corrected):
-    K, _, _ = c.metric("case2")
+    K, _, _ = c.true_case2_metric
     return [sym.f_yaw(c, corrected), true(-K[:, 2, 2])]
 
 
@@ -232,6 +220,7 @@ _ZERO_TORQUE = "holds with zero torque (the printed form has no input)"
 
 @entry(
     "p1_rate.expression",
+    depends_on=("torque",),
     section=C2,
     title="d p1/dt = <dL/dq_dot, [d xi_1/dt]_Q>, expanded",
     printed=r"\frac{d}{dt} p_{1} = - \left( (m_{b} + 2m_{W})\dot{x} - m_{b}b \sin \alpha \dot{\theta}\sin \theta +"
@@ -260,6 +249,7 @@ def _p1_rate_expression(c, corrected):
 
 @entry(
     "p1_rate",
+    depends_on=("torque",),
     section=C2,
     title="d p1/dt = m_b r b sin(alpha) theta_dot^2",
     printed=r"\frac{d}{dt} p_{1}(\xi^{q}_{1}) = m_{b} r b \sin \alpha \dot{\theta}^{2}",
@@ -274,6 +264,7 @@ def _p1_rate(c, corrected):
 
 @entry(
     "p2_rate.expression",
+    depends_on=("torque",),
     section=C2,
     title="d p2/dt = <dL/dq_dot, [d xi_2/dt]_Q>, expanded",
     printed=r"\frac{d}{dt} p_{2} = \left((m_{b} + 2m_{W})\dot{x} - m_{b}b \sin \alpha \dot{\theta}\sin \theta + m_{b}b "
@@ -294,6 +285,7 @@ def _p2_rate_expression(c, corrected):
 
 @entry(
     "p2_rate",
+    depends_on=("track", "wheel_angles", "torque"),
     section=C2,
     title="d p2/dt = -m_b b r sin(alpha) phi_dot theta_dot",
     printed=r"\frac{d}{dt} p_{2}(\xi^{q}_{2}) = - m_{b} b r \sin \alpha \dot{\phi} \dot{\theta}",
@@ -333,12 +325,13 @@ def yaw_momentum_terms(c, corrected):
 
 @entry(
     "momentum_dyn1",
+    depends_on=("track", "torque"),
     section=C2,
     label="momentum_dyn1",
     title="p1 dynamics in the momenta",
     printed=r"\dot{p}_{1} = \frac{m_{b} r b \sin \alpha}{ [f(\alpha)]^{2}} p_{2}^{2}",
     corrected=r"\dot{p}_{1} = \frac{m_{b} r b \sin \alpha}{ [f(\alpha)]^{2}} p_{2}^{2} + \tau_1 + \tau_2,\ "
-    + _F_CORRECTED,
+    + F_CORRECTED,
     corrected_inputs=True,
     dims="kg m^2 s^-2",
     diagnosis="right form; fails through f(alpha) (" + _F_DIAGNOSIS + ")",
@@ -351,6 +344,7 @@ def _momentum_dyn1(c, corrected):
 
 @entry(
     "momentum_dyn2",
+    depends_on=("track", "torque"),
     section=C2,
     label="momentum_dyn2",
     title="p2 dynamics in the momenta",
@@ -358,7 +352,7 @@ def _momentum_dyn1(c, corrected):
     r" \dot{\alpha} + "
     r"p_{1} \right]",
     corrected=r"\dot{p}_{2} = - \frac{m_{b} b r \sin \alpha p_{2}}{ f(\alpha) h } \left[ p_{1} - r m_{b} b \cos \alpha "
-    r"\dot{\alpha} \right] + \frac{d(\tau_2 - \tau_1)}{2r},\ " + _F_CORRECTED,
+    r"\dot{\alpha} \right] + \frac{d(\tau_2 - \tau_1)}{2r},\ " + F_CORRECTED,
     corrected_inputs=True,
     dims="kg m^2 s^-2",
     diagnosis="eliminating phi_dot = (p1 - r m_b b cos(alpha) alpha_dot)/h: the alpha_dot term has the wrong sign "

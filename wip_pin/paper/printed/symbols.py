@@ -1,101 +1,19 @@
 r"""The paper's named expressions, as printed and as corrected.
 
-Each function takes a context (see :mod:`wip_pin.paper.context`) and is
-written with numpy functions only, so it accepts the complex step of
-:mod:`wip_pin.paper.calculus`. Symbol readings: the paper writes I_Bz for
+Each function takes a context (the paper's symbols by name; see
+:mod:`wip_pin.paper.truth.context`) and is written with numpy functions only,
+so it accepts the complex step of :mod:`wip_pin.paper.printed.calculus`. Symbol readings: the paper writes I_Bz for
 I_Bzz, I_B for I_Byy, m_B for m_b and m_w for m_W; they are read so.
 """
 
 from __future__ import annotations
 
-import functools
-import weakref
-from collections.abc import Callable
-from typing import Any
-
 import numpy as np
 
+from wip_pin.paper.printed.calculus import d_dcoordinate
+from wip_pin.paper.printed.entry import shared_expression
 
-def reusing(ufunc: Callable[..., Any]) -> Callable[..., Any]:
-    """``ufunc`` of one argument, computed once for each read-only array it is given.
-
-    The check's coordinates (alpha, theta, ...) are read-only arrays shared by
-    every reading of a chunk, and the printed formulas take sin(alpha) and
-    cos(theta) thousands of times: the first value is kept (read-only too, so
-    that no caller can change it) for as long as its argument lives. Anything
-    else (a writeable array, a complex-step view's complex array, a float, extra
-    arguments) is passed to ``ufunc`` as is. A read-only array must not change
-    through another view while it lives (the sampled states never do).
-    """
-    cache: dict[int, tuple[weakref.ref[np.ndarray], np.ndarray]] = {}
-
-    @functools.wraps(ufunc)
-    def apply(x, *args, **kwargs):
-        if args or kwargs or type(x) is not np.ndarray or x.flags.writeable:
-            return ufunc(x, *args, **kwargs)
-        key = id(x)
-        hit = cache.get(key)
-        if hit is not None and hit[0]() is x:
-            return hit[1]
-        value = ufunc(x)
-        value.flags.writeable = False
-        cache[key] = (weakref.ref(x, lambda _, key=key: cache.pop(key, None)), value)
-        return value
-
-    return apply
-
-
-cos, sin = reusing(np.cos), reusing(np.sin)
-
-
-def read_only(array: np.ndarray) -> np.ndarray:
-    """A read-only view of ``array`` (what :func:`reusing` reuses values for)."""
-    view = array.view()
-    view.flags.writeable = False
-    return view
-
-
-def memo(fn):
-    """Cache ``fn(ctx, corrected)`` on a plain context (never on a complex-step view).
-
-    Only for expressions of the parameters and the configuration (not of
-    velocities, accelerations or torques): they are the same for every reading
-    with the same track, which share one cache.
-    """
-
-    @functools.wraps(fn)
-    def cached(c, corrected: bool = False):
-        store = getattr(c, "memo", None)
-        if not isinstance(store, dict):
-            return fn(c, corrected)
-        key = (fn.__module__, fn.__qualname__, corrected)
-        if key not in store:
-            store[key] = fn(c, corrected)
-        return store[key]
-
-    return cached
-
-
-def memo_velocities(fn):
-    """Cache ``fn(c, corrected, *args)`` per track and wheel-angle reading (never on a view).
-
-    Only for expressions of the parameters, the configuration and the
-    velocities (not of accelerations or torques): they are the same for the
-    three torque readings with the same track and wheel angles, which share
-    one cache.
-    """
-
-    @functools.wraps(fn)
-    def cached(c, corrected: bool = False, *args):
-        store = getattr(c, "velocity_memo", None)
-        if not isinstance(store, dict):
-            return fn(c, corrected, *args)
-        key = (fn.__module__, fn.__qualname__, corrected, *args)
-        if key not in store:
-            store[key] = fn(c, corrected, *args)
-        return store[key]
-
-    return cached
+cos, sin = np.cos, np.sin
 
 
 def m_total(c):
@@ -106,7 +24,7 @@ def m_total(c):
 # -- yaw inertia, Case I coefficients ------------------------------------------
 
 
-@memo
+@shared_expression("track")
 def I_theta(c, corrected: bool = False):
     r"""Yaw inertia of the whole robot at pitch alpha, I_theta [kg m^2].
 
@@ -117,14 +35,14 @@ def I_theta(c, corrected: bool = False):
     return 2.0 * c.I_Wzz + c.I_Bzz * cos(c.alpha) ** 2 + wheel_masses + (c.I_Bxx + c.m_b * c.b**2) * sin(c.alpha) ** 2
 
 
-@memo
+@shared_expression("track")
 def a1(c, corrected: bool = False):
     """a_1 [kg m^2]: printed (r^2 / (4 d^2)) I_theta; corrected (r^2 / d^2) I_theta."""
     yaw = c.r**2 / c.d**2 if corrected else c.r**2 / (4.0 * c.d**2)
     return 0.25 * m_total(c) * c.r**2 + yaw * I_theta(c, corrected) + c.I_Wyy
 
 
-@memo
+@shared_expression()
 def a2(c, corrected: bool = False):
     """a_2 [kg m^2]: printed (m_b + 2 m_W) r^2 + m_b b cos(alpha); corrected m_b b r cos(alpha)."""
     if corrected:
@@ -132,7 +50,7 @@ def a2(c, corrected: bool = False):
     return m_total(c) * c.r**2 + c.m_b * c.b * cos(c.alpha)
 
 
-@memo
+@shared_expression("track")
 def a3(c, corrected: bool = False):
     """a_3 [kg m^2]: printed with r^2 / (4 d^2), corrected with r^2 / d^2."""
     yaw = c.r**2 / c.d**2 if corrected else c.r**2 / (4.0 * c.d**2)
@@ -147,27 +65,25 @@ def c_pitch(c, corrected: bool = False):
 # -- Case II ---------------------------------------------------------------------
 
 
-@memo
+@shared_expression()
 def h_forward(c, corrected: bool = False):
     """H = (m_b + 2 m_w) r^2 + 2 I_Wyy [kg m^2] (as printed; correct)."""
     return m_total(c) * c.r**2 + 2.0 * c.I_Wyy
 
 
-@memo
+@shared_expression("track")
 def f_yaw(c, corrected: bool = False):
     """f(alpha) = I_theta(alpha) + d^2/(2 r^2) I_Wyy [kg m^2] (I_theta printed or corrected)."""
     return I_theta(c, corrected) + c.d**2 / (2.0 * c.r**2) * c.I_Wyy
 
 
-@memo
+@shared_expression("track")
 def f_yaw_prime(c, corrected: bool = False):
     """f'(alpha) = d f / d alpha [kg m^2], exact (complex step of :func:`f_yaw`)."""
-    from wip_pin.paper.calculus import d_dcoordinate
-
     return d_dcoordinate(lambda x: f_yaw(x, corrected), c, "alpha")
 
 
-@memo
+@shared_expression()
 def reduced_pitch_inertia(c, corrected: bool = False):
     """m_b b^2 + I_B - m_b^2 b^2 cos^2 / h (printed) or with r^2 (corrected) [kg m^2]."""
     rr = c.r**2 if corrected else 1.0

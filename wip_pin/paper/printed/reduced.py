@@ -9,21 +9,13 @@ from __future__ import annotations
 from typing import Any
 
 import numpy as np
-import pinocchio as pin
 
-from wip_pin.paper import symbols as sym
-from wip_pin.paper.calculus import d_dvelocity
-from wip_pin.paper.entries_momentum import (
-    _F_CORRECTED,
-    _free_five,
-    _true_lagrangian_five,
-    forward_momentum_terms,
-    yaw_momentum_terms,
-)
-from wip_pin.paper.entry import entry, true
-from wip_pin.paper.figures import upright_pitch_text
+from wip_pin.paper.printed import symbols as sym
+from wip_pin.paper.printed.calculus import d_dcoordinate, d_dvelocity
+from wip_pin.paper.printed.momentum import F_CORRECTED, forward_momentum_terms, free_five, yaw_momentum_terms
+from wip_pin.paper.printed.entry import entry, true
 
-cos, sin = sym.cos, sym.sin  # np.cos and np.sin, once per coordinate array
+cos, sin = np.cos, np.sin
 R2 = "3 Case II: reduced dynamics"
 _POTENTIAL_NOTE = "Lagrangians are compared up to their additive constant (both sides minus their rest value)."
 _XI_DIMS = {"xi1": "m s^-1", "xi2": "m s^-1", "xi3": "s^-1", "xi4": "s^-1"}
@@ -41,11 +33,12 @@ _LC2 = (
 
 @entry(
     "theorem2.l_c",
+    depends_on=("track", "wheel_angles"),
     section=R2,
     label="thm2",
     title="constrained reduced Lagrangian l_c(alpha, alpha_dot, xi)",
     printed=_LC2,
-    corrected=_LC2 + r",\ " + _F_CORRECTED,
+    corrected=_LC2 + r",\ " + F_CORRECTED,
     dims="kg m^2 s^-2",
     diagnosis="right form; fails through f(alpha)",
     notes=_POTENTIAL_NOTE,
@@ -67,6 +60,7 @@ _L_REDUCED = (
 
 @entry(
     "theorem2.l",
+    depends_on=("track", "wheel_angles"),
     section=R2,
     title="reduced Lagrangian l(alpha, alpha_dot, xi) (proof of Theorem 2)",
     printed=_L_REDUCED,
@@ -74,13 +68,13 @@ _L_REDUCED = (
         r"- m_{b}b \sin \alpha \dot{\theta} \xi_{2}", r"+ m_{b}b \sin \alpha \dot{\theta} \xi_{2}"
     )
     + r",\ "
-    + _F_CORRECTED,
+    + F_CORRECTED,
     dims="kg m^2 s^-2",
     diagnosis="sign of m_b b sin(alpha) theta_dot xi_2 (lagrangian2 has +), and f(alpha)",
     notes=_POTENTIAL_NOTE + " Evaluated off the constraint (xi_2 != 0, xi_1 != r xi_4), theta_dot = xi_3.",
 )
 def _theorem2_l(c, corrected):
-    w, _ = _free_five(c)
+    w, _ = free_five(c)
     ald, x1, x2, x3, x4 = w.T
     return [sym.reduced_lagrangian(c, ald, x1, x2, x3, x4, corrected), true(-c.true_lagrangian_free_five)]
 
@@ -91,6 +85,7 @@ def _lc2_fn(corrected):
 
 @entry(
     "theorem2.momenta",
+    depends_on=("track", "wheel_angles"),
     section=R2,
     title="p1 = dl_c/dphi_dot, p2 = dl_c/dtheta_dot",
     printed=r"p_{1} = \frac{\partial l_{c}}{\partial \dot{\phi}} \quad \quad \mbox{and} \quad p_{2} = \frac{\partial"
@@ -114,12 +109,13 @@ def _theorem2_momenta(c, corrected):
 
 @entry(
     "claim1.momentum",
+    depends_on=("track", "wheel_angles"),
     section=R2,
     label="claim1",
     title="momenta in the proof of Claim 1",
     printed=r"p_{1} = h \dot{\phi} + m_{b}b r \cos \alpha \dot{\alpha}, \quad p_{2} = f(\alpha) \dot{\theta}",
     corrected=r"p_{1} = h \dot{\phi} + m_{b}b r \cos \alpha \dot{\alpha}, \quad p_{2} = f(\alpha) \dot{\theta},\ "
-    + _F_CORRECTED,
+    + F_CORRECTED,
     dims={"p1": "kg m^2 s^-1", "p2": "kg m^2 s^-1"},
     diagnosis="p1 holds; p2 fails through f(alpha)",
 )
@@ -132,6 +128,7 @@ def _claim1_momentum(c, corrected):
 
 @entry(
     "claim1.A",
+    depends_on=("wheel_angles",),
     section=R2,
     label="claim1",
     title="local form of the nonholonomic connection",
@@ -153,11 +150,12 @@ def _claim1_A(c, corrected):
 
 @entry(
     "claim1.Gamma",
+    depends_on=("track", "wheel_angles"),
     section=R2,
     label="claim1",
     title="Gamma(alpha), the inverse locked inertia on S",
     printed=r"\Gamma(\alpha) = \frac{r}{h} e_{1} + \frac{1}{f(\alpha)} e_{3} + \frac{1}{h}e_{4}",
-    corrected=r"\Gamma(\alpha) = \frac{r}{h} e_{1} + \frac{1}{f(\alpha)} e_{3} + \frac{1}{h}e_{4},\ " + _F_CORRECTED,
+    corrected=r"\Gamma(\alpha) = \frac{r}{h} e_{1} + \frac{1}{f(\alpha)} e_{3} + \frac{1}{h}e_{4},\ " + F_CORRECTED,
     dims={"e1": "kg^-1 m^-1", "e2": "kg^-1 m^-1", "e3": "kg^-1 m^-2", "e4": "kg^-1 m^-2"},
     diagnosis="right form (with e1, e4 acting on p1 and e3 on p2); fails through f(alpha)",
     notes="As a map p -> xi: the 4 x 2 matrix printed with A^{nhc}(q) q_dot = Gamma p.",
@@ -192,6 +190,7 @@ _CONNECTION_ENTRY: dict[str, Any] = dict(
     corrected=_CONNECTION_EQ + r"\ \text{with the corrected } \mathcal{A}, \Gamma",
     dims=_XI_DIMS,
     notes=_CONNECTION_NOTE,
+    depends_on=("track", "wheel_angles"),
     term_labels={f"xi{k}": (f"𝒜{k} α̇", f"−Γ{k}₁ p₁", f"−Γ{k}₂ p₂") for k in range(1, 5)},
 )
 # The same equation, printed twice: in Claim 1 and in the summary.
@@ -216,12 +215,13 @@ entry(
 
 @entry(
     "theorem1.p1",
+    depends_on=("track", "torque"),
     section=R2,
     label="thm1",
     title="p1 momentum equation with rho_pp",
     printed=r"\dot{p}_{1} = p_{2} \rho_{pp}(\alpha) p_{2},\ \rho_{pp}= (m_{b}rb \sin \alpha)/f^{2}(\alpha)",
     corrected=r"\dot{p}_{1} = p_{2} \rho_{pp}(\alpha) p_{2} + u_1,\ \rho_{pp}= (m_{b}rb \sin \alpha)/f^{2}(\alpha),\ "
-    r"u_1 = \tau_1 + \tau_2,\ " + _F_CORRECTED,
+    r"u_1 = \tau_1 + \tau_2,\ " + F_CORRECTED,
     corrected_inputs=True,
     dims="kg m^2 s^-2",
     diagnosis="right form; fails through f(alpha)",
@@ -235,6 +235,7 @@ def _theorem1_p1(c, corrected):
 
 @entry(
     "theorem1.sigma",
+    depends_on=("track", "torque"),
     section=R2,
     label="thm1",
     title="p2 momentum equation with sigma_alphadot_p, sigma_pp",
@@ -295,7 +296,7 @@ _SHAPE_CORRECTED = (
     r"\left( m_{b}b^{2} + I_{B} - \frac{r^{2} m_{b}^{2}b^{2}\cos^{2} \alpha}{h} \right) \ddot{\alpha} = - \frac{r^{2} "
     r"m_{b}^{2} b^{2} \sin 2 \alpha}{2h} \dot{\alpha}^{2} + \frac{1}{2} \frac{\left(h f^{\prime}(\alpha) - r^{2} "
     r"m_{b}^{2}b^{2} \sin 2 \alpha \right)}{h f(\alpha)^{2}}p_{2}^{2} + m_{b}gb \sin \alpha - \left(1 + \frac{r m_b b "
-    r"\cos\alpha}{h}\right)(\tau_1 + \tau_2),\ " + _F_CORRECTED
+    r"\cos\alpha}{h}\right)(\tau_1 + \tau_2),\ " + F_CORRECTED
 )
 _SHAPE_DIAGNOSIS = (
     "r^2 missing in the reduced pitch inertia and in the alpha_dot^2 term (which also lacks an m_b b: units "
@@ -317,7 +318,7 @@ _SHAPE_ENTRY: dict[str, Any] = dict(
     dims="kg m^2 s^-2",
     diagnosis=_SHAPE_DIAGNOSIS,
     notes=_SHAPE_NOTE,
-    figures=upright_pitch_text,
+    depends_on=("track", "torque"),
     term_labels={
         "": (
             r"(m_b b² + I_B) α̈",
@@ -337,6 +338,7 @@ entry("eqn:8", label="eqn:8", title="shape (pitch) dynamics, summary", **_SHAPE_
 
 @entry(
     "theorem1.l_Omega",
+    depends_on=("track", "wheel_angles"),
     section=R2,
     title="reduced Lagrangian in (alpha, alpha_dot, Omega) (proof of Theorem 1)",
     printed=r"l(\alpha, \dot{\alpha},\Omega) = \frac{1}{2}(m_{b} + 2m_{W})[\Omega_{1}^{2} + A_{1}^{2}"
@@ -346,7 +348,7 @@ entry("eqn:8", label="eqn:8", title="shape (pitch) dynamics, summary", **_SHAPE_
     r"\dot{\alpha}] + m_{b}b\sin \alpha \Omega_{3} \Omega_{2} + m_{b}b \cos \alpha \dot{\alpha} \Omega_{1} - m_{b}b"
     r" \cos "
     r"\alpha A_{1} \dot{\alpha}^{2} - m_{b}gb \cos \alpha",
-    corrected=r"\text{the same, with } f(\alpha) \text{ corrected},\ " + _F_CORRECTED,
+    corrected=r"\text{the same, with } f(\alpha) \text{ corrected},\ " + F_CORRECTED,
     dims="kg m^2 s^-2",
     diagnosis="fails through f(alpha) only: the expansion is an identity for any A1, A2 (l at xi = (-A1 alpha_dot + "
     "Omega1, Omega2, Omega3, -A2 alpha_dot + Omega4)), with the + sign that theorem2.l lacks; the printed A1, A2 "
@@ -354,7 +356,7 @@ entry("eqn:8", label="eqn:8", title="shape (pitch) dynamics, summary", **_SHAPE_
     notes=_POTENTIAL_NOTE + " Evaluated with A1, A2 as printed and Omega free; the truth is Pinocchio's L at that xi.",
 )
 def _l_omega(c, corrected):
-    w, _ = _free_five(c)
+    w, _ = free_five(c)
     ald, o1, o2, o3, o4 = w.T
     h = sym.h_forward(c)
     A1 = c.r * c.m_b * c.b * cos(c.alpha) / h  # as printed, in the printed and the corrected form
@@ -372,16 +374,12 @@ def _l_omega(c, corrected):
         - c.m_b * c.g * c.b * (cos(c.alpha) - 1.0)
     )
     xi_w = np.column_stack([ald, -A1 * ald + o1, o2, o3, -A2 * ald + o4])
-    return [printed, true(-_true_lagrangian_five(c, xi_w))]
-
-
-def _true_omega(c):
-    _, Gamma = c.true_connection
-    return np.einsum("nij,nj->ni", Gamma, c.true_p)
+    return [printed, true(-c.true_lagrangian_five(xi_w))]
 
 
 @entry(
     "theorem1.constraint_space",
+    depends_on=("wheel_angles",),
     section=R2,
     title="the constraint space b^S",
     printed=r"\mathfrak{b}^{\mathfrak{S}} = \{ \Omega_{1} = r\Omega_{4} \quad \mbox{and} \quad \Omega_{2}=0 \}",
@@ -390,12 +388,13 @@ def _true_omega(c):
     notes="Omega = Gamma p with Pinocchio's Gamma and p.",
 )
 def _constraint_space(c, corrected):
-    omega = _true_omega(c)
+    omega = c.true_omega
     return {"Omega1": [true(omega[:, 0]), true(-c.r * omega[:, 3])], "Omega2": [true(omega[:, 1])]}
 
 
 @entry(
     "theorem1.l_c_Omega",
+    depends_on=("track", "wheel_angles"),
     section=R2,
     title="constrained reduced Lagrangian in Omega",
     printed=r"l_{c}(\alpha, \dot{\alpha}, \Omega) = \frac{1}{2}h \Omega_{4}^{2} + \frac{1}{2} f(\alpha)"
@@ -406,7 +405,7 @@ def _constraint_space(c, corrected):
     r" \Omega^{2}_{3} "
     r"+ \frac{1}{2}(m_{b}b^{2} + I_{B} - \frac{r^{2}m_{b}^{2}b^{2} \cos^{2} \alpha}{h}) \dot{\alpha}^{2} - m_{b}gb"
     r" \cos "
-    r"\alpha,\ " + _F_CORRECTED,
+    r"\alpha,\ " + F_CORRECTED,
     dims="kg m^2 s^-2",
     diagnosis="r for r^2 in the reduced pitch inertia (units differ), and f(alpha)",
     notes=_POTENTIAL_NOTE + " Omega = Gamma p from Pinocchio.",
@@ -415,7 +414,7 @@ def _constraint_space(c, corrected):
     },
 )
 def _lc_omega(c, corrected):
-    omega = _true_omega(c)
+    omega = c.true_omega
     rr = c.r**2 if corrected else c.r
     coupling = rr * c.m_b**2 * c.b**2 * cos(c.alpha) ** 2 / sym.h_forward(c)
     printed = [  # term by term, for their units (the coupling part of the pitch inertia apart)
@@ -430,6 +429,7 @@ def _lc_omega(c, corrected):
 
 @entry(
     "theorem1.l_c_p",
+    depends_on=("track",),
     section=R2,
     title="constrained reduced Lagrangian in p",
     printed=r"l_{c} = \frac{1}{2} \left( \frac{p_{1}^{2}}{h} + \frac{p_{2}^{2}}{f(\alpha)} \right) +"
@@ -438,7 +438,7 @@ def _lc_omega(c, corrected):
     corrected=r"l_{c} = \frac{1}{2} \left( \frac{p_{1}^{2}}{h} + \frac{p_{2}^{2}}{f(\alpha)} \right) +"
     r" \frac{1}{2}(m_{b}b^{2}"
     r" + I_{B} - \frac{r^{2} m_{b}^{2}b^{2} \cos^{2} \alpha}{h}) \dot{\alpha}^{2} -m_{b}gb \cos \alpha,\ "
-    + _F_CORRECTED,
+    + F_CORRECTED,
     dims="kg m^2 s^-2",
     diagnosis="r^2 missing in the reduced pitch inertia (units differ), and f(alpha)",
     notes=_POTENTIAL_NOTE,
@@ -463,56 +463,9 @@ def _lc_p(c, corrected):
 # -- eqn:3 and its ingredients ------------------------------------------------------------------
 
 
-def structure_constants() -> np.ndarray:
-    r"""C[i, j, k] with [e_i, e_j] = C[i, j, k] e_k on se(2) (basis: forward, lateral, yaw).
-
-    From Pinocchio's spatial algebra: se(2) sits in se(3) as Motion(linear=(v1, v2, 0),
-    angular=(0, 0, w)) and the bracket is the motion cross product.
-    """
-    basis = [
-        pin.Motion(np.array([1.0, 0.0, 0.0]), np.zeros(3)),
-        pin.Motion(np.array([0.0, 1.0, 0.0]), np.zeros(3)),
-        pin.Motion(np.zeros(3), np.array([0.0, 0.0, 1.0])),
-    ]
-    C = np.zeros((3, 3, 3))
-    for i, a in enumerate(basis):
-        for j, b in enumerate(basis):
-            bracket = a.cross(b)
-            C[i, j] = [bracket.linear[0], bracket.linear[1], bracket.angular[2]]
-    return C
-
-
-_C = structure_constants()
-#: Nonzero structure constants (i, j, k, C[i, j, k]): the bracket is a sum over these few.
-_C_TERMS = tuple((i, j, k, float(_C[i, j, k])) for i, j, k in zip(*np.nonzero(_C), strict=True))
-
-
-def bracket(xi: np.ndarray, eta: np.ndarray) -> np.ndarray:
-    """[xi, eta] on se(2) (N, 3) from Pinocchio's structure constants."""
-    out = np.zeros((xi.shape[0], 3))
-    for i, j, k, value in _C_TERMS:
-        out[:, k] += value * xi[:, i] * eta[:, j]
-    return out
-
-
-def true_coadjoint(xi: np.ndarray, mu: np.ndarray) -> np.ndarray:
-    r"""ad*_xi mu = -(ad_xi)^T mu on se(2) x R (N, 4), ad from Pinocchio's structure constants.
-
-    With the sign convention under which the paper's first two components
-    read (-mu_2 xi_3, mu_1 xi_3); the R factor is abelian (component 0).
-    """
-    out = np.zeros_like(mu)
-    for i, j, k, value in _C_TERMS:  # (ad_xi)_{kj} = sum_i xi_i C[i, j, k]
-        out[:, j] -= value * xi[:, i] * mu[:, k]
-    return out
-
-
-def _xi_state(c):
-    return np.column_stack([c.xi1, c.xi2, c.xi3, c.xi4])
-
-
 @entry(
     "eqn:3.ad_star",
+    depends_on=("wheel_angles",),
     section=R2,
     label="eqn:3",
     title="coadjoint action ad*_xi dl/dxi on se(2) x R",
@@ -530,8 +483,8 @@ def _xi_state(c):
 )
 def _ad_star(c, corrected):
     mu = c.true_dl_dxi
-    xi = _xi_state(c)
-    truth = true_coadjoint(xi, mu)
+    xi = c.true_xi
+    truth = c.true_coadjoint_dl_dxi
     third = (xi[:, 0] * mu[:, 1] - xi[:, 1] * mu[:, 0]) if corrected else (xi[:, 1] * mu[:, 2] - xi[:, 0] * mu[:, 2])
     printed = (-mu[:, 1] * xi[:, 2], mu[:, 0] * xi[:, 2], third, 0.0 * xi[:, 0])
     return {f"e{k + 1}": [printed[k], true(-truth[:, k])] for k in range(4)}
@@ -539,6 +492,7 @@ def _ad_star(c, corrected):
 
 @entry(
     "eqn:3.dl_dxi",
+    depends_on=("track", "wheel_angles"),
     section=R2,
     label="eqn:3",
     title="dl/dxi in the proof of Theorem 1",
@@ -549,13 +503,13 @@ def _ad_star(c, corrected):
     corrected=r"\frac{\partial l}{\partial \xi} = \begin{bmatrix} (m_{b} + 2m_{W})\xi_{1} + m_{b}b \cos \alpha"
     r" \dot{\alpha} "
     r"\\ m_{b}b \sin \alpha \xi_{3} + (m_{b} + 2m_{W}) \xi_{2} \\ m_{b}b \sin \alpha \xi_{2} + f(\alpha) \xi_{3} \\ "
-    r"2 I_{Wyy} \xi_{4} \end{bmatrix},\ " + _F_CORRECTED,
+    r"2 I_{Wyy} \xi_{4} \end{bmatrix},\ " + F_CORRECTED,
     dims={"xi1": "kg m s^-1", "xi2": "kg m s^-1", "xi3": "kg m^2 s^-1", "xi4": "kg m^2 s^-1"},
     diagnosis="the three m_b b couplings have the wrong sign, 2 I_Wyy / r^2 for 2 I_Wyy (units differ), and f(alpha)",
     notes="Derivative of Pinocchio's reduced Lagrangian at velocities off the constraint.",
 )
 def _dl_dxi(c, corrected):
-    w, _ = _free_five(c)
+    w, _ = free_five(c)
     ald, x1, x2, x3, x4 = w.T
     m = sym.m_total(c)
     mbb = c.m_b * c.b
@@ -574,6 +528,7 @@ def _dl_dxi(c, corrected):
 
 @entry(
     "eqn:3.dA",
+    depends_on=(),
     section=R2,
     label="eqn:3",
     title="dA(alpha_dot, .) = 0",
@@ -585,8 +540,6 @@ def _dl_dxi(c, corrected):
     notes="Evaluated with the printed Acal, differentiated exactly.",
 )
 def _dA(c, corrected):
-    from wip_pin.paper.calculus import d_dcoordinate
-
     out = {}
     for k in range(4):
 
@@ -599,33 +552,7 @@ def _dA(c, corrected):
     return out
 
 
-def true_shape_pieces(c):
-    """Pieces of the shape equation from Pinocchio's l_c(alpha, alpha_dot, p) (shared per wheel convention).
-
-    Returns:
-        (reduced pitch inertia, its alpha derivative, d/dalpha (1/2 p^T K_gg^-1 p),
-        <ad*_xi dl/dxi, Acal>, <dl/dxi, d(Gamma p)/dalpha>, K_gg^-1).
-    """
-    K, dK, _ = c.metric("case2")
-    K_gg, K_ga, K_aa = K[:, 1:3, 1:3], K[:, 1:3, 0], K[:, 0, 0]
-    dK_gg, dK_ga, dK_aa = dK[:, 1:3, 1:3], dK[:, 1:3, 0], dK[:, 0, 0]
-    inv = np.linalg.inv(K_gg)
-    x = np.einsum("nij,nj->ni", inv, K_ga)
-    inertia = K_aa - np.einsum("ni,ni->n", K_ga, x)
-    d_inertia = dK_aa - 2.0 * np.einsum("ni,ni->n", dK_ga, x) + np.einsum("ni,nij,nj->n", x, dK_gg, x)
-    p = c.true_p
-    y = np.einsum("nij,nj->ni", inv, p)
-    d_kinetic_p = -0.5 * np.einsum("ni,nij,nj->n", y, dK_gg, y)  # d/dalpha (1/2 p^T K_gg^-1 p)
-    Acal, Gamma = c.true_connection
-    mu = c.true_dl_dxi
-    coadjoint = np.einsum("ni,ni->n", true_coadjoint(_xi_state(c), mu), Acal)
-    # d(Gamma p)/dalpha = d(Xi K_gg^-1)/dalpha p = -Gamma dK_gg K_gg^-1 p
-    d_gamma_p = -np.matmul(Gamma, np.matmul(dK_gg, y[..., None]))[..., 0]
-    gamma_term = np.einsum("ni,ni->n", mu, d_gamma_p)
-    return inertia, d_inertia, d_kinetic_p, coadjoint, gamma_term, inv
-
-
-def _eqn3(c, corrected, literal_product: bool):
+def shape_equation_terms(c, corrected, literal_product: bool):
     inertia, d_inertia, d_kinetic_p, coadjoint, gamma_term, inv = c.true_shape_terms
     lhs = [
         true(inertia * c.alphaddot),
@@ -634,11 +561,7 @@ def _eqn3(c, corrected, literal_product: bool):
         true(c.true_dV_dq[:, 3]),
     ]
     if corrected:
-        S2, _ = c.case_basis("case2")
-        force = c.truth.generalized_force(c.reading.torque) @ S2  # (alpha, phi, theta)
-        K, _, _ = c.metric("case2")
-        reduced_force = force[:, 0] - np.einsum("ni,nij,nj->n", K[:, 1:3, 0], inv, force[:, 1:3])
-        return lhs + [true(-coadjoint), true(gamma_term), true(-reduced_force)]
+        return lhs + [true(-coadjoint), true(gamma_term), true(-c.true_case2_reduced_force)]
     if literal_product:
         return lhs + [true(-coadjoint)]  # <dl/dxi, dA(.) dGamma p / dr> with dA = 0
     return lhs + [true(-coadjoint), true(-gamma_term)]
@@ -667,6 +590,7 @@ _EQN3_NOTE = (
 
 @entry(
     "eqn:3",
+    depends_on=("wheel_angles", "torque"),
     section=R2,
     label="eqn:3",
     title="shape dynamics, general form",
@@ -679,7 +603,7 @@ _EQN3_NOTE = (
     notes=_EQN3_NOTE,
 )
 def _eqn3_entry(c, corrected):
-    return _eqn3(c, corrected, literal_product=False)
+    return shape_equation_terms(c, corrected, literal_product=False)
 
 
 # -- eqn:6, eqn:7 and the inputs -------------------------------------------------------------------
@@ -687,6 +611,7 @@ def _eqn3_entry(c, corrected):
 
 @entry(
     "eqn:6",
+    depends_on=("track", "torque"),
     section=R2,
     label="eqn:6",
     title="controlled forward momentum equation",
@@ -695,7 +620,7 @@ def _eqn3_entry(c, corrected):
     r"\tau_{2})}{2}",
     corrected=r"\dot{p}_{1} = \frac{m_{b} r b \sin \alpha}{ [f(\alpha)]^{2}} p_{2}^{2} + u_{1},\ u_{1} = \tau_{1} +"
     r" \tau_{2}"
-    r",\ " + _F_CORRECTED,
+    r",\ " + F_CORRECTED,
     dims="kg m^2 s^-2",
     has_inputs=True,
     diagnosis="u_1 = r (tau1 + tau2)/2 has units N m^2: the rolling generator turns each wheel by 1 rad per unit, so "
@@ -708,6 +633,7 @@ def _eqn6(c, corrected):
 
 @entry(
     "eqn:7",
+    depends_on=("track", "torque"),
     section=R2,
     label="eqn:7",
     title="controlled yaw momentum equation",
@@ -715,7 +641,7 @@ def _eqn6(c, corrected):
     r" \dot{\alpha} + "
     r"p_{1} \right] + u_{2},\ u_{2}=\frac{r(\tau_{2}-\tau_{1})}{d}",
     corrected=r"\dot{p}_{2} = - \frac{m_{b} b r \sin \alpha p_{2}}{ f(\alpha) h } \left[ p_{1} - r m_{b} b \cos \alpha "
-    r"\dot{\alpha} \right] + u_{2},\ u_{2}=\frac{d(\tau_{2}-\tau_{1})}{2r},\ " + _F_CORRECTED,
+    r"\dot{\alpha} \right] + u_{2},\ u_{2}=\frac{d(\tau_{2}-\tau_{1})}{2r},\ " + F_CORRECTED,
     dims="kg m^2 s^-2",
     has_inputs=True,
     diagnosis="as momentum_dyn2, and the input map is inverted: u_2 = d (tau2 - tau1)/(2 r), not r (tau2 - tau1)/d",
@@ -727,12 +653,9 @@ def _eqn7(c, corrected):
     return yaw_momentum_terms(c, corrected) + [-sym.u2(c, corrected)]
 
 
-def _generator_force(c, index: int):
-    return c.truth.generalized_force(c.reading.torque) @ c.truth.generators[:, index]
-
-
 @entry(
     "u1",
+    depends_on=("torque",),
     section=R2,
     title="forward input u_1",
     printed=r"u_{1} = \frac{r(\tau_{1} + \tau_{2})}{2}",
@@ -746,11 +669,12 @@ def _generator_force(c, index: int):
     term_labels={"": ("r (τ₁ + τ₂) / 2",)},
 )
 def _u1(c, corrected):
-    return [sym.u1(c, corrected), true(-_generator_force(c, 0))]
+    return [sym.u1(c, corrected), true(-c.true_generator_forces[0])]
 
 
 @entry(
     "u2",
+    depends_on=("track", "torque"),
     section=R2,
     title="yaw input u_2",
     printed=r"u_{2}=\frac{r(\tau_{2}-\tau_{1})}{d}",
@@ -763,4 +687,4 @@ def _u1(c, corrected):
     notes="Truth: the motors' generalized force paired with (xi_2)_Q.",
 )
 def _u2(c, corrected):
-    return [sym.u2(c, corrected), true(-_generator_force(c, 1))]
+    return [sym.u2(c, corrected), true(-c.true_generator_forces[1])]

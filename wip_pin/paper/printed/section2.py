@@ -8,11 +8,11 @@ from __future__ import annotations
 
 import numpy as np
 
-from wip_pin.paper import symbols as sym
-from wip_pin.paper.calculus import d_dcoordinate
-from wip_pin.paper.entry import entry, true
+from wip_pin.paper.printed import symbols as sym
+from wip_pin.paper.printed.calculus import d_dcoordinate
+from wip_pin.paper.printed.entry import entry, shared_expression, true
 
-cos, sin = sym.cos, sym.sin  # np.cos and np.sin, once per coordinate array
+cos, sin = np.cos, np.sin
 S2 = "2 System description"
 
 _POTENTIAL_NOTE = (
@@ -27,6 +27,7 @@ _SYMBOL_NOTE = "I_Bz is read as I_Bzz and m_B as m_b."
 
 @entry(
     "wheel_constraint.contact_points",
+    depends_on=("track",),
     section=S2,
     label="wheel_constraint",
     title="positions of the wheel contact points",
@@ -54,6 +55,7 @@ def _wheel_rolling(c, wheel: int):
 
 @entry(
     "wheel_constraint.left",
+    depends_on=("wheel_angles",),
     section=S2,
     label="wheel_constraint",
     title="left wheel rolls without slipping",
@@ -68,6 +70,7 @@ def _wheel_left(c, corrected):
 
 @entry(
     "wheel_constraint.right",
+    depends_on=("wheel_angles",),
     section=S2,
     label="wheel_constraint",
     title="right wheel rolls without slipping",
@@ -81,6 +84,7 @@ def _wheel_right(c, corrected):
 
 @entry(
     "wheel_constraint.lateral",
+    depends_on=(),
     section=S2,
     label="wheel_constraint",
     title="no sideways slip at either wheel",
@@ -101,6 +105,7 @@ def _wheel_lateral(c, corrected):
 
 @entry(
     "constraint_eqn1",
+    depends_on=("wheel_angles",),
     section=S2,
     label="constraint_eqn1",
     title="x rate from the wheel rates",
@@ -116,6 +121,7 @@ def _constraint_eqn1(c, corrected):
 
 @entry(
     "constraint_eqn2",
+    depends_on=("wheel_angles",),
     section=S2,
     label="constraint_eqn2",
     title="y rate from the wheel rates",
@@ -131,6 +137,7 @@ def _constraint_eqn2(c, corrected):
 
 @entry(
     "constraint_eqn3",
+    depends_on=("track", "wheel_angles"),
     section=S2,
     label="constraint_eqn3",
     title="yaw rate from the wheel rates",
@@ -183,6 +190,7 @@ _MATRIX_DIAGNOSIS = (
 
 @entry(
     "constraint_matrix.x",
+    depends_on=("track", "wheel_angles"),
     section=S2,
     title="constraint matrix A, x row",
     printed=_MATRIX_LATEX,
@@ -197,6 +205,7 @@ def _matrix_x(c, corrected):
 
 @entry(
     "constraint_matrix.y",
+    depends_on=("track", "wheel_angles"),
     section=S2,
     title="constraint matrix A, y row",
     printed=_MATRIX_LATEX,
@@ -210,6 +219,7 @@ def _matrix_y(c, corrected):
 
 @entry(
     "constraint_matrix.theta",
+    depends_on=("track", "wheel_angles"),
     section=S2,
     title="constraint matrix A, theta row",
     printed=_MATRIX_LATEX,
@@ -224,7 +234,7 @@ def _matrix_theta(c, corrected):
 # -- ehresmann_connection ---------------------------------------------------------------
 
 
-def _printed_connection(c, corrected):
+def printed_connection(c, corrected):
     """A^a_beta of ehresmann_connection (rows x, y, theta; columns alpha, phi1, phi2)."""
     k = 0.5 * c.r if corrected else c.r
     zero = 0.0 * c.theta
@@ -236,7 +246,7 @@ def _printed_connection(c, corrected):
 
 
 def _connection_row(c, corrected, row: int):
-    printed = _printed_connection(c, corrected)[row]
+    printed = printed_connection(c, corrected)[row]
     truth = c.true_ehresmann[:, row, :]
     names = ("alpha", "phi1", "phi2")
     return {name: [printed[k], true(-truth[:, k])] for k, name in enumerate(names)}
@@ -257,6 +267,7 @@ _CONNECTION_NOTE = "Truth: s_dot = -A r_dot on D, from the horizontal lifts of P
 
 @entry(
     "ehresmann_connection.x",
+    depends_on=("track", "wheel_angles"),
     section=S2,
     label="ehresmann_connection",
     title="Ehresmann connection, x components",
@@ -272,6 +283,7 @@ def _connection_x(c, corrected):
 
 @entry(
     "ehresmann_connection.y",
+    depends_on=("track", "wheel_angles"),
     section=S2,
     label="ehresmann_connection",
     title="Ehresmann connection, y components",
@@ -287,6 +299,7 @@ def _connection_y(c, corrected):
 
 @entry(
     "ehresmann_connection.theta",
+    depends_on=("track", "wheel_angles"),
     section=S2,
     label="ehresmann_connection",
     title="Ehresmann connection, theta components",
@@ -322,6 +335,7 @@ _D_HALF = "2 m_W d^2 in I_theta reads d as half the track: each wheel's mass is 
 
 @entry(
     "lagrangian",
+    depends_on=("track", "wheel_angles"),
     section=S2,
     label="lagrangian",
     title="the Lagrangian L = T - V on TQ",
@@ -338,6 +352,7 @@ def _lagrangian(c, corrected):
 
 @entry(
     "I_theta",
+    depends_on=("track", "wheel_angles"),
     section=S2,
     title="yaw inertia I_theta(alpha)",
     printed=_I_THETA_LATEX,
@@ -380,12 +395,13 @@ _NEEDS_I_THETA = (
 
 
 def _case1_metric(c):
-    K, _, _ = c.metric("case1")
+    K, _, _ = c.true_case1_metric
     return K
 
 
 @entry(
     "L_c.definition",
+    depends_on=("track", "wheel_angles"),
     section=S2,
     title="constrained Lagrangian by substitution",
     printed=r"L_{c}(\alpha, \dot{\alpha}, \dot{\phi}_{1}, \dot{\phi}_{2}) = L (\theta,\alpha, r \cos \theta"
@@ -420,6 +436,7 @@ def _lc_definition(c, corrected):
 
 @entry(
     "L_c",
+    depends_on=("track", "wheel_angles"),
     section=S2,
     title="constrained Lagrangian (Case I) in a_1, a_2, a_3, c",
     printed=_LC_LATEX + r",\ " + _A1 + r",\ " + _A2 + r",\ " + _A3 + r",\ c = (m_{b}b^{2} + I_{Byy})",
@@ -435,6 +452,7 @@ def _lc(c, corrected):
 
 @entry(
     "L_c.a1",
+    depends_on=("track", "wheel_angles"),
     section=S2,
     title="coefficient a_1 of phi_i_dot^2 / 2",
     printed=_A1,
@@ -450,6 +468,7 @@ def _a1(c, corrected):
 
 @entry(
     "L_c.a2",
+    depends_on=("wheel_angles",),
     section=S2,
     title="coefficient a_2 of alpha_dot (phi1_dot + phi2_dot) / 2",
     printed=_A2,
@@ -468,6 +487,7 @@ def _a2(c, corrected):
 
 @entry(
     "L_c.a3",
+    depends_on=("track", "wheel_angles"),
     section=S2,
     title="coefficient a_3 of phi1_dot phi2_dot",
     printed=_A3,
@@ -481,6 +501,7 @@ def _a3(c, corrected):
 
 @entry(
     "L_c.c",
+    depends_on=("wheel_angles",),
     section=S2,
     title="coefficient c of alpha_dot^2 / 2",
     printed=r"c = (m_{b}b^{2} + I_{Byy})",
@@ -523,32 +544,11 @@ _NO_INPUT = {
 }
 
 
-def reduced_el_motion_pieces(c):
-    """(dK/dalpha nu alpha_dot, dL_c/dr, curvature term), each (N, 3): the pieces of eq:2:1-3 free of torques."""
-    K, dK, nu = c.metric("case1")
-    metric_rate = np.matmul(dK, nu[..., None])[..., 0] * c.alphadot[:, None]
-    dL_dr = np.zeros_like(nu)  # M and V do not depend on the wheel angles
-    dL_dr[:, 0] = 0.5 * np.einsum("ni,nij,nj->n", nu, dK, nu) - c.true_dV_dq[:, 3]
-    B = np.ascontiguousarray(c.true_curvature)  # states first in memory, as einsum has always summed it
-    curvature = np.einsum("nb,nbkg,ng->nk", c.true_dL_dqdot[:, 0:3], B, nu)
-    return metric_rate, dL_dr, curvature
-
-
-def reduced_el_pieces(c):
-    """(d/dt dL_c/dr_dot (N, 3), dL_c/dr (N, 3), curvature term (N, 3)) from Pinocchio, shared by eq:2:1-3."""
-    K, _, _, nu_dot = c.reduced("case1")
-    metric_rate, dL_dr, curvature = c.true_reduced_el_motion_pieces
-    momentum_rate = metric_rate + np.matmul(K, nu_dot[..., None])[..., 0]
-    return momentum_rate, dL_dr, curvature
-
-
 def _reduced_el(c, corrected, beta: int):
     momentum_rate, dL_dr, curvature = c.true_reduced_el_pieces
     terms = [true(momentum_rate[:, beta]), true(-dL_dr[:, beta]), true(curvature[:, beta])]
     if corrected:
-        S1, _ = c.case_basis("case1")
-        force = c.truth.generalized_force(c.reading.torque) @ S1
-        terms.append(true(-force[:, beta]))
+        terms.append(true(-c.true_case1_generalized_force[:, beta]))
     return terms
 
 
@@ -573,6 +573,7 @@ for _beta, (_id, _latex) in enumerate((("eq:2:1", _EQ21), ("eq:2:2", _EQ22), ("e
         diagnosis=_NO_INPUT[_beta] + " (the general form holds in every wheel-angle convention)",
         explicit=False,
         notes=_GENERAL_NOTE,
+        depends_on=("wheel_angles", "torque"),
     )(_make(_beta))
 
 
@@ -581,6 +582,7 @@ for _beta, (_id, _latex) in enumerate((("eq:2:1", _EQ21), ("eq:2:2", _EQ22), ("e
 
 @entry(
     "curvature.formula",
+    depends_on=("wheel_angles",),
     section=S2,
     title="curvature of the Ehresmann connection in coordinates",
     printed=r"B_{\beta \gamma}^{b} = \frac{\partial A_{\beta}^{b}}{\partial r^{\gamma}} - \frac{\partial"
@@ -594,25 +596,19 @@ for _beta, (_id, _latex) in enumerate((("eq:2:1", _EQ21), ("eq:2:2", _EQ22), ("e
     "horizontal lifts.",
 )
 def _curvature_formula(c, corrected):
-    A = c.true_ehresmann  # (N, 3, 3): rows x, y, theta
-    dA_dtheta = -c.true_horizontal_lifts_theta_derivative[:, 0:3, :]  # A = -X[0:3], A depends on theta only
-    # states last (as true_curvature), so that the products run along the states
-    A_theta = np.ascontiguousarray(A[:, 2, :].T)  # (3, N): A^theta_beta
-    dA = np.ascontiguousarray(np.moveaxis(dA_dtheta, 0, -1))  # (3, 3, N): dA^a_gamma/dtheta
-    # formula[a, b, g, n] = A^theta_b dA^a_g/dtheta - A^theta_g dA^a_b/dtheta (one product each)
-    first = A_theta[None, :, None, :] * dA[:, None, :, :]
-    formula = first - A_theta[None, None, :, :] * dA[:, :, None, :]
+    formula = c.true_curvature_formula  # (3, 3, 3, N): states last
     B = c.true_curvature
     return {name: [true(np.moveaxis(formula[k], -1, 0)), true(-B[:, k])] for k, name in enumerate(("x", "y", "theta"))}
 
 
-@sym.memo
+@shared_expression("track")
 def _printed_connection_theta_derivative(c, corrected):
-    return d_dcoordinate(lambda x: np.array(_printed_connection(x, corrected), dtype=complex), c, "theta")
+    return d_dcoordinate(lambda x: np.array(printed_connection(x, corrected), dtype=complex), c, "theta")
 
 
 @entry(
     "curvature.zero",
+    depends_on=("wheel_angles",),
     section=S2,
     title="vanishing curvature components",
     printed=r"B_{\alpha \alpha}^{b} = B_{\alpha \phi_{1} }^{b} = B_{\alpha \phi_{2}}^{b} = B_{\phi_{1} \alpha}^{b} = "
@@ -630,10 +626,10 @@ def _curvature_zero(c, corrected):
     return out
 
 
-@sym.memo
+@shared_expression("track")
 def _printed_connection_array(c, corrected):
     """The printed (or corrected) connection as a (3, 3, N) array."""
-    return np.array(_printed_connection(c, corrected), dtype=float)
+    return np.array(printed_connection(c, corrected), dtype=float)
 
 
 def _printed_curvature(c, corrected, beta: int, gamma: int):
@@ -652,6 +648,7 @@ def _curvature_entry(c, corrected, beta, gamma):
 
 @entry(
     "curvature.phi1phi2",
+    depends_on=("track", "wheel_angles"),
     section=S2,
     title="curvature component B_phi1phi2",
     printed=r"B_{\phi_{1} \phi_{2}}^{b} = A_{\phi_{1}}^{\theta} \frac{\partial A_{\phi_{2}}^{b}}{\partial \theta} - "
@@ -668,6 +665,7 @@ def _curvature_12(c, corrected):
 
 @entry(
     "curvature.phi2phi1",
+    depends_on=("track", "wheel_angles"),
     section=S2,
     title="curvature component B_phi2phi1",
     printed=r"B_{\phi_{2} \phi_{1}}^{b} = A_{\phi_{2}}^{\theta} \frac{\partial A_{\phi_{1}}^{b}}{\partial \theta} - "
@@ -692,7 +690,7 @@ def lc_metric(c, corrected):
     return np.stack([np.stack([cc, half, half], -1), np.stack([half, a1, a3], -1), np.stack([half, a3, a1], -1)], -2)
 
 
-@sym.memo
+@shared_expression("track")
 def _lc_derivatives(c, corrected):
     """(K, dK/dalpha, dV/dalpha) of the printed L_c, the derivatives exact (complex step)."""
     K = lc_metric(c, corrected)
@@ -701,7 +699,7 @@ def _lc_derivatives(c, corrected):
     return K, dK, dV
 
 
-@sym.memo_velocities
+@shared_expression("track", "wheel_angles")
 def _lc_metric_rate(c, corrected, index: int):
     """(dK/dalpha nu)_index alpha_dot, the part of :func:`_lc_momentum_rate` the accelerations do not enter."""
     _, dK, _ = _lc_derivatives(c, corrected)
@@ -716,7 +714,7 @@ def _lc_momentum_rate(c, corrected, index: int):
     return _lc_metric_rate(c, corrected, index) + np.einsum("nj,nj->n", K[:, index, :], nu_dot)
 
 
-@sym.memo_velocities
+@shared_expression("track", "wheel_angles")
 def _lc_pitch_derivative(c, corrected):
     """dL_c/dalpha of the printed (or corrected) L_c."""
     _, dK, dV = _lc_derivatives(c, corrected)
@@ -733,6 +731,7 @@ _EL_NOTE = (
 
 @entry(
     "euler_lagrange.alpha",
+    depends_on=("track", "wheel_angles", "torque"),
     section=S2,
     label="euler_lagrange",
     title="equation of motion in alpha (Case I)",
@@ -767,6 +766,7 @@ def _el_wheel(c, corrected, wheel: int):
 
 @entry(
     "euler_lagrange.phi1",
+    depends_on=("track", "wheel_angles", "torque"),
     section=S2,
     label="euler_lagrange",
     title="equation of motion in phi1 (Case I)",
@@ -787,6 +787,7 @@ def _el_phi1(c, corrected):
 
 @entry(
     "euler_lagrange.phi2",
+    depends_on=("track", "wheel_angles", "torque"),
     section=S2,
     label="euler_lagrange",
     title="equation of motion in phi2 (Case I)",
