@@ -17,7 +17,7 @@ import wip_pin.paper.check as check_module
 from wip_pin.atomic import TEMP_PREFIX
 from wip_pin.cli import main
 from wip_pin.paper import REGISTRY, run_check
-from wip_pin.paper.truth import PITCH_RANGE, sample_states
+from wip_pin.paper.truth.sample import PITCH_RANGE, sample_states
 from wip_pin.viewer.scene import build_visual_model
 
 #: An ASCII STL of one triangle: the smallest mesh Pinocchio loads.

@@ -15,13 +15,14 @@ import sympy as sp
 import wip_pin
 from wip_pin.engine.dynamics import compute_constrained_dynamics
 from wip_pin.paper import ALL_READINGS, REGISTRY, run_check
-from wip_pin.paper.context import Context
-from wip_pin.paper.entry import term_value
+from wip_pin.paper.check import build_context
+from wip_pin.paper.printed.entry import term_value
 from wip_pin.paper.errata import report_to_markdown
 from wip_pin.paper.figures import CGS_LENGTH, CGS_MASS, compute_upright_pitch_figures
 from wip_pin.paper.findings import FINDINGS
 from wip_pin.paper.notation import SYMBOL_IDS, to_math
-from wip_pin.paper.truth import Truth, sample_states
+from wip_pin.paper.truth.pinocchio import Truth
+from wip_pin.paper.truth.sample import sample_states
 
 #: Pitch step of the finite difference of Pinocchio's alpha_ddot at upright [rad]: alpha_ddot is smooth in alpha,
 #: so a central difference with 1e-5 has a truncation error of ~1e-10 relative; rounding ~1e-11.
@@ -73,8 +74,8 @@ def test_vacuous_readings_are_those_where_every_term_vanishes():
     """u1, u2 hold with zero torque only because both sides are zero; other zero-torque entries are not vacuous."""
     wip = wip_pin.load_wip(wip_pin.WipParameters.default())
     truth = Truth(wip, sample_states(30, seed=9))
-    zero = Context(truth, next(r for r in ALL_READINGS if r.torque == "zero" and r.wheel_angles == "absolute"))
-    driven = Context(truth, next(r for r in ALL_READINGS if r.torque == "random" and r.wheel_angles == "absolute"))
+    zero = build_context(truth, next(r for r in ALL_READINGS if r.torque == "zero" and r.wheel_angles == "absolute"))
+    driven = build_context(truth, next(r for r in ALL_READINGS if r.torque == "random" and r.wheel_angles == "absolute"))
     report = run_check(wip.params, states=30, seed=9, units=False)
 
     def vanishes(e, ctx):
@@ -122,8 +123,8 @@ def test_case1_coefficients_need_the_corrected_yaw_inertia():
     """a1 with r^2/d^2 but the printed I_theta is off by 3/2 m_W r^2 from Pinocchio's metric (a3 by -3/2 m_W r^2)."""
     params = wip_pin.WipParameters.default()
     wip = wip_pin.load_wip(params)
-    ctx = Context(Truth(wip, sample_states(20, seed=2)), ALL_READINGS[0])
-    K, _, _ = ctx.metric("case1")
+    ctx = build_context(Truth(wip, sample_states(20, seed=2)), ALL_READINGS[0])
+    K, _, _ = ctx.true_case1_metric
     mW, r, d = params.wheel_mass, params.wheel_radius, params.track_width
     m = params.body_mass + 2 * mW
     ixx, _, izz = params.body_inertia

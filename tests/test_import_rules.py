@@ -30,12 +30,17 @@ ABOVE_THE_ENGINE = ("wip_pin.paper", "wip_pin.simulation", "wip_pin.viewer", "wi
 #: Case II equations as a second simulation model).
 SIMULATION_PAPER_GATE = "wip_pin.simulation.second_model"
 
+#: The paper's printed side (the paper's symbols, calculus and entries) and its
+#: truth side (every true quantity, from Pinocchio and the core).
+PAPER_PRINTED = "wip_pin.paper.printed"
+PAPER_TRUTH = "wip_pin.paper.truth"
+#: What the printed side must never reach, even through other modules: the
+#: engine, Pinocchio, the truth side.
+NOT_PRINTED = ("wip_pin.engine", "pinocchio", PAPER_TRUTH)
+
 #: Import circles known to exist, each with what removes it. The test fails
 #: when one disappears, so that the entry is deleted with it.
 KNOWN_CIRCLES = {
-    # the trig cache lives in the paper's symbol module and differentiates
-    # through calculus; the split of the paper into printed/ and truth/ removes it
-    frozenset({"wip_pin.paper.calculus", "wip_pin.paper.symbols"}),
     # Expr.dot differentiates through calculus, whose rules build Expr nodes;
     # merging the two modules (or a derivative method per node class) removes it
     frozenset({"wip_pin.equations.calculus", "wip_pin.equations.expr"}),
@@ -71,8 +76,11 @@ def _runtime_nodes(tree: ast.AST):
             stack.append(child)
 
 
-def _imports(module: str) -> set[str]:
-    """The package modules ``module`` imports at run time (a package's name for ``from pkg import name``)."""
+def _imports(module: str, third_party: bool = False) -> set[str]:
+    """The package modules ``module`` imports at run time (a package's name for ``from pkg import name``).
+
+    With ``third_party``, the top-level names of the other packages it imports instead.
+    """
     tree = ast.parse(MODULES[module].read_text())
     found = set()
     for node in _runtime_nodes(tree):
@@ -82,13 +90,32 @@ def _imports(module: str) -> set[str]:
                 found.add(submodule if submodule in MODULES else node.module)
         elif isinstance(node, ast.ImportFrom) and node.level > 0:
             found.add(f"<relative import in {module}>")
+        elif isinstance(node, ast.ImportFrom) and node.module and third_party:
+            found.add(f"<third party> {node.module.split('.')[0]}")
         elif isinstance(node, ast.Import):
             found.update(alias.name for alias in node.names if alias.name.startswith("wip_pin"))
+            if third_party:
+                found.update(f"<third party> {alias.name.split('.')[0]}" for alias in node.names)
     found.discard(module)
+    if third_party:
+        return {name.removeprefix("<third party> ") for name in found if name.startswith("<third party> ")}
     return found
 
 
 GRAPH = {module: _imports(module) for module in MODULES}
+THIRD_PARTY = {module: _imports(module, third_party=True) for module in MODULES}
+
+
+def _reached(module: str) -> set[str]:
+    """Every package module and third-party package ``module`` imports, directly or through package modules."""
+    seen, stack = set(), [module]
+    while stack:
+        current = stack.pop()
+        for name in GRAPH.get(current, set()) | THIRD_PARTY.get(current, set()):
+            if name not in seen:
+                seen.add(name)
+                stack.append(name)
+    return seen
 
 
 def _in(module: str, layer: str) -> bool:
@@ -126,6 +153,35 @@ def test_the_simulation_uses_the_paper_only_through_the_second_model():
         if _in(module, "wip_pin.simulation") and module != SIMULATION_PAPER_GATE:
             assert not [name for name in imports if _in(name, "wip_pin.paper")], module
     assert any(_in(name, "wip_pin.paper") for name in GRAPH[SIMULATION_PAPER_GATE])
+
+
+def test_the_papers_printed_side_reaches_neither_the_engine_nor_pinocchio_nor_the_truth():
+    """paper.printed holds pure functions of the paper's symbols (through any chain of imports)."""
+    printed = [module for module in GRAPH if _in(module, PAPER_PRINTED)]
+    assert len(printed) > 5  # the side exists and is read
+    for module in printed:
+        bad = sorted(name for name in _reached(module) if any(_in(name, layer) for layer in NOT_PRINTED))
+        assert bad == [], f"{module} reaches {bad}"
+
+
+def test_the_papers_truth_side_never_imports_the_printed_side():
+    """paper.truth computes every true quantity without the paper's formulas (through any chain of imports)."""
+    truth = [module for module in GRAPH if _in(module, PAPER_TRUTH)]
+    assert len(truth) > 5
+    assert "pinocchio" in _reached("wip_pin.paper.truth.pinocchio")  # the reader sees third-party imports
+    for module in truth:
+        bad = sorted(name for name in _reached(module) if _in(name, PAPER_PRINTED))
+        assert bad == [], f"{module} reaches {bad}"
+
+
+def test_entry_modules_import_no_private_name_of_each_other():
+    for module, path in MODULES.items():
+        if not _in(module, "wip_pin.paper"):
+            continue
+        for node in _runtime_nodes(ast.parse(path.read_text())):
+            if isinstance(node, ast.ImportFrom) and node.module and node.module.startswith("wip_pin.paper"):
+                private = [alias.name for alias in node.names if alias.name.startswith("_")]
+                assert private == [], f"{module} imports {private} from {node.module}"
 
 
 def test_no_module_imports_the_package_root():

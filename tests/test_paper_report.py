@@ -165,7 +165,7 @@ def test_unbalanced_wheel_makes_even_the_general_forms_not_evaluable(tmp_path):
 
 
 def test_entries_come_in_the_papers_order(report):
-    from wip_pin.paper.entry import SECTIONS
+    from wip_pin.paper.printed.entry import SECTIONS
 
     ids = [r.entry.id for r in report.results]
     assert ids[0] == "wheel_constraint.contact_points" and ids[-1] == "appendix.action"

@@ -6,16 +6,19 @@ import pytest
 from helpers.robots import relative_difference
 
 import wip_pin
-from wip_pin.engine.coordinates import V_FORWARD, V_LATERAL, V_YAW
 from wip_pin.engine.dynamics import compute_momentum_rates
 from wip_pin.paper import REGISTRY
-from wip_pin.paper.calculus import d_dcoordinate, d_dvelocity
-from wip_pin.paper.check import UNIT_READING, CheckError, _evaluate, _Scales, _scales, _unit_robot, run_check
-from wip_pin.paper.context import Context
-from wip_pin.paper.entry import Entry, TrueTerm
-from wip_pin.paper.readings import ALL_READINGS, Reading
-from wip_pin.paper.se2 import compose, spatial_to_body
-from wip_pin.paper.truth import Truth, rescale_parameters, rescale_sample, sample_states
+from wip_pin.paper.check import UNIT_READING, CheckError, component_scale, entry_context, run_check
+from wip_pin.paper.printed.calculus import d_dcoordinate, d_dvelocity
+from wip_pin.paper.printed.entry import Entry, TrueTerm
+from wip_pin.paper.printed.symmetry import printed_action
+from wip_pin.paper.readings import ALL_READINGS
+from wip_pin.paper.truth.context import Context
+from wip_pin.paper.truth.pinocchio import Truth
+from wip_pin.paper.truth.quantities_geometry import compute_ranks
+from wip_pin.paper.truth.rates import rates_inverse, rates_matrices
+from wip_pin.paper.truth.sample import rescale_parameters, rescale_sample, sample_states
+from wip_pin.paper.truth.se2 import compose, spatial_to_body
 from wip_pin.paper.units import RESCALE_FACTORS, format_units, measure_exponents, measure_exponents_many, parse_units
 
 #: Agreement between two exact computations of the same quantity [-] (rounding).
@@ -51,7 +54,7 @@ def test_accelerations_match_the_kkt_solve(truth):
 
 
 def test_momentum_rates_match_the_coriolis_path(truth):
-    rates = truth.momentum_rates("random")
+    rates = truth.momentum_rates(truth.accelerations("random"))
     for i in range(len(truth.sample)):
         expected = compute_momentum_rates(truth.wip, truth.q[i], truth.v[i], truth.sample.tau[i])
         assert relative_difference(rates[i], expected) < 1e-10
@@ -97,12 +100,12 @@ def test_se2_operations_match_pinocchio(rng):
 
 def _unit_contexts(params, sample):
     """The robot's context and one per robot rescaled along each unit axis, as the unit analysis builds them."""
-    contexts = [Context(Truth(wip_pin.load_wip(params), sample), UNIT_READING)]
+    contexts = [Context(Truth(wip_pin.load_wip(params), sample), UNIT_READING, {}, printed_action)]
     for axis, factor in enumerate(RESCALE_FACTORS):
         units = [1.0, 1.0, 1.0]
         units[axis] = factor
         scaled = Truth(wip_pin.load_wip(rescale_parameters(params, *units)), rescale_sample(sample, *units))
-        contexts.append(Context(scaled, UNIT_READING))
+        contexts.append(Context(scaled, UNIT_READING, {}, printed_action))
     return contexts
 
 
@@ -120,9 +123,9 @@ def test_truth_terms_have_the_declared_units():
     for entry in REGISTRY.entries:
         if entry.id in STATES_OF_MIXED_UNITS:
             continue
-        evaluations = [entry.terms(ctx, True if entry.has_alternative else False) for ctx in contexts]
+        evaluations = [entry.terms(entry_context(entry, ctx), entry.has_alternative) for ctx in contexts]
         for name, terms in evaluations[0].items():
-            scale = _Scales(entry, (params.total_mass, params.com_distance, params.gravity))[name]
+            scale = component_scale(entry, name, (params.total_mass, params.com_distance, params.gravity))
             for k, term in enumerate(terms):
                 if not isinstance(term, TrueTerm):
                     continue
@@ -142,7 +145,6 @@ def test_units_round_trip():
 
 def test_exact_derivatives():
     class Values:
-        memo = None
         alpha = np.array([0.3, -1.1])
         w = np.array([2.0, -0.5])
 
@@ -155,8 +157,8 @@ def test_exact_derivatives():
 
 def test_printed_lc_matrix_form_equals_its_expression(truth):
     """The printed L_c written as 1/2 nu^T K nu - V (used for derivatives) is the printed expression."""
-    from wip_pin.paper import symbols
-    from wip_pin.paper.entries_section2 import lc_metric
+    from wip_pin.paper.printed import symbols
+    from wip_pin.paper.printed.section2 import lc_metric
 
     for reading in ALL_READINGS[:4]:
         ctx = Context(truth, reading)
@@ -173,54 +175,11 @@ def test_a_nan_term_is_an_error_not_a_verdict(truth):
         return {"": [ctx.alpha * np.nan, ctx.alpha]}
 
     entry = Entry(id="broken", section="Appendix", title="t", printed_latex="x", terms=broken, dims={"": "1"})
-    ctx = Context(truth, ALL_READINGS[0])
     with pytest.raises(CheckError, match="not finite"):
-        _evaluate(entry, ctx, False, _Scales(entry, (1.0, 1.0, 9.81)))
-    with pytest.raises(CheckError):
         run_check(wip_pin.WipParameters.default(), states=5, entries=[entry], units=False)
 
 
-def test_each_entry_evaluated_only_under_the_readings_it_depends_on_loses_nothing():
-    """run_check evaluates an entry once per value of the reading fields it reads (and copies the result to
-    the other readings); evaluating every entry under all twelve readings gives the very same residuals."""
-    params = wip_pin.WipParameters.default()
-    sample = sample_states(40, seed=0)
-    report = run_check(params, states=40, seed=0, units=False)
-    truth = Truth(wip_pin.load_wip(params), sample)
-    scales = _scales(truth.wip)
-    for reading in ALL_READINGS:
-        ctx = Context(truth, reading)
-        for result in report.results:
-            direct = _evaluate(result.entry, ctx, False, _Scales(result.entry, scales))
-            reported = next(r.max_rel_residual for r in result.readings if r.reading == reading)
-            assert direct == reported, (result.entry.id, reading.name)
-
-
-def test_reused_trigonometry_is_numpys():
-    """symbols.sin/cos reuse their value for a read-only array only, bit for bit np.sin/np.cos, and never for
-    anything that may change (writeable arrays, complex-step arrays, floats)."""
-    from wip_pin.paper import symbols
-
-    values = np.random.default_rng(3).uniform(-3.0, 3.0, 50)
-    fixed = symbols.read_only(values)
-    first = symbols.sin(fixed)
-    assert symbols.sin(fixed) is first and np.array_equal(first, np.sin(values))
-    assert not first.flags.writeable  # a caller cannot change the kept value
-    with pytest.raises(ValueError):
-        first += 1.0
-    writeable = values.copy()
-    assert symbols.cos(writeable) is not symbols.cos(writeable)
-    assert np.array_equal(symbols.cos(writeable), np.cos(values))
-    stepped = fixed + 1j * 1e-30
-    assert np.array_equal(symbols.sin(stepped), np.sin(stepped))
-    assert symbols.cos(0.5) == np.cos(0.5)
-    writeable[:] = 0.0  # a writeable array is recomputed after a change
-    assert np.array_equal(symbols.cos(writeable), np.ones(50))
-
-
 def test_rates_inverse_is_the_inverse_of_the_rates_matrix():
-    from wip_pin.paper.truth import rates_inverse, rates_matrices
-
     wip = wip_pin.load_wip(wip_pin.WipParameters.default())
     theta = np.random.default_rng(5).uniform(-np.pi, np.pi, 64)
     for wheel_angles in ("absolute", "relative"):
@@ -248,9 +207,9 @@ def _printed_term_values(params, sample):
     contexts = _unit_contexts(params, sample)
     out = []
     for entry in REGISTRY.entries:
-        evaluations = [entry.terms(ctx, False) for ctx in contexts]
+        evaluations = [entry.terms(entry_context(entry, ctx), False) for ctx in contexts]
         for name, terms in evaluations[0].items():
-            zero = 1e-12 * _Scales(entry, (params.total_mass, params.com_distance, params.gravity))[name]
+            zero = 1e-12 * component_scale(entry, name, (params.total_mass, params.com_distance, params.gravity))
             for k, term in enumerate(terms):
                 if not isinstance(term, TrueTerm):
                     values = [np.asarray(ev[name][k], dtype=float) for ev in evaluations]
@@ -300,44 +259,8 @@ def test_rescaled_truth_takes_the_basis_the_constraint_test_would():
         assert np.array_equal(shortcut.v, checked.v)
 
 
-def test_unit_analysis_reuses_only_the_robot_of_the_parameters():
-    params = wip_pin.WipParameters.default()
-    wip = wip_pin.load_wip(params)
-    assert _unit_robot(wip, params) is wip
-    other = _unit_robot(wip, params.with_values(body_mass=2.0))
-    assert other is not wip and other.params == params.with_values(body_mass=2.0)
-    heavier = wip_pin.load_wip(params, gravity=9.0)
-    assert _unit_robot(heavier, params) is not heavier
-    reloaded = _unit_robot(wip_pin.load_wip(params.with_values(track_width=0.3)), params)
-    assert reloaded.params == params and reloaded.model == wip.model
-
-
-@pytest.mark.parametrize("wheel_angles", ["absolute", "relative"])
-def test_constant_matrix_products_equal_their_einsum_forms(wheel_angles):
-    """The shared products with a constant matrix (matmul, for speed) are the einsum contractions, bit for bit."""
-    truth = Truth(wip_pin.load_wip(wip_pin.WipParameters.default()), sample_states(2000, seed=5))
-    c = Context(truth, Reading("full", wheel_angles, "zero"))
-    S1, _ = c.case_basis("case1")
-    assert np.array_equal(c.true_constraint_forms, np.einsum("ij,njk->nik", truth.A_pin, c.P_inv))
-    assert np.array_equal(c.true_horizontal_lifts, np.einsum("nij,jb->nib", c.P, S1))
-    assert np.array_equal(c.true_horizontal_lifts_theta_derivative, np.einsum("nij,jb->nib", c.dP, S1))
-    K, _, _ = c.metric("case2")
-    S2, _ = c.case_basis("case2")
-    Xi = np.zeros((4, 3))
-    Xi[0:3, :] = S2[[V_FORWARD, V_LATERAL, V_YAW], :]
-    Xi[3, 1] = 1.0
-    _, Gamma = c.true_connection
-    assert np.array_equal(Gamma, np.einsum("ig,ngh->nih", Xi[:, 1:3], np.linalg.inv(K[:, 1:3, 1:3])))
-    rates = np.einsum("nij,jk->nik", c.P, truth.generators)
-    for k, generator in enumerate(c.true_generators_5d):
-        expected = (*(rates[:, i, k] for i in range(4)), 0.5 * (rates[:, 4, k] + rates[:, 5, k]))
-        assert all(np.array_equal(a, b) for a, b in zip(generator, expected, strict=True))
-
-
 def test_rank_test_agrees_with_svd_ranks():
-    """_rank's Gram test (cofactor 3 x 3 determinants) gives numpy's SVD rank, deficient stacks included."""
-    from wip_pin.paper.entries_symmetry import _det3, _rank
-
+    """compute_ranks' Gram test gives numpy's SVD rank, deficient stacks included."""
     rng = np.random.default_rng(3)
     full = rng.normal(size=(300, 6, 3))
     one_short = full.copy()
@@ -349,61 +272,6 @@ def test_rank_test_agrees_with_svd_ranks():
     nearly[:, :, 2] = full[:, :, 0] + 1e-9 * full[:, :, 2]  # independent, but the Gram test defers to the SVD
     square = rng.normal(size=(300, 3, 3))
     stacks = np.concatenate([full, one_short, two_short, nearly, np.zeros((5, 6, 3))])
-    assert np.array_equal(_rank(stacks), np.linalg.matrix_rank(stacks))
-    assert np.array_equal(_rank(square), np.linalg.matrix_rank(square))
-    assert np.array_equal(_rank(full[:, :, 0:2]), np.full(300, 2))  # k = 2: LAPACK's determinant
-    gram = np.matmul(np.swapaxes(full, 1, 2), full)
-    assert np.allclose(_det3(gram), np.linalg.det(gram), rtol=EXACT, atol=0.0)
-
-
-def test_d_q_shares_the_residuals_of_x1_x3_and_they_are_the_unshared_ones():
-    """D_q.case1's components are X1-X3.case1's (SharedComponent, residual computed once); with the memo off
-    (plain lists, every residual computed) every residual is the same, and a shared residual is per scale."""
-    from wip_pin.paper.calculus import Override
-    from wip_pin.paper.entry import SharedComponent, component_max_residual
-
-    params = wip_pin.WipParameters.default()
-    truth = Truth(wip_pin.load_wip(params), sample_states(300, seed=6))
-    scales = _scales(truth.wip)
-    entries = {e.id: e for e in REGISTRY.entries}
-    for reading in ALL_READINGS:
-        ctx = Context(truth, reading)
-        plain = Override(ctx)  # memo and velocity_memo None: nothing shared
-        for corrected in (False, True):
-            d_q = entries["D_q.case1"].terms(ctx, corrected)
-            for k in (1, 2, 3):
-                x_k = entries[f"X{k}.case1"].terms(ctx, corrected)
-                for row, terms in x_k.items():
-                    assert isinstance(terms, SharedComponent) and d_q[f"X{k}.{row}"] is terms
-                assert not isinstance(entries[f"X{k}.case1"].terms(plain, corrected)["left"], SharedComponent)
-            for entry_id in ("D_q.case1", "X1.case1", "X2.case1", "X3.case1"):
-                entry = entries[entry_id]
-                shared_value = _evaluate(entry, ctx, corrected, _Scales(entry, scales))
-                assert shared_value == _evaluate(entry, plain, corrected, _Scales(entry, scales)), entry_id
-    terms = entries["X1.case1"].terms(Context(truth, ALL_READINGS[0]), False)["left"]
-    small, large = component_max_residual(terms, 1e-9), component_max_residual(terms, 1e9)
-    assert small == component_max_residual(list(terms), 1e-9) and large == component_max_residual(list(terms), 1e9)
-    assert small != large
-
-
-@pytest.mark.parametrize("wheel_angles", ["absolute", "relative"])
-def test_states_last_curvature_is_the_states_first_one(wheel_angles):
-    """true_curvature and curvature.formula, computed with the states last in memory, are the states-first
-    broadcasts bit for bit, and a residual does not depend on its terms' memory order."""
-    from wip_pin.paper.entry import component_max_residual
-
-    truth = Truth(wip_pin.load_wip(wip_pin.WipParameters.default()), sample_states(500, seed=7))
-    c = Context(truth, Reading("full", wheel_angles, "zero"))
-    X = c.true_horizontal_lifts
-    dX = c.true_horizontal_lifts_theta_derivative[:, 0:3, :]
-    theta_part = X[:, 2, :]
-    lie = dX[:, :, None, :] * theta_part[:, None, :, None] - dX[:, :, :, None] * theta_part[:, None, None, :]
-    assert np.array_equal(c.true_curvature, lie)
-    entry = next(e for e in REGISTRY.entries if e.id == "curvature.formula")
-    A_theta = c.true_ehresmann[:, 2, :]
-    dA = -dX
-    formula = A_theta[:, None, :, None] * dA[:, :, None, :] - A_theta[:, None, None, :] * dA[:, :, :, None]
-    for k, (name, (printed, true_term)) in enumerate(entry.terms(c, False).items()):
-        assert np.array_equal(printed.value, formula[:, k]) and np.array_equal(true_term.value, -lie[:, k]), name
-        states_first = [formula[:, k], -lie[:, k]]
-        assert component_max_residual([printed, true_term], 1e-3) == component_max_residual(states_first, 1e-3)
+    assert np.array_equal(compute_ranks(stacks), np.linalg.matrix_rank(stacks))
+    assert np.array_equal(compute_ranks(square), np.linalg.matrix_rank(square))
+    assert np.array_equal(compute_ranks(full[:, :, 0:2]), np.full(300, 2))  # k = 2: LAPACK's determinant

@@ -197,7 +197,7 @@ class CheckReport:
         raise KeyError(entry_id)
 
 
-def _scales(wip: WipModel) -> tuple[float, float, float]:
+def robot_scales(wip: WipModel) -> tuple[float, float, float]:
     """(mass, length, gravity) scales of the robot for the residual floor."""
     mass = float(sum(inertia.mass for inertia in wip.model.inertias))
     structure = wip.structure
@@ -222,24 +222,22 @@ def readings_for(fields: frozenset[str]) -> dict[Reading, list[Reading]]:
     return groups
 
 
-class _Scales:
-    """Characteristic scale of each component of an entry, from its declared units."""
-
-    def __init__(self, entry: Entry, scales):
-        self.entry = entry
-        self.robot = scales
-        self.cache: dict[str, float] = {}
-
-    def __getitem__(self, component: str) -> float:
-        if component not in self.cache:
-            mass, length, gravity = self.robot
-            units = parse_units(self.entry.units_of(component))
-            self.cache[component] = characteristic_scale(units, mass, length, gravity)
-        return self.cache[component]
+def component_scale(entry: Entry, component: str, robot: tuple[float, float, float]) -> float:
+    """Characteristic scale S of a component of an entry: its declared units at the robot's (mass, length, gravity)."""
+    mass, length, gravity = robot
+    return characteristic_scale(parse_units(entry.units_of(component)), mass, length, gravity)
 
 
-def _component_scales(entry: Entry, scales) -> _Scales:
-    return _Scales(entry, scales)
+def build_context(truth: Truth, reading: Reading, cache: dict | None = None) -> Context:
+    """A context of the paper check: ``truth`` under ``reading``, states moved by the printed group action.
+
+    Args:
+        truth: Pinocchio's quantities at the states.
+        reading: The reading.
+        cache: Where the truth quantities are kept (one per batch of states,
+            shared by the contexts of every reading); None keeps none.
+    """
+    return Context(truth, reading, cache, printed_action)
 
 
 def entry_context(entry: Entry, ctx: Context) -> Context:
@@ -247,7 +245,12 @@ def entry_context(entry: Entry, ctx: Context) -> Context:
     return ctx.view(entry.depends_on, for_entry=True)
 
 
-def _evaluate(entry: Entry, ctx: Context, corrected: bool, scales: _Scales) -> float:
+def evaluate_entry(entry: Entry, ctx: Context, corrected: bool, robot: tuple[float, float, float]) -> float:
+    """The largest relative residual of an entry's printed (or corrected) form at a context.
+
+    Raises:
+        CheckError: A term is not finite, or the entry read what it does not declare.
+    """
     try:
         components = entry.terms(entry_context(entry, ctx), corrected)
     except NonFiniteTermError:
@@ -257,7 +260,7 @@ def _evaluate(entry: Entry, ctx: Context, corrected: bool, scales: _Scales) -> f
     worst = 0.0
     for name, terms in components.items():
         try:
-            value = component_max_residual(terms, scales[name])
+            value = component_max_residual(terms, component_scale(entry, name, robot))
         except NonFiniteTermError:
             raise CheckError(f"{entry.id}: a term of component {name!r} is not finite") from None
         if not math.isfinite(value):
@@ -278,23 +281,22 @@ def _unit_analysis(
 ) -> dict[str, list[TermUnits]]:
     """Measured units of each printed term, from the base and three rescaled robots."""
     base = Truth(_unit_robot(wip, params), sample)  # tests that the constraints are constant
-    contexts = [Context(base, UNIT_READING, {}, printed_action)]
+    contexts = [build_context(base, UNIT_READING, {})]
     for axis, factor in enumerate(RESCALE_FACTORS):
         units = [1.0, 1.0, 1.0]
         units[axis] = factor
         scaled = Truth(
             load_wip(rescale_parameters(params, *units)), rescale_sample(sample, *units), constant_constraints=True
         )
-        contexts.append(Context(scaled, UNIT_READING, {}, printed_action))
+        contexts.append(build_context(scaled, UNIT_READING, {}))
     # every printed term's values on the four robots, measured in one batch
     measurements: list[tuple[np.ndarray, list[np.ndarray], float]] = []
     layout: dict[str, list[tuple[str, str, list[int]]]] = {}
     for entry in entries:
         evaluations = [entry.terms(entry_context(entry, ctx), False) for ctx in contexts]
-        component_scales = _Scales(entry, scales)
         rows = []
         for name, terms in evaluations[0].items():
-            zero = ZERO_TERM_FRACTION * component_scales[name]
+            zero = ZERO_TERM_FRACTION * component_scale(entry, name, scales)
             slots = []
             for k, term in enumerate(terms):
                 if isinstance(term, TrueTerm):
@@ -396,13 +398,12 @@ def run_check(
             for e in selected:
                 results[e.id].not_evaluable = f"the truth side needs M to depend on the pitch only: {symmetry}"
         else:  # an explicit entry that reads only r, d and the motion (constraint_eqn1...) is still evaluated
-            probe = Context(Truth(wip, sample_states(2, seed)), primary_reading(False), {}, printed_action)
+            probe = build_context(Truth(wip, sample_states(2, seed)), primary_reading(False), {})
             for e in selected:
                 if e.explicit and _needs_paper_symbols(e, probe):
                     results[e.id].not_evaluable = NEEDS_PAPER_SYMBOLS
     evaluable = [e for e in selected if not results[e.id].not_evaluable]
-    scales = _scales(wip)
-    component_scales = {e.id: _component_scales(e, scales) for e in evaluable}
+    scales = robot_scales(wip)
     worst = {(e.id, reading): 0.0 for e in evaluable for reading in ALL_READINGS}
     worst_alternative = {e.id: 0.0 for e in evaluable if e.has_alternative}
     plans = {e.id: readings_for(e.depends_on) for e in evaluable}
@@ -412,10 +413,10 @@ def run_check(
         if evaluable:
             truth = Truth(wip, chunk)
             cache: dict = {}  # the truth quantities of this chunk, shared by every reading
-            contexts = {reading: Context(truth, reading, cache, printed_action) for reading in ALL_READINGS}
+            contexts = {reading: build_context(truth, reading, cache) for reading in ALL_READINGS}
             for e in evaluable:
                 for representative, readings in plans[e.id].items():
-                    value = _evaluate(e, contexts[representative], False, component_scales[e.id])
+                    value = evaluate_entry(e, contexts[representative], False, scales)
                     for reading in readings:
                         worst[(e.id, reading)] = max(worst[(e.id, reading)], value)
                 if e.has_alternative:
@@ -423,7 +424,7 @@ def run_check(
                     if e.alternative_with_inputs:
                         alternative_readings.add(UNIT_READING)
                     for reading in sorted(alternative_readings):
-                        value = _evaluate(e, contexts[reading], True, component_scales[e.id])
+                        value = evaluate_entry(e, contexts[reading], True, scales)
                         worst_alternative[e.id] = max(worst_alternative[e.id], value)
         done += len(chunk)
         if progress is not None:

@@ -19,7 +19,7 @@ from wip_pin.paper.notation import to_math
 from wip_pin.paper.numbering import equation_number, paper_section
 from wip_pin.paper.report import (
     RESIDUAL_DEFINITION,
-    _residual_text,
+    residual_text,
     holds_under_text,
     robot_description,
     summary_counts,
@@ -175,7 +175,7 @@ def report_to_markdown(report: CheckReport) -> str:
         diagnosis = to_math(r.not_evaluable or r.entry.diagnosis).replace("|", "\\|")
         out.append(
             f"| {equation_number(r.entry.id)} | {paper_section(r.entry.id)} | [`{r.entry.id}`](#{_anchor(r.entry.id)})"
-            f" | {r.verdict} | {_residual_text(r.max_rel_residual)} | {holds_under_text(r)} | {diagnosis} |"
+            f" | {r.verdict} | {residual_text(r.max_rel_residual)} | {holds_under_text(r)} | {diagnosis} |"
         )
     out.append("")
     for section in SECTIONS:
@@ -209,7 +209,7 @@ def _entry_markdown(r: EntryResult, report: CheckReport) -> list[str]:
         return lines
     lines.append(
         f"- **Verdict: {r.verdict}** under the primary reading ({r.primary.name}), max relative residual "
-        f"{_residual_text(r.max_rel_residual)}."
+        f"{residual_text(r.max_rel_residual)}."
     )
     lines.append(f"- Holds under: {holds_under_text(r)}.")
     lines.append(f"- Diagnosis: {to_math(e.diagnosis)}.")
@@ -232,7 +232,7 @@ def _entry_markdown(r: EntryResult, report: CheckReport) -> list[str]:
             e.corrected_latex,
             "$$",
             "",
-            f"The corrected form {status} (max relative residual {_residual_text(r.corrected_max_rel_residual)}"
+            f"The corrected form {status} (max relative residual {residual_text(r.corrected_max_rel_residual)}"
             + (", also with random torques" if e.alternative_with_inputs else "")
             + ").",
             "",
@@ -247,14 +247,14 @@ def _entry_markdown(r: EntryResult, report: CheckReport) -> list[str]:
             "$$",
             "",
             f"This form {status} with random torques (max relative residual "
-            f"{_residual_text(r.extended_max_rel_residual)}).",
+            f"{residual_text(r.extended_max_rel_residual)}).",
             "",
         ]
     table = ["| track | wheel angles | torque | verdict | residual |", "|---|---|---|---|---|"]
     for reading in r.readings:
         table.append(
             f"| {reading.reading.track} | {reading.reading.wheel_angles} | {reading.reading.torque} | "
-            f"{reading.verdict} | {_residual_text(reading.max_rel_residual)} |"
+            f"{reading.verdict} | {residual_text(reading.max_rel_residual)} |"
         )
     lines += ["<details><summary>All readings</summary>", "", *table, "", "</details>", ""]
     return lines

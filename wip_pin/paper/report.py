@@ -171,7 +171,7 @@ def report_to_json(report: CheckReport) -> str:
     return json.dumps(report_to_dict(report), indent=2, allow_nan=False) + "\n"
 
 
-def _residual_text(value: float | None) -> str:
+def residual_text(value: float | None) -> str:
     return "-" if value is None else f"{value:.1e}"
 
 

@@ -14,7 +14,7 @@ import textwrap
 from wip_pin.paper.check import CheckReport
 from wip_pin.paper.notation import to_math
 from wip_pin.paper.numbering import equation_number
-from wip_pin.paper.report import _residual_text, holds_under_text, summary_counts
+from wip_pin.paper.report import residual_text, holds_under_text, summary_counts
 
 HEADER = ("eq.", "id", "verdict", "residual", "holds under", "diagnosis")
 #: The holds-under column wraps at this many characters [characters] (its longest phrases stay whole).
@@ -40,7 +40,7 @@ def _rows(report: CheckReport) -> list[tuple[str, ...]]:
                 _number(r.entry.id),
                 r.entry.id,
                 r.verdict,
-                _residual_text(r.max_rel_residual),
+                residual_text(r.max_rel_residual),
                 holds_under_text(r),
                 diagnosis,
             )
