@@ -16,11 +16,12 @@ import wip_pin
 from wip_pin.engine.dynamics import compute_constrained_dynamics
 from wip_pin.paper import ALL_READINGS, REGISTRY, run_check
 from wip_pin.paper.check import build_context
-from wip_pin.paper.printed.entry import term_value
 from wip_pin.paper.errata import report_to_markdown
 from wip_pin.paper.figures import CGS_LENGTH, CGS_MASS, compute_upright_pitch_figures
 from wip_pin.paper.findings import FINDINGS
 from wip_pin.paper.notation import SYMBOL_IDS, to_math
+from wip_pin.paper.printed.entry import term_value
+from wip_pin.paper.readings import Reading
 from wip_pin.paper.truth.pinocchio import Truth
 from wip_pin.paper.truth.sample import sample_states
 
@@ -74,8 +75,8 @@ def test_vacuous_readings_are_those_where_every_term_vanishes():
     """u1, u2 hold with zero torque only because both sides are zero; other zero-torque entries are not vacuous."""
     wip = wip_pin.load_wip(wip_pin.WipParameters.default())
     truth = Truth(wip, sample_states(30, seed=9))
-    zero = build_context(truth, next(r for r in ALL_READINGS if r.torque == "zero" and r.wheel_angles == "absolute"))
-    driven = build_context(truth, next(r for r in ALL_READINGS if r.torque == "random" and r.wheel_angles == "absolute"))
+    zero = build_context(truth, Reading("full", "absolute", "zero"))
+    driven = build_context(truth, Reading("full", "absolute", "random"))
     report = run_check(wip.params, states=30, seed=9, units=False)
 
     def vanishes(e, ctx):

@@ -34,9 +34,9 @@ from wip_pin.cli import main
 from wip_pin.paper import REGISTRY, CheckError, run_check
 from wip_pin.paper.check import ReadingResult
 from wip_pin.paper.printed.entry import Entry
-from wip_pin.paper.residuals import HOLDS_TOLERANCE
 from wip_pin.paper.readings import ALL_READINGS
 from wip_pin.paper.report import report_to_json
+from wip_pin.paper.residuals import HOLDS_TOLERANCE
 from wip_pin.simulation.simulate import InitialState, SimulationError, SimulationOptions, simulate
 from wip_pin.simulation.trajectory import load_trajectory
 

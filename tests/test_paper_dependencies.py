@@ -29,6 +29,7 @@ from wip_pin.paper.truth.pinocchio import Truth
 from wip_pin.paper.truth.quantity import QUANTITIES, READING_FIELDS, Quantity, UndeclaredDependencyError
 from wip_pin.paper.truth.sample import sample_states
 
+
 @pytest.fixture(scope="module")
 def truth():
     return Truth(wip_pin.load_wip(wip_pin.WipParameters.default()), sample_states(12, seed=11))
@@ -50,14 +51,19 @@ def _arrays(value) -> list[np.ndarray]:
 
 def _same(a, b) -> bool:
     left, right = _arrays(a), _arrays(b)
-    return len(left) == len(right) and all(x.shape == y.shape and np.array_equal(x, y) for x, y in zip(left, right))
+    if len(left) != len(right):
+        return False
+    return all(x.shape == y.shape and np.array_equal(x, y) for x, y in zip(left, right, strict=True))
 
 
 def _varying(reading: Reading, field: str) -> list[Reading]:
     """The readings that differ from ``reading`` in ``field`` only."""
-    return [r for r in ALL_READINGS if getattr(r, field) != getattr(reading, field) and all(
-        getattr(r, other) == getattr(reading, other) for other in READING_FIELDS if other != field
-    )]
+    return [
+        r
+        for r in ALL_READINGS
+        if getattr(r, field) != getattr(reading, field)
+        and all(getattr(r, other) == getattr(reading, other) for other in READING_FIELDS if other != field)
+    ]
 
 
 def _check_independence(name: str, declared, values: dict[Reading, object]):
@@ -109,7 +115,9 @@ def test_each_entry_depends_on_the_fields_it_declares(truth, entry):
             entry.terms(view, form)
 
     for field in entry.depends_on:
-        assert _raises_without(compute, entry.depends_on, field), f"{entry.id} declares {field!r} but reads nothing of it"
+        assert _raises_without(compute, entry.depends_on, field), (
+            f"{entry.id} declares {field!r} but reads nothing of it"
+        )
 
 
 def test_the_check_reports_each_reading_as_evaluated_on_its_own(truth):
@@ -128,7 +136,9 @@ def test_an_entry_reading_an_undeclared_field_is_an_error():
     def torque_terms(ctx, corrected=False):
         return {"": [ctx.tau1, -ctx.tau1]}
 
-    undeclared = Entry(id="t", section="Appendix", title="t", printed_latex="x", terms=torque_terms, dims={"": "kg m^2 s^-2"})
+    undeclared = Entry(
+        id="t", section="Appendix", title="t", printed_latex="x", terms=torque_terms, dims={"": "kg m^2 s^-2"}
+    )
     with pytest.raises(CheckError, match="torque"):
         run_check(wip_pin.WipParameters.default(), states=3, entries=[undeclared], units=False)
     declared = replace(undeclared, depends_on=frozenset({"torque"}))

@@ -158,7 +158,7 @@ def test_exact_derivatives():
 def test_printed_lc_matrix_form_equals_its_expression(truth):
     """The printed L_c written as 1/2 nu^T K nu - V (used for derivatives) is the printed expression."""
     from wip_pin.paper.printed import symbols
-    from wip_pin.paper.printed.section2 import lc_metric
+    from wip_pin.paper.printed.section2_dynamics import lc_metric
 
     for reading in ALL_READINGS[:4]:
         ctx = Context(truth, reading)

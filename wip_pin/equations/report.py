@@ -33,8 +33,8 @@ from pathlib import Path
 
 from wip_pin.equations.check import EquationsReport, StatementResult
 from wip_pin.equations.readings import ALL_EQUATION_READINGS, FIELDS, describe
-from wip_pin.paper.residuals import HOLDS_TOLERANCE
 from wip_pin.paper.report import robot_description
+from wip_pin.paper.residuals import HOLDS_TOLERANCE
 from wip_pin.version import __version__
 
 SCHEMA_VERSION = 1
@@ -56,7 +56,7 @@ def _finite(value: float | None) -> float | None:
     return float(value)
 
 
-def residual_text(value: float | None) -> str:
+def _residual_text(value: float | None) -> str:
     return "-" if value is None else f"{value:.1e}"
 
 
@@ -165,7 +165,7 @@ def report_to_table(report: EquationsReport) -> str:
     rows = [("id", "line", "verdict", "residual", "holds under", "diagnosis")]
     for r in report.results:
         rows.append(
-            (r.id, str(r.line), r.verdict, residual_text(r.max_rel_residual), holds_under_text(r), diagnosis_text(r))
+            (r.id, str(r.line), r.verdict, _residual_text(r.max_rel_residual), holds_under_text(r), diagnosis_text(r))
         )
     widths = [max(len(row[k]) for row in rows) for k in range(5)]
     lines = []
@@ -275,7 +275,7 @@ def report_to_markdown(report: EquationsReport) -> str:
     ]
     for r in report.results:
         out.append(
-            f"| [`{_cell(r.id)}`](#{_anchor(r.id)}) | {r.line} | {r.verdict} | {residual_text(r.max_rel_residual)} | "
+            f"| [`{_cell(r.id)}`](#{_anchor(r.id)}) | {r.line} | {r.verdict} | {_residual_text(r.max_rel_residual)} | "
             f"{_cell(holds_under_text(r))} | {_cell(diagnosis_text(r))} |"
         )
     out += ["", "## Statements", ""]
@@ -303,7 +303,7 @@ def _statement_markdown(report: EquationsReport, r: StatementResult) -> list[str
     lines += [f"### `{r.id}` — line {r.line}, {s.kind} ({domain})", "", "```python", s.text, "```", ""]
     best = r.best_reading
     lines.append(
-        f"- **Verdict: {r.verdict}**, max relative residual {residual_text(r.max_rel_residual)}"
+        f"- **Verdict: {r.verdict}**, max relative residual {_residual_text(r.max_rel_residual)}"
         + (f" (reading {best.name})." if best is not None else ".")
     )
     lines.append(f"- Holds under: {holds_under_text(r)}.")
@@ -329,7 +329,7 @@ def _statement_markdown(report: EquationsReport, r: StatementResult) -> list[str
             r.corrected,
             "```",
             "",
-            f"The corrected form holds (max relative residual {residual_text(r.corrected_max_rel_residual)}), "
+            f"The corrected form holds (max relative residual {_residual_text(r.corrected_max_rel_residual)}), "
             "also on a second, perturbed robot.",
             "",
         ]
@@ -345,7 +345,7 @@ def _statement_markdown(report: EquationsReport, r: StatementResult) -> list[str
         for key, (value, is_allowed) in shown.items():
             verdict = "holds" if value < HOLDS_TOLERANCE else "fails"
             table.append(
-                "| " + " | ".join(key) + f" | {'yes' if is_allowed else 'no'} | {verdict} | {residual_text(value)} |"
+                "| " + " | ".join(key) + f" | {'yes' if is_allowed else 'no'} | {verdict} | {_residual_text(value)} |"
             )
         lines += ["<details><summary>Readings</summary>", "", *table, "", "</details>", ""]
     return lines

@@ -6,8 +6,8 @@ mechanism". See :func:`run_check` and the README's errata section.
 
 from wip_pin.paper.check import CheckError, CheckReport, EntryResult, run_check
 from wip_pin.paper.printed.entry import REGISTRY, Entry
-from wip_pin.paper.residuals import HOLDS_TOLERANCE
 from wip_pin.paper.readings import ALL_READINGS, Reading, primary_reading
+from wip_pin.paper.residuals import HOLDS_TOLERANCE
 
 PAPER_TITLE = 'S. Gajbhiye, R. N. Banavar, S. Delgado, "Symmetries in the wheeled inverted pendulum mechanism"'
 

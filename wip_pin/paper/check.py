@@ -215,9 +215,7 @@ def readings_for(fields: frozenset[str]) -> dict[Reading, list[Reading]]:
     reference = ALL_READINGS[0]
     groups: dict[Reading, list[Reading]] = {}
     for reading in ALL_READINGS:
-        representative = Reading(
-            *(getattr(reading if name in fields else reference, name) for name in READING_FIELDS)
-        )
+        representative = Reading(*(getattr(reading if name in fields else reference, name) for name in READING_FIELDS))
         groups.setdefault(representative, []).append(reading)
     return groups
 

@@ -11,19 +11,19 @@ from __future__ import annotations
 
 from wip_pin.paper import PAPER_TITLE
 from wip_pin.paper.check import CheckReport, EntryResult
-from wip_pin.paper.printed.entry import SECTIONS
-from wip_pin.paper.residuals import HOLDS_TOLERANCE
 from wip_pin.paper.figures import ENTRY_FIGURES, upright_pitch_text
 from wip_pin.paper.findings import FINDINGS, Finding
 from wip_pin.paper.notation import to_math
 from wip_pin.paper.numbering import equation_number, paper_section
+from wip_pin.paper.printed.entry import SECTIONS
 from wip_pin.paper.report import (
     RESIDUAL_DEFINITION,
-    residual_text,
     holds_under_text,
+    residual_text,
     robot_description,
     summary_counts,
 )
+from wip_pin.paper.residuals import HOLDS_TOLERANCE
 from wip_pin.paper.units import format_units_unicode
 from wip_pin.version import __version__
 

@@ -174,8 +174,8 @@ def _symbols(text: str) -> str:
 
 def reference_numbers() -> dict[str, str]:
     """Entry ids and equation labels of the paper -> typeset equation numbers."""
-    from wip_pin.paper.printed.entry import REGISTRY
     from wip_pin.paper.numbering import EQUATION_NUMBERS
+    from wip_pin.paper.printed.entry import REGISTRY
 
     numbers = {entry_id: number for entry_id, (number, _) in EQUATION_NUMBERS.items()}
     for e in REGISTRY.entries:

@@ -37,10 +37,10 @@ import math
 from wip_pin.engine.coordinates import WHEEL_ANGLE_CONVENTIONS
 from wip_pin.paper import PAPER_TITLE
 from wip_pin.paper.check import CheckReport, EntryResult
-from wip_pin.paper.residuals import HOLDS_TOLERANCE
 from wip_pin.paper.notation import to_math
 from wip_pin.paper.numbering import equation_number, paper_section
 from wip_pin.paper.readings import ALL_READINGS, TORQUE_READINGS, Reading
+from wip_pin.paper.residuals import HOLDS_TOLERANCE
 from wip_pin.robot.parameters import WipParameters
 from wip_pin.version import __version__
 
@@ -172,6 +172,7 @@ def report_to_json(report: CheckReport) -> str:
 
 
 def residual_text(value: float | None) -> str:
+    """A residual as the reports print it (two digits), ``-`` for none."""
     return "-" if value is None else f"{value:.1e}"
 
 

@@ -14,7 +14,7 @@ import textwrap
 from wip_pin.paper.check import CheckReport
 from wip_pin.paper.notation import to_math
 from wip_pin.paper.numbering import equation_number
-from wip_pin.paper.report import residual_text, holds_under_text, summary_counts
+from wip_pin.paper.report import holds_under_text, residual_text, summary_counts
 
 HEADER = ("eq.", "id", "verdict", "residual", "holds under", "diagnosis")
 #: The holds-under column wraps at this many characters [characters] (its longest phrases stay whole).

@@ -10,10 +10,12 @@ import importlib
 
 #: Entry modules, in the order their equations appear in the paper.
 ENTRY_MODULES = (
-    "section2",  # section 2
+    "section2_kinematics",  # section 2: rolling constraints, Ehresmann connection
+    "section2_dynamics",  # section 2: Lagrangians, curvature, equations of motion
     "symmetry",  # section 3: the symmetry groups
     "momentum",  # section 3, Case II: momenta
-    "reduced",  # section 3, Case II: reduced dynamics
+    "reduced_connection",  # section 3, Case II: Theorem 2, Claim 1
+    "reduced_dynamics",  # section 3, Case II: Theorem 1, shape dynamics, inputs
     "appendix",  # appendix
 )
 

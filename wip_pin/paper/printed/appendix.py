@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 
 from wip_pin.paper.printed.entry import entry, true
-from wip_pin.paper.printed.reduced import shape_equation_terms
+from wip_pin.paper.printed.reduced_dynamics import shape_equation_terms
 from wip_pin.paper.printed.symmetry import printed_action
 
 AP = "Appendix"

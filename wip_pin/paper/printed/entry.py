@@ -239,5 +239,3 @@ def entry(
         return fn
 
     return register
-
-

@@ -10,7 +10,7 @@ import numpy as np
 
 from wip_pin.paper.printed.calculus import COMPLEX_STEP
 from wip_pin.paper.printed.entry import entry, true
-from wip_pin.paper.printed.section2 import printed_connection
+from wip_pin.paper.printed.section2_kinematics import printed_connection
 
 cos, sin = np.cos, np.sin
 

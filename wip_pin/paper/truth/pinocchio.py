@@ -25,7 +25,6 @@ on these, vectorised over the states:
   (xi + Acal alpha_dot = Gamma p).
 """
 
-
 from __future__ import annotations
 
 import numpy as np
@@ -41,6 +40,7 @@ from wip_pin.robot.parameters import WipParameters
 #: Step of the five-point stencil for dM/dalpha [rad]: truncation ~ h^4/30 |M^(5)|
 #: ~ 3e-14, rounding ~ 1.5 eps / h ~ 3e-13, relative to |M|.
 PITCH_STENCIL_STEP = 1e-3
+
 
 class Truth:
     """Pinocchio quantities at the sampled states, shared by every reading.

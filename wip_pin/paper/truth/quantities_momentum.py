@@ -64,7 +64,7 @@ def true_omega(ctx) -> np.ndarray:
 
 @quantity("wheel_angles")
 def true_xi(ctx) -> np.ndarray:
-    """xi = (xi1, xi2, xi3, xi4) (N, 4): the state's body velocity and phi_dot."""
+    """Xi = (xi1, xi2, xi3, xi4) (N, 4): the state's body velocity and phi_dot."""
     return np.column_stack([ctx.xi1, ctx.xi2, ctx.xi3, ctx.xi4])
 
 

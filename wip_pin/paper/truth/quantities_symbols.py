@@ -80,13 +80,13 @@ def speed_unit(ctx):
 
 @quantity()
 def x(ctx):
-    """x [m] of the axle midpoint."""
+    """X [m] of the axle midpoint."""
     return ctx.truth.sample.x
 
 
 @quantity()
 def y(ctx):
-    """y [m] of the axle midpoint."""
+    """Y [m] of the axle midpoint."""
     return ctx.truth.sample.y
 
 
@@ -123,7 +123,7 @@ def phi2(ctx):
 
 @quantity("wheel_angles")
 def phi(ctx):
-    """phi = (phi1 + phi2)/2 [rad]."""
+    """Phi = (phi1 + phi2)/2 [rad]."""
     return 0.5 * (ctx.phi1 + ctx.phi2)
 
 

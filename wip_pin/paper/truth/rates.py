@@ -12,6 +12,7 @@ import numpy as np
 
 from wip_pin.engine.coordinates import Q_ALPHA, V_FORWARD, V_LATERAL, V_PITCH, V_YAW
 
+
 def rates_matrices(theta: np.ndarray, wheel_angles: str, layout) -> tuple[np.ndarray, np.ndarray]:
     """P(q) (N, 6, 6) with paper rates q_dot = P v, and dP/dtheta (N, 6, 6).
 
@@ -69,5 +70,3 @@ def configurations_from_paper(layout, x, y, theta, alpha, phi1, phi2, wheel_angl
         else:
             q[:, index] = relative
     return q
-
-

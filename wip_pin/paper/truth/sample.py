@@ -157,4 +157,3 @@ def rescale_parameters(params: WipParameters, mass: float, length: float, time: 
         track_width=params.track_width * length,
         gravity=params.gravity * length / time**2,
     )
-
