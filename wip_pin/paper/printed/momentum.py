@@ -6,6 +6,7 @@ import numpy as np
 
 from wip_pin.paper.printed import symbols as sym
 from wip_pin.paper.printed.entry import entry, true
+from wip_pin.paper.printed.symbols import cos_alpha, cos_theta, sin_alpha, sin_theta
 
 cos, sin = np.cos, np.sin
 C2 = "3 Case II: SE(2) x S^1"
@@ -24,8 +25,8 @@ def free_five(c):
     """The Case II free velocity as (alpha_dot, xi1..xi4) and as 5-D paper rates."""
     w = c.w_free
     ald, x1, x2, x3, x4 = w.T
-    xd = cos(c.theta) * x1 - sin(c.theta) * x2
-    yd = sin(c.theta) * x1 + cos(c.theta) * x2
+    xd = cos_theta(c) * x1 - sin_theta(c) * x2
+    yd = sin_theta(c) * x1 + cos_theta(c) * x2
     return w, (xd, yd, x3, ald, x4)
 
 
@@ -38,9 +39,9 @@ def lagrangian2(c, xd, yd, thd, ald, phd, corrected=False):
         + 0.5 * sym.f_yaw(c, corrected) * thd**2
         + 0.5 * (c.m_b * c.b**2 + c.I_Byy) * ald**2
         + 0.5 * c.I_Wyy * 2.0 * phd**2
-        + mbb * sin(c.alpha) * thd * (-sin(c.theta) * xd + cos(c.theta) * yd)
-        + mbb * cos(c.alpha) * ald * (cos(c.theta) * xd + sin(c.theta) * yd)
-        - mbb * c.g * (cos(c.alpha) - 1.0)
+        + mbb * sin_alpha(c) * thd * (-sin_theta(c) * xd + cos_theta(c) * yd)
+        + mbb * cos_alpha(c) * ald * (cos_theta(c) * xd + sin_theta(c) * yd)
+        - mbb * c.g * (cos_alpha(c) - 1.0)
     )
 
 
@@ -97,16 +98,16 @@ def _lc_case2(c, corrected):
     if corrected:
         printed = (
             0.5 * sym.m_total(c) * c.r**2 * c.phidot**2
-            + c.r * c.m_b * c.b * cos(c.alpha) * c.phidot * c.alphadot
+            + c.r * c.m_b * c.b * cos_alpha(c) * c.phidot * c.alphadot
             + 0.5 * f * c.thetadot**2
             + 0.5 * (c.m_b * c.b**2 + c.I_Byy) * c.alphadot**2
             + 0.5 * 2.0 * c.I_Wyy * c.phidot**2
-            - c.m_b * c.b * c.g * (cos(c.alpha) - 1.0)
+            - c.m_b * c.b * c.g * (cos_alpha(c) - 1.0)
         )
     else:
         printed = (
             sym.m_total(c) * c.r**2 * c.phidot**2
-            + c.r * c.m_b * c.b * cos(c.alpha) * c.phidot * c.alphadot
+            + c.r * c.m_b * c.b * cos_alpha(c) * c.phidot * c.alphadot
             + 0.5 * f * c.thetadot**2
             + 0.5 * (c.m_b * c.b**2 + c.I_Byy) * c.alphadot
             + 0.5 * 2.0 * c.I_Wyy * c.phidot**2
@@ -121,12 +122,11 @@ def _dL_dqdot_printed(c, xd, yd, thd, ald, phd, corrected):
     """The five components of dL/dq_dot printed inside momentum_1 and momentum_2."""
     m = sym.m_total(c)
     mbb = c.m_b * c.b
-    th, al = c.theta, c.alpha
     return (
-        m * xd - mbb * sin(al) * sin(th) * thd + mbb * cos(al) * cos(th) * ald,
-        m * yd + mbb * sin(al) * cos(th) * thd + mbb * cos(al) * sin(th) * ald,
-        sym.f_yaw(c, corrected) * thd + mbb * sin(al) * (-sin(th) * xd + cos(th) * yd),
-        (c.m_b * c.b**2 + c.I_Byy) * ald + mbb * cos(al) * (cos(th) * xd + sin(th) * yd),
+        m * xd - mbb * sin_alpha(c) * sin_theta(c) * thd + mbb * cos_alpha(c) * cos_theta(c) * ald,
+        m * yd + mbb * sin_alpha(c) * cos_theta(c) * thd + mbb * cos_alpha(c) * sin_theta(c) * ald,
+        sym.f_yaw(c, corrected) * thd + mbb * sin_alpha(c) * (-sin_theta(c) * xd + cos_theta(c) * yd),
+        (c.m_b * c.b**2 + c.I_Byy) * ald + mbb * cos_alpha(c) * (cos_theta(c) * xd + sin_theta(c) * yd),
         2.0 * c.I_Wyy * phd,
     )
 
@@ -164,7 +164,7 @@ def _covector(c, corrected):
     diagnosis="holds with absolute wheel angles",
 )
 def _momentum_1(c, corrected):
-    return [sym.h_forward(c) * c.phidot + c.r * c.m_b * c.b * cos(c.alpha) * c.alphadot, true(-c.true_p[:, 0])]
+    return [sym.h_forward(c) * c.phidot + c.r * c.m_b * c.b * cos_alpha(c) * c.alphadot, true(-c.true_p[:, 0])]
 
 
 @entry(
@@ -236,13 +236,13 @@ _ZERO_TORQUE = "holds with zero torque (the printed form has no input)"
 def _p1_rate_expression(c, corrected):
     m = sym.m_total(c)
     mbb = c.m_b * c.b
-    first = m * c.xdot - mbb * sin(c.alpha) * c.thetadot * sin(c.theta) + mbb * cos(c.alpha) * c.alphadot * cos(c.theta)
+    first = m * c.xdot - mbb * sin_alpha(c) * c.thetadot * sin_theta(c) + mbb * cos_alpha(c) * c.alphadot * cos_theta(c)
     second = (
-        m * c.ydot + mbb * sin(c.alpha) * c.thetadot * cos(c.theta) + mbb * cos(c.alpha) * c.alphadot * sin(c.theta)
+        m * c.ydot + mbb * sin_alpha(c) * c.thetadot * cos_theta(c) + mbb * cos_alpha(c) * c.alphadot * sin_theta(c)
     )
     return [
-        -first * c.r * sin(c.theta) * c.thetadot,
-        second * c.r * cos(c.theta) * c.thetadot,
+        -first * c.r * sin_theta(c) * c.thetadot,
+        second * c.r * cos_theta(c) * c.thetadot,
         true(-c.true_pdot[:, 0]),
     ]
 
@@ -258,7 +258,7 @@ def _p1_rate_expression(c, corrected):
     diagnosis=_ZERO_TORQUE,
 )
 def _p1_rate(c, corrected):
-    terms = [c.m_b * c.r * c.b * sin(c.alpha) * c.thetadot**2, true(-c.true_pdot[:, 0])]
+    terms = [c.m_b * c.r * c.b * sin_alpha(c) * c.thetadot**2, true(-c.true_pdot[:, 0])]
     return terms + [sym.u1(c, True)] if corrected else terms
 
 
@@ -276,9 +276,9 @@ def _p1_rate(c, corrected):
 def _p2_rate_expression(c, corrected):
     m = sym.m_total(c)
     mbb = c.m_b * c.b
-    first = m * c.xdot - mbb * sin(c.alpha) * c.thetadot * sin(c.theta) + mbb * cos(c.alpha) * c.alphadot * cos(c.theta)
+    first = m * c.xdot - mbb * sin_alpha(c) * c.thetadot * sin_theta(c) + mbb * cos_alpha(c) * c.alphadot * cos_theta(c)
     second = (
-        m * c.ydot + mbb * sin(c.alpha) * c.thetadot * cos(c.theta) + mbb * cos(c.alpha) * c.alphadot * sin(c.theta)
+        m * c.ydot + mbb * sin_alpha(c) * c.thetadot * cos_theta(c) + mbb * cos_alpha(c) * c.alphadot * sin_theta(c)
     )
     return [first * c.ydot, -second * c.xdot, true(-c.true_pdot[:, 1])]
 
@@ -295,7 +295,7 @@ def _p2_rate_expression(c, corrected):
     diagnosis=_ZERO_TORQUE,
 )
 def _p2_rate(c, corrected):
-    terms = [-c.m_b * c.b * c.r * sin(c.alpha) * c.phidot * c.thetadot, true(-c.true_pdot[:, 1])]
+    terms = [-c.m_b * c.b * c.r * sin_alpha(c) * c.phidot * c.thetadot, true(-c.true_pdot[:, 1])]
     return terms + [sym.u2(c, True)] if corrected else terms
 
 
@@ -306,7 +306,7 @@ def _p(c):
 def forward_momentum_terms(c, corrected):
     """p1_dot - m_b r b sin(alpha) p2^2 / f^2, as terms (momentum_dyn1, eqn:6)."""
     _, p2 = _p(c)
-    return [true(c.true_pdot[:, 0]), -c.m_b * c.r * c.b * sin(c.alpha) / sym.f_yaw(c, corrected) ** 2 * p2**2]
+    return [true(c.true_pdot[:, 0]), -c.m_b * c.r * c.b * sin_alpha(c) / sym.f_yaw(c, corrected) ** 2 * p2**2]
 
 
 def yaw_momentum_terms(c, corrected):
@@ -315,11 +315,11 @@ def yaw_momentum_terms(c, corrected):
     Printed bracket: m_b b cos(alpha) alpha_dot + p1; corrected: p1 - r m_b b cos(alpha) alpha_dot.
     """
     p1, p2 = _p(c)
-    k = c.m_b * c.b * c.r * sin(c.alpha) * p2 / (sym.f_yaw(c, corrected) * sym.h_forward(c))
+    k = c.m_b * c.b * c.r * sin_alpha(c) * p2 / (sym.f_yaw(c, corrected) * sym.h_forward(c))
     if corrected:
-        bracket = [p1, -c.r * c.m_b * c.b * cos(c.alpha) * c.alphadot]
+        bracket = [p1, -c.r * c.m_b * c.b * cos_alpha(c) * c.alphadot]
     else:
-        bracket = [c.m_b * c.b * cos(c.alpha) * c.alphadot, p1]
+        bracket = [c.m_b * c.b * cos_alpha(c) * c.alphadot, p1]
     return [true(c.true_pdot[:, 1])] + [k * t for t in bracket]
 
 

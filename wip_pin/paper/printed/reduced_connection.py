@@ -14,6 +14,7 @@ from wip_pin.paper.printed import symbols as sym
 from wip_pin.paper.printed.calculus import d_dvelocity
 from wip_pin.paper.printed.entry import entry, true
 from wip_pin.paper.printed.momentum import F_CORRECTED, free_five
+from wip_pin.paper.printed.symbols import cos_alpha
 
 cos, sin = np.cos, np.sin
 R2 = "3 Case II: reduced dynamics"
@@ -120,7 +121,7 @@ def _theorem2_momenta(c, corrected):
 )
 def _claim1_momentum(c, corrected):
     return {
-        "p1": [sym.h_forward(c) * c.phidot + c.m_b * c.b * c.r * cos(c.alpha) * c.alphadot, true(-c.true_p[:, 0])],
+        "p1": [sym.h_forward(c) * c.phidot + c.m_b * c.b * c.r * cos_alpha(c) * c.alphadot, true(-c.true_p[:, 0])],
         "p2": [sym.f_yaw(c, corrected) * c.thetadot, true(-c.true_p[:, 1])],
     }
 

@@ -15,6 +15,7 @@ from wip_pin.paper.printed.calculus import d_dcoordinate
 from wip_pin.paper.printed.entry import entry, true
 from wip_pin.paper.printed.momentum import F_CORRECTED, forward_momentum_terms, free_five, yaw_momentum_terms
 from wip_pin.paper.printed.reduced_connection import POTENTIAL_NOTE, R2
+from wip_pin.paper.printed.symbols import cos_alpha, sin_alpha
 
 cos, sin = np.cos, np.sin
 
@@ -36,7 +37,7 @@ cos, sin = np.cos, np.sin
 )
 def _theorem1_p1(c, corrected):
     p2 = c.true_p[:, 1]
-    rho = c.m_b * c.r * c.b * sin(c.alpha) / sym.f_yaw(c, corrected) ** 2
+    rho = c.m_b * c.r * c.b * sin_alpha(c) / sym.f_yaw(c, corrected) ** 2
     terms = [true(c.true_pdot[:, 0]), -p2 * rho * p2]
     return terms + [-sym.u1(c, True)] if corrected else terms
 
@@ -64,11 +65,11 @@ def _theorem1_sigma(c, corrected):
     f, h = sym.f_yaw(c, corrected), sym.h_forward(c)
     if corrected:
         sigma_ap = c.m_b**2 * c.b**2 * c.r**2 * sin(2 * c.alpha) / (2 * f * h)
-        sigma_pp = -c.m_b * c.b * c.r * sin(c.alpha) / (f * h)
+        sigma_pp = -c.m_b * c.b * c.r * sin_alpha(c) / (f * h)
         lhs = c.true_pdot[:, 1]
     else:
         sigma_ap = c.m_b**2 * c.b**2 * c.r * sin(2 * c.alpha) / (2 * f * h)
-        sigma_pp = c.m_b * c.b * c.r * sin(c.alpha) / (2 * f * h)
+        sigma_pp = c.m_b * c.b * c.r * sin_alpha(c) / (2 * f * h)
         lhs = c.true_pdot[:, 0]
     terms = [true(lhs), -sigma_ap * c.alphadot * p2, -sigma_pp * p1 * p2]
     return terms + [-sym.u2(c, True)] if corrected else terms
@@ -83,13 +84,13 @@ def _shape_terms(c, corrected):
     if corrected:
         velocity = r**2 * mb**2 * b**2 * sin(2 * c.alpha) / (2 * h) * c.alphadot**2
         yaw = 0.5 * (h * f_prime - r**2 * mb**2 * b**2 * sin(2 * c.alpha)) / (h * f**2) * p2**2
-        gravity = mb * c.g * b * sin(c.alpha)
-        torque = -(1.0 + r * mb * b * cos(c.alpha) / h) * (c.tau1 + c.tau2)
+        gravity = mb * c.g * b * sin_alpha(c)
+        torque = -(1.0 + r * mb * b * cos_alpha(c) / h) * (c.tau1 + c.tau2)
         return [inertia * c.alphaddot, velocity, -yaw, -gravity, -torque]
     velocity = mb * b * sin(2 * c.alpha) / (2 * h) * c.alphadot**2
     yaw = 0.5 * (mb**2 * b**2 * r * sin(2 * c.alpha) - h * f_prime) / (h * f**2) * p2**2
-    gravity = -mb * c.g * b * sin(c.alpha)
-    coupling = mb**2 * b**2 * cos(c.alpha) ** 2 / h  # the printed inertia's last part, kept apart for its units
+    gravity = -mb * c.g * b * sin_alpha(c)
+    coupling = mb**2 * b**2 * cos_alpha(c) ** 2 / h  # the printed inertia's last part, kept apart for its units
     return [(inertia + coupling) * c.alphaddot, -coupling * c.alphaddot, velocity, -yaw, -gravity]
 
 
@@ -167,8 +168,8 @@ def _l_omega(c, corrected):
     w, _ = free_five(c)
     ald, o1, o2, o3, o4 = w.T
     h = sym.h_forward(c)
-    A1 = c.r * c.m_b * c.b * cos(c.alpha) / h  # as printed, in the printed and the corrected form
-    A2 = c.m_b * c.b * cos(c.alpha) / h
+    A1 = c.r * c.m_b * c.b * cos_alpha(c) / h  # as printed, in the printed and the corrected form
+    A2 = c.m_b * c.b * cos_alpha(c) / h
     m = sym.m_total(c)
     f = sym.f_yaw(c, corrected)
     printed = (
@@ -176,10 +177,10 @@ def _l_omega(c, corrected):
         + 0.5 * f * o3**2
         + 0.5 * sym.c_pitch(c) * ald**2
         + 0.5 * c.I_Wyy * 2 * (o4**2 + A2**2 * ald**2 - 2 * A2 * o4 * ald)
-        + c.m_b * c.b * sin(c.alpha) * o3 * o2
-        + c.m_b * c.b * cos(c.alpha) * ald * o1
-        - c.m_b * c.b * cos(c.alpha) * A1 * ald**2
-        - c.m_b * c.g * c.b * (cos(c.alpha) - 1.0)
+        + c.m_b * c.b * sin_alpha(c) * o3 * o2
+        + c.m_b * c.b * cos_alpha(c) * ald * o1
+        - c.m_b * c.b * cos_alpha(c) * A1 * ald**2
+        - c.m_b * c.g * c.b * (cos_alpha(c) - 1.0)
     )
     xi_w = np.column_stack([ald, -A1 * ald + o1, o2, o3, -A2 * ald + o4])
     return [printed, true(-c.true_lagrangian_five(xi_w))]
@@ -224,13 +225,13 @@ def _constraint_space(c, corrected):
 def _lc_omega(c, corrected):
     omega = c.true_omega
     rr = c.r**2 if corrected else c.r
-    coupling = rr * c.m_b**2 * c.b**2 * cos(c.alpha) ** 2 / sym.h_forward(c)
+    coupling = rr * c.m_b**2 * c.b**2 * cos_alpha(c) ** 2 / sym.h_forward(c)
     printed = [  # term by term, for their units (the coupling part of the pitch inertia apart)
         0.5 * sym.h_forward(c) * omega[:, 3] ** 2,
         0.5 * sym.f_yaw(c, corrected) * omega[:, 2] ** 2,
         0.5 * sym.c_pitch(c) * c.alphadot**2,
         -0.5 * coupling * c.alphadot**2,
-        -c.m_b * c.g * c.b * (cos(c.alpha) - 1.0),
+        -c.m_b * c.g * c.b * (cos_alpha(c) - 1.0),
     ]
     return [*printed, true(-c.true_lagrangian)]
 
@@ -263,7 +264,7 @@ def _lc_p(c, corrected):
         0.5 * p2**2 / sym.f_yaw(c, corrected),
         0.5 * sym.c_pitch(c) * c.alphadot**2,
         -0.5 * coupling * c.alphadot**2,
-        -c.m_b * c.g * c.b * (cos(c.alpha) - 1.0),
+        -c.m_b * c.g * c.b * (cos_alpha(c) - 1.0),
     ]
     return [*printed, true(-c.true_lagrangian)]
 
@@ -325,9 +326,9 @@ def _dl_dxi(c, corrected):
     f = sym.f_yaw(c, corrected)
     wheel = 2.0 * c.I_Wyy * x4 if corrected else c.I_Wyy * 2.0 / c.r**2 * x4
     printed = (
-        m * x1 + s * mbb * cos(c.alpha) * ald,
-        s * mbb * sin(c.alpha) * x3 + m * x2,
-        s * mbb * sin(c.alpha) * x2 + f * x3,
+        m * x1 + s * mbb * cos_alpha(c) * ald,
+        s * mbb * sin_alpha(c) * x3 + m * x2,
+        s * mbb * sin_alpha(c) * x2 + f * x3,
         wheel,
     )
     actual = c.true_dl_dw_free[:, 1:5]  # W^T M W w at w = w_free

@@ -12,6 +12,7 @@ from wip_pin.paper.printed import symbols as sym
 from wip_pin.paper.printed.calculus import d_dcoordinate
 from wip_pin.paper.printed.entry import entry, shared_expression, true
 from wip_pin.paper.printed.section2_kinematics import S2, printed_connection
+from wip_pin.paper.printed.symbols import cos_alpha, cos_theta, sin_alpha, sin_theta
 
 cos, sin = np.cos, np.sin
 
@@ -131,8 +132,8 @@ def _lc_definition(c, corrected):
     yaw = c.r / c.d * (c.phi2dot - (c.phi1dot if corrected else c.phi2dot))
     printed = sym.lagrangian(
         c,
-        k * c.r * cos(c.theta) * total,
-        k * c.r * sin(c.theta) * total,
+        k * c.r * cos_theta(c) * total,
+        k * c.r * sin_theta(c) * total,
         yaw,
         c.alphadot,
         c.phi1dot,
@@ -190,7 +191,7 @@ def _a2(c, corrected):
     if corrected:
         return [sym.a2(c, True), true(-2.0 * _case1_metric(c)[:, 0, 1])]
     # the printed sum in its two parts, for their units: (m_b + 2 m_W) r^2 [kg m^2] and m_b b cos(alpha) [kg m]
-    return [sym.m_total(c) * c.r**2, c.m_b * c.b * cos(c.alpha), true(-2.0 * _case1_metric(c)[:, 0, 1])]
+    return [sym.m_total(c) * c.r**2, c.m_b * c.b * cos_alpha(c), true(-2.0 * _case1_metric(c)[:, 0, 1])]
 
 
 @entry(
@@ -403,7 +404,7 @@ def _lc_derivatives(c, corrected):
     """(K, dK/dalpha, dV/dalpha) of the printed L_c, the derivatives exact (complex step)."""
     K = lc_metric(c, corrected)
     dK = d_dcoordinate(lambda x: lc_metric(x, corrected), c, "alpha")
-    dV = c.m_b * c.b * c.g * (-sin(c.alpha))  # V = m_b b g cos(alpha)
+    dV = c.m_b * c.b * c.g * (-sin_alpha(c))  # V = m_b b g cos(alpha)
     return K, dK, dV
 
 
@@ -466,9 +467,9 @@ def _el_wheel(c, corrected, wheel: int):
     sign = -1.0 if wheel == 0 else 1.0  # printed: -2 ... phi2_dot for phi1, +2 ... phi1_dot for phi2
     yaw = c.r / c.d * (c.phi2dot - c.phi1dot)
     if corrected:
-        coupling = -sign * c.r**2 / c.d * c.m_b * c.b * sin(c.alpha) * yaw * other
+        coupling = -sign * c.r**2 / c.d * c.m_b * c.b * sin_alpha(c) * yaw * other
     else:
-        coupling = sign * 2.0 * c.m_b * c.b * c.r**2 / c.d * sin(c.alpha) * yaw * other
+        coupling = sign * 2.0 * c.m_b * c.b * c.r**2 / c.d * sin_alpha(c) * yaw * other
     return [_lc_momentum_rate(c, corrected, 1 + wheel), -coupling, -tau]
 
 

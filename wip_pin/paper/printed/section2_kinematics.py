@@ -8,6 +8,7 @@ from __future__ import annotations
 import numpy as np
 
 from wip_pin.paper.printed.entry import entry, true
+from wip_pin.paper.printed.symbols import cos_theta, sin_theta
 
 cos, sin = np.cos, np.sin
 S2 = "2 System description"
@@ -29,17 +30,17 @@ def _contact_points(c, corrected):
     points = c.true_contact_points
     half = c.d / 2.0
     return {
-        "x_L": [c.x - half * sin(c.theta), true(-points[:, 0, 0])],
-        "y_L": [c.y + half * cos(c.theta), true(-points[:, 0, 1])],
-        "x_R": [c.x + half * sin(c.theta), true(-points[:, 1, 0])],
-        "y_R": [c.y - half * cos(c.theta), true(-points[:, 1, 1])],
+        "x_L": [c.x - half * sin_theta(c), true(-points[:, 0, 0])],
+        "y_L": [c.y + half * cos_theta(c), true(-points[:, 0, 1])],
+        "x_R": [c.x + half * sin_theta(c), true(-points[:, 1, 0])],
+        "y_R": [c.y - half * cos_theta(c), true(-points[:, 1, 1])],
     }
 
 
 def _wheel_rolling(c, wheel: int):
     velocity = c.true_wheel_velocities[:, wheel, :]
     rate = c.phi1dot if wheel == 0 else c.phi2dot
-    return [velocity[:, 0] * cos(c.theta), velocity[:, 1] * sin(c.theta), -c.r * rate]
+    return [velocity[:, 0] * cos_theta(c), velocity[:, 1] * sin_theta(c), -c.r * rate]
 
 
 @entry(
@@ -84,8 +85,8 @@ def _wheel_right(c, corrected):
 def _wheel_lateral(c, corrected):
     v = c.true_wheel_velocities
     return {
-        "left": [-v[:, 0, 0] * sin(c.theta), v[:, 0, 1] * cos(c.theta)],
-        "right": [-v[:, 1, 0] * sin(c.theta), v[:, 1, 1] * cos(c.theta)],
+        "left": [-v[:, 0, 0] * sin_theta(c), v[:, 0, 1] * cos_theta(c)],
+        "right": [-v[:, 1, 0] * sin_theta(c), v[:, 1, 1] * cos_theta(c)],
     }
 
 
@@ -105,7 +106,7 @@ def _wheel_lateral(c, corrected):
 )
 def _constraint_eqn1(c, corrected):
     k = 0.5 if corrected else 1.0
-    return [c.xdot, -k * c.r * cos(c.theta) * (c.phi1dot + c.phi2dot)]
+    return [c.xdot, -k * c.r * cos_theta(c) * (c.phi1dot + c.phi2dot)]
 
 
 @entry(
@@ -121,7 +122,7 @@ def _constraint_eqn1(c, corrected):
 )
 def _constraint_eqn2(c, corrected):
     k = 0.5 if corrected else 1.0
-    return [c.ydot, -k * c.r * sin(c.theta) * (c.phi1dot + c.phi2dot)]
+    return [c.ydot, -k * c.r * sin_theta(c) * (c.phi1dot + c.phi2dot)]
 
 
 @entry(
@@ -143,13 +144,13 @@ def _printed_A(c, corrected):
     if corrected:  # the printed signs, the factor 1/2 added (read with s_dot + A r_dot = 0)
         k = 0.5 * c.r
         return [
-            [0.0, -k * cos(c.theta), -k * cos(c.theta)],
-            [0.0, -k * sin(c.theta), -k * sin(c.theta)],
+            [0.0, -k * cos_theta(c), -k * cos_theta(c)],
+            [0.0, -k * sin_theta(c), -k * sin_theta(c)],
             [0.0, c.r / c.d, -c.r / c.d],
         ]
     return [
-        [0.0, -c.r * cos(c.theta), -c.r * cos(c.theta)],
-        [0.0, -c.r * sin(c.theta), -c.r * sin(c.theta)],
+        [0.0, -c.r * cos_theta(c), -c.r * cos_theta(c)],
+        [0.0, -c.r * sin_theta(c), -c.r * sin_theta(c)],
         [0.0, c.r / c.d, -c.r / c.d],
     ]
 
@@ -228,8 +229,8 @@ def printed_connection(c, corrected):
     k = 0.5 * c.r if corrected else c.r
     zero = 0.0 * c.theta
     return [
-        [zero, -k * cos(c.theta), -k * cos(c.theta)],
-        [zero, -k * sin(c.theta), -k * sin(c.theta)],
+        [zero, -k * cos_theta(c), -k * cos_theta(c)],
+        [zero, -k * sin_theta(c), -k * sin_theta(c)],
         [zero, zero + c.r / c.d, zero - c.r / c.d],
     ]
 

@@ -16,6 +16,30 @@ from wip_pin.paper.printed.entry import shared_expression
 cos, sin = np.cos, np.sin
 
 
+@shared_expression()
+def cos_alpha(c):
+    """cos(alpha) (the formulas take it thousands of times: once per batch of states)."""
+    return cos(c.alpha)
+
+
+@shared_expression()
+def sin_alpha(c):
+    """sin(alpha)."""
+    return sin(c.alpha)
+
+
+@shared_expression()
+def cos_theta(c):
+    """cos(theta)."""
+    return cos(c.theta)
+
+
+@shared_expression()
+def sin_theta(c):
+    """sin(theta)."""
+    return sin(c.theta)
+
+
 def m_total(c):
     """m_b + 2 m_W [kg]."""
     return c.m_b + 2.0 * c.m_W
@@ -32,7 +56,7 @@ def I_theta(c, corrected: bool = False):
     Corrected: the wheels' masses sit at d/2 from the yaw axis: m_W d^2 / 2.
     """
     wheel_masses = 0.5 * c.m_W * c.d**2 if corrected else 2.0 * c.m_W * c.d**2
-    return 2.0 * c.I_Wzz + c.I_Bzz * cos(c.alpha) ** 2 + wheel_masses + (c.I_Bxx + c.m_b * c.b**2) * sin(c.alpha) ** 2
+    return 2.0 * c.I_Wzz + c.I_Bzz * cos_alpha(c) ** 2 + wheel_masses + (c.I_Bxx + c.m_b * c.b**2) * sin_alpha(c) ** 2
 
 
 @shared_expression("track")
@@ -46,8 +70,8 @@ def a1(c, corrected: bool = False):
 def a2(c, corrected: bool = False):
     """a_2 [kg m^2]: printed (m_b + 2 m_W) r^2 + m_b b cos(alpha); corrected m_b b r cos(alpha)."""
     if corrected:
-        return c.m_b * c.b * c.r * cos(c.alpha)
-    return m_total(c) * c.r**2 + c.m_b * c.b * cos(c.alpha)
+        return c.m_b * c.b * c.r * cos_alpha(c)
+    return m_total(c) * c.r**2 + c.m_b * c.b * cos_alpha(c)
 
 
 @shared_expression("track")
@@ -87,7 +111,7 @@ def f_yaw_prime(c, corrected: bool = False):
 def reduced_pitch_inertia(c, corrected: bool = False):
     """m_b b^2 + I_B - m_b^2 b^2 cos^2 / h (printed) or with r^2 (corrected) [kg m^2]."""
     rr = c.r**2 if corrected else 1.0
-    return c_pitch(c) - rr * c.m_b**2 * c.b**2 * cos(c.alpha) ** 2 / h_forward(c)
+    return c_pitch(c) - rr * c.m_b**2 * c.b**2 * cos_alpha(c) ** 2 / h_forward(c)
 
 
 def u1(c, corrected: bool = False):
@@ -111,18 +135,17 @@ def lagrangian(c, xd, yd, thd, ald, p1d, p2d, corrected: bool = False):
     """The Lagrangian (lagrangian) at the rates given, minus its upright rest value [J]."""
     m = m_total(c)
     mbb = c.m_b * c.b
-    th, al = c.theta, c.alpha
     return (
         0.5 * m * xd**2
         + 0.5 * m * yd**2
         + 0.5 * I_theta(c, corrected) * thd**2
         + 0.5 * (c.m_b * c.b**2 + c.I_Byy) * ald**2
         + 0.5 * c.I_Wyy * (p1d**2 + p2d**2)
-        - mbb * sin(al) * sin(th) * xd * thd
-        + mbb * cos(al) * cos(th) * ald * xd
-        + mbb * sin(al) * cos(th) * thd * yd
-        + mbb * cos(al) * sin(th) * ald * yd
-        - mbb * c.g * (cos(al) - 1.0)
+        - mbb * sin_alpha(c) * sin_theta(c) * xd * thd
+        + mbb * cos_alpha(c) * cos_theta(c) * ald * xd
+        + mbb * sin_alpha(c) * cos_theta(c) * thd * yd
+        + mbb * cos_alpha(c) * sin_theta(c) * ald * yd
+        - mbb * c.g * (cos_alpha(c) - 1.0)
     )
 
 
@@ -134,7 +157,7 @@ def constrained_lagrangian_case1(c, ald, p1d, p2d, corrected: bool = False):
         + 0.5 * c_pitch(c) * ald**2
         + 0.5 * a2(c, corrected) * ald * (p1d + p2d)
         + a3(c, corrected) * p1d * p2d
-        - c.m_b * c.b * c.g * (cos(c.alpha) - 1.0)
+        - c.m_b * c.b * c.g * (cos_alpha(c) - 1.0)
     )
 
 
@@ -148,13 +171,13 @@ def reduced_lagrangian(c, ald, x1, x2, x3, x4, corrected: bool = False):
     sign = 1.0 if corrected else -1.0
     return (
         0.5 * m * x1**2
-        + sign * c.m_b * c.b * sin(c.alpha) * x3 * x2
-        + c.m_b * c.b * cos(c.alpha) * ald * x1
+        + sign * c.m_b * c.b * sin_alpha(c) * x3 * x2
+        + c.m_b * c.b * cos_alpha(c) * ald * x1
         + 0.5 * m * x2**2
         + 0.5 * f_yaw(c, corrected) * x3**2
         + 0.5 * c_pitch(c) * ald**2
         + 0.5 * (2.0 * c.I_Wyy) * x4**2
-        - c.m_b * c.g * c.b * (cos(c.alpha) - 1.0)
+        - c.m_b * c.g * c.b * (cos_alpha(c) - 1.0)
     )
 
 
@@ -162,10 +185,10 @@ def constrained_reduced_lagrangian(c, ald, x3, x4, corrected: bool = False):
     """l_c(alpha, alpha_dot, xi) of Theorem 2, minus its rest value [J]."""
     return (
         0.5 * h_forward(c) * x4**2
-        + c.r * c.m_b * c.b * cos(c.alpha) * ald * x4
+        + c.r * c.m_b * c.b * cos_alpha(c) * ald * x4
         + 0.5 * f_yaw(c, corrected) * x3**2
         + 0.5 * c_pitch(c) * ald**2
-        - c.m_b * c.g * c.b * (cos(c.alpha) - 1.0)
+        - c.m_b * c.g * c.b * (cos_alpha(c) - 1.0)
     )
 
 
@@ -175,7 +198,7 @@ def connection_local_form(c, corrected: bool = False):
     Printed: r (m_b b / h) cos e1 + (m_b b / h) cos e4 [m, 1]; corrected
     r^2 m_b b cos / h and r m_b b cos / h.
     """
-    k = c.m_b * c.b * cos(c.alpha) / h_forward(c)
+    k = c.m_b * c.b * cos_alpha(c) / h_forward(c)
     rr = c.r if corrected else 1.0
     zero = 0.0 * k
     return (c.r * rr * k, zero, zero, rr * k)

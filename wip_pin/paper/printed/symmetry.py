@@ -9,8 +9,9 @@ from __future__ import annotations
 import numpy as np
 
 from wip_pin.paper.printed.calculus import COMPLEX_STEP
-from wip_pin.paper.printed.entry import entry, true
+from wip_pin.paper.printed.entry import entry, shared_expression, true
 from wip_pin.paper.printed.section2_kinematics import printed_connection
+from wip_pin.paper.printed.symbols import cos_theta, sin_theta
 
 cos, sin = np.cos, np.sin
 
@@ -113,7 +114,7 @@ def _tangent_lift(c, corrected):
         True,
     )
     rates = [np.imag(s) / h for s in stepped]
-    y_term = c.ydot * cos(tb) if corrected else c.ydot * cos(c.theta)
+    y_term = c.ydot * cos(tb) if corrected else c.ydot * cos_theta(c)
     return {
         "x_dot": [c.xdot * cos(tb) - c.ydot * sin(tb), true(-rates[0])],
         "y_dot": [c.xdot * sin(tb) + y_term, true(-rates[1])],
@@ -137,18 +138,28 @@ def _membership(c, field, unit):
 
 def _field_membership(c, corrected, which: str):
     """:func:`_membership` of X1 (with a unit speed), X2 or X3 (with a unit rate), case1 (X1-X3.case1, D_q.case1)."""
-    field, unit = {
-        "X1": (_x1_case1, c.speed_unit),
-        "X2": (_x2, c.rate_unit),
-        "X3": (_x3_case1, c.rate_unit),
-    }[which]
-    return _membership(c, field(c, corrected), unit)
+    return {"X1": _x1_membership, "X2": _x2_membership, "X3": _x3_membership}[which](c, corrected)
+
+
+@shared_expression("wheel_angles")
+def _x1_membership(c, corrected):
+    return _membership(c, _x1_case1(c, corrected), c.speed_unit)
+
+
+@shared_expression("wheel_angles")
+def _x2_membership(c, corrected):
+    return _membership(c, _x2(c, corrected), c.rate_unit)
+
+
+@shared_expression("track", "wheel_angles")
+def _x3_membership(c, corrected):
+    return _membership(c, _x3_case1(c, corrected), c.rate_unit)
 
 
 def _x1_case1(c, corrected):
     sign = 1.0 if corrected else -1.0
     one = 1.0 + 0.0 * c.theta
-    return [cos(c.theta), sign * sin(c.theta), 0.0 * one, 0.0 * one, one / c.r, one / c.r]
+    return [cos_theta(c), sign * sin_theta(c), 0.0 * one, 0.0 * one, one / c.r, one / c.r]
 
 
 def _x3_case1(c, corrected):
@@ -328,7 +339,7 @@ def _yaw_difference(c, corrected):
     diagnosis="holds with phi the mean absolute wheel angle",
 )
 def _new_constraint_x(c, corrected):
-    return [c.xdot, -c.r * cos(c.theta) * c.phidot]
+    return [c.xdot, -c.r * cos_theta(c) * c.phidot]
 
 
 @entry(
@@ -342,13 +353,13 @@ def _new_constraint_x(c, corrected):
     diagnosis="holds with phi the mean absolute wheel angle",
 )
 def _new_constraint_y(c, corrected):
-    return [c.ydot, -c.r * sin(c.theta) * c.phidot]
+    return [c.ydot, -c.r * sin_theta(c) * c.phidot]
 
 
 def _five_to_w(c, field5):
     """(x_dot, y_dot, theta_dot, alpha_dot, phi_dot) -> (alpha_dot, xi1, xi2, xi3, xi4)."""
     xd, yd, thd, ald, phd = field5
-    return [ald, cos(c.theta) * xd + sin(c.theta) * yd, -sin(c.theta) * xd + cos(c.theta) * yd, thd, phd]
+    return [ald, cos_theta(c) * xd + sin_theta(c) * yd, -sin_theta(c) * xd + cos_theta(c) * yd, thd, phd]
 
 
 def _membership_case2(c, field5, unit):
@@ -360,7 +371,7 @@ def _membership_case2(c, field5, unit):
 def _x1_case2(c, corrected):
     sign = 1.0 if corrected else -1.0
     one = 1.0 + 0.0 * c.theta
-    return [cos(c.theta), sign * sin(c.theta), 0.0 * one, 0.0 * one, one / c.r]
+    return [cos_theta(c), sign * sin_theta(c), 0.0 * one, 0.0 * one, one / c.r]
 
 
 @entry(
@@ -423,7 +434,7 @@ def _x3_c2(c, corrected):
 )
 def _sq_case2(c, corrected):
     one = 1.0 + 0.0 * c.theta
-    rolling = _membership_case2(c, [cos(c.theta), sin(c.theta), 0 * one, 0 * one, one / c.r], c.speed_unit)
+    rolling = _membership_case2(c, [cos_theta(c), sin_theta(c), 0 * one, 0 * one, one / c.r], c.speed_unit)
     yaw = _membership_case2(c, [0 * one, 0 * one, one, 0 * one, 0 * one], c.rate_unit)
     out = {f"rolling.{k}": v for k, v in rolling.items()}
     out.update({f"yaw.{k}": v for k, v in yaw.items()})
@@ -506,7 +517,7 @@ _XIQ_DIMS = {f"xi{i}.{q}": ("m" if (i == 1 and q in ("x", "y")) else "1") for i 
 def _xi_q(c, corrected):
     one = 1.0 + 0.0 * c.theta
     zero = 0.0 * one
-    printed = ((c.r * cos(c.theta), c.r * sin(c.theta), zero, zero, one), (zero, zero, one, zero, zero))
+    printed = ((c.r * cos_theta(c), c.r * sin_theta(c), zero, zero, one), (zero, zero, one, zero, zero))
     actual = c.true_generators_5d
     out = {}
     for i in range(2):
@@ -528,7 +539,7 @@ def _xi_q(c, corrected):
 def _xi(c, corrected):
     one = 1.0 + 0.0 * c.theta
     zero = 0.0 * one
-    elements = ((c.r * cos(c.theta), c.r * sin(c.theta), zero, one), (c.y, -c.x, one, zero))
+    elements = ((c.r * cos_theta(c), c.r * sin_theta(c), zero, one), (c.y, -c.x, one, zero))
     fields = _generator_fields(c)
     actual = c.true_generators_5d
     out = {}
@@ -556,8 +567,8 @@ def _xi(c, corrected):
 def _body_velocity(c, corrected):
     axle = c.true_axle_velocity
     return {
-        "xi1": [cos(c.theta) * axle[:, 0] + sin(c.theta) * axle[:, 1], true(-c.xi1)],
-        "xi2": [-sin(c.theta) * axle[:, 0] + cos(c.theta) * axle[:, 1], true(-c.xi2)],
+        "xi1": [cos_theta(c) * axle[:, 0] + sin_theta(c) * axle[:, 1], true(-c.xi1)],
+        "xi2": [-sin_theta(c) * axle[:, 0] + cos_theta(c) * axle[:, 1], true(-c.xi2)],
     }
 
 
