@@ -10,8 +10,9 @@ paper's own expressions. Two exact tools:
   degree at most 2 that Lagrangians are in the velocities (the truncation
   error involves the third derivative, which vanishes).
 
-Expressions are functions of a context; :class:`Override` replaces a few of
-its attributes.
+Expressions are functions of a context; the derivatives evaluate them on the
+context with one symbol replaced (its own ``replacing``, or an
+:class:`Override` of any object).
 """
 
 from __future__ import annotations
@@ -41,10 +42,19 @@ class Override:
         return fn(self, *args)
 
 
+def _replacing(ctx, name: str, value, tag: tuple):
+    """``ctx`` with ``name`` replaced: the context's own replacement (which keeps shared expressions under
+    ``tag``) when it has one, else an :class:`Override`."""
+    replacing = getattr(type(ctx), "replacing", None)
+    if replacing is None:
+        return Override(ctx, **{name: value})
+    return replacing(ctx, name, value, tag)
+
+
 def d_dcoordinate(fn: Callable, ctx, name: str) -> np.ndarray:
     """D fn / d ctx.<name> by the complex step."""
     value = getattr(ctx, name)
-    shifted = fn(Override(ctx, **{name: value + 1j * COMPLEX_STEP}))
+    shifted = fn(_replacing(ctx, name, value + 1j * COMPLEX_STEP, ("complex step",)))
     return np.imag(shifted) / COMPLEX_STEP
 
 
@@ -59,6 +69,6 @@ def d_dvelocity(fn: Callable, ctx, name: str, step) -> np.ndarray:
             quadratic; the unit avoids rounding).
     """
     value = getattr(ctx, name)
-    plus = fn(Override(ctx, **{name: value + step}))
-    minus = fn(Override(ctx, **{name: value - step}))
+    plus = fn(_replacing(ctx, name, value + step, ("plus", step)))
+    minus = fn(_replacing(ctx, name, value - step, ("minus", step)))
     return (plus - minus) / (2.0 * step)

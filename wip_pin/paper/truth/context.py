@@ -56,44 +56,6 @@ class _PartialReading:
         self._reading = reading
         self._fields = fields
 
-    def with_fields(self, **fields: str) -> Context:
-        """This context under the reading with ``fields`` set: a quantity that fixes a field no longer depends on it."""
-        return Context(
-            self._truth,
-            replace(self._reading, **fields),
-            self._cache,
-            self._action,
-            self._fields | check_fields(fields, "with_fields"),
-            self._strict,
-            self._for_entry,
-        )
-
-    def evaluate_expression(self, fn: Callable, fields: frozenset[str], args: tuple) -> Any:
-        """``fn(view, *args)`` of a printed expression that depends on the reading fields ``fields`` only.
-
-        Kept in the cache like a quantity, under the expression's name, its
-        arguments and the values of ``fields``; ``fn`` sees a view restricted
-        to ``fields``.
-        """
-        if self._strict and not fields <= self._fields:
-            raise UndeclaredDependencyError(
-                f"{fn.__qualname__} depends on {sorted(fields - self._fields)}, which its reader does not declare"
-            )
-        key = (
-            fn.__module__,
-            fn.__qualname__,
-            args,
-            *(getattr(self._reading, field) for field in READING_FIELDS if field in fields),
-        )
-        cache = self._cache
-        if cache is not None and key in cache:
-            return cache[key]
-        visible = fields if self._strict else READING_FIELDS
-        value = fn(Context(self._truth, self._reading, cache, self._action, visible, self._strict, True), *args)
-        if cache is not None:
-            cache[key] = value
-        return value
-
     def __getattr__(self, name: str) -> Any:
         if name in READING_FIELDS and name not in self._fields:
             raise UndeclaredDependencyError(
@@ -137,6 +99,22 @@ class Context:
         self._fields = check_fields(fields, "context")
         self._strict = strict
         self._for_entry = for_entry
+        #: Symbols replaced by :meth:`replacing`: ((name, tag, value), ...), innermost first.
+        self._replaced: tuple = ()
+
+    def _derive(self, reading=None, fields=None, for_entry=None, replaced=None) -> Context:
+        """A context sharing this one's truth, cache and action, with the given changes."""
+        derived = Context(
+            self._truth,
+            self._reading if reading is None else reading,
+            self._cache,
+            self._action,
+            self._fields if fields is None else fields,
+            self._strict,
+            self._for_entry if for_entry is None else for_entry,
+        )
+        derived._replaced = self._replaced if replaced is None else replaced
+        return derived
 
     @property
     def truth(self) -> Truth:
@@ -161,28 +139,30 @@ class Context:
 
     def view(self, fields, for_entry: bool = False) -> Context:
         """The same context restricted to the reading fields ``fields`` (those an entry declares)."""
-        return Context(
-            self._truth, self._reading, self._cache, self._action, check_fields(fields, "view"), self._strict, for_entry
-        )
+        return self._derive(fields=check_fields(fields, "view"), for_entry=for_entry)
 
     def with_fields(self, **fields: str) -> Context:
         """This context under the reading with ``fields`` set: a quantity that fixes a field no longer depends on it."""
-        return Context(
-            self._truth,
-            replace(self._reading, **fields),
-            self._cache,
-            self._action,
-            self._fields | check_fields(fields, "with_fields"),
-            self._strict,
-            self._for_entry,
+        return self._derive(
+            reading=replace(self._reading, **fields), fields=self._fields | check_fields(fields, "view")
         )
+
+    def replacing(self, name: str, value: Any, tag: tuple) -> Context:
+        """This context with the symbol ``name`` replaced by ``value`` (a complex step, a shifted velocity).
+
+        Only ``name`` changes: every other quantity is this context's. Shared
+        expressions are computed again with the replaced symbol, and kept
+        under ``tag``, which must say what ``value`` is relative to the
+        symbol (the same tag always gives the same value in one batch).
+        """
+        return self._derive(replaced=(*self._replaced, (name, tag, value)))
 
     def evaluate_expression(self, fn: Callable, fields: frozenset[str], args: tuple) -> Any:
         """``fn(view, *args)`` of a printed expression that depends on the reading fields ``fields`` only.
 
         Kept in the cache like a quantity, under the expression's name, its
-        arguments and the values of ``fields``; ``fn`` sees a view restricted
-        to ``fields``.
+        arguments, the replaced symbols' tags and the values of ``fields``;
+        ``fn`` sees a view restricted to ``fields``.
         """
         if self._strict and not fields <= self._fields:
             raise UndeclaredDependencyError(
@@ -192,18 +172,22 @@ class Context:
             fn.__module__,
             fn.__qualname__,
             args,
+            tuple((name, tag) for name, tag, _ in self._replaced),
             *(getattr(self._reading, field) for field in READING_FIELDS if field in fields),
         )
         cache = self._cache
         if cache is not None and key in cache:
             return cache[key]
-        visible = fields if self._strict else READING_FIELDS
-        value = fn(Context(self._truth, self._reading, cache, self._action, visible, self._strict, True), *args)
+        visible = fields if self._strict else frozenset(READING_FIELDS)
+        value = fn(self._derive(fields=visible, for_entry=True), *args)
         if cache is not None:
             cache[key] = value
         return value
 
     def __getattr__(self, name: str) -> Any:
+        for replaced, _, value in reversed(self._replaced):
+            if replaced == name:
+                return value
         found = QUANTITIES.get(name)
         if found is None or name.startswith("__"):
             raise AttributeError(f"the paper check has no quantity {name!r}", name=name, obj=self)
@@ -212,12 +196,14 @@ class Context:
             raise UndeclaredDependencyError(
                 f"{name!r} depends on {missing}, which its reader does not declare (it declares {sorted(self._fields)})"
             )
-        key = (name, *(getattr(self._reading, field) for field in READING_FIELDS if field in found.depends_on))
+        reading = self._reading
+        key = (name, *[getattr(reading, field) for field in found.ordered_fields]) if found.depends_on else name
         cache = self._cache
         if cache is not None and key in cache:
             return cache[key]
-        fields = found.depends_on if self._strict else READING_FIELDS
-        value = found.compute(Context(self._truth, self._reading, cache, self._action, fields, self._strict))
+        fields = found.depends_on if self._strict else frozenset(READING_FIELDS)
+        base = Context(self._truth, self._reading, cache, self._action, fields, self._strict)
+        value = found.compute(base)  # from the truth: replaced symbols are not the quantities'
         if cache is not None:
             cache[key] = value
         return value

@@ -14,7 +14,7 @@ own fields are among them. A torque-dependent quantity declared without
 from __future__ import annotations
 
 from collections.abc import Callable
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Any
 
 #: The fields of a reading (see :mod:`wip_pin.paper.readings`).
@@ -32,6 +32,12 @@ class Quantity:
     name: str
     depends_on: frozenset[str]
     compute: Callable[[Any], Any]
+
+    #: The declared fields in the order of :data:`READING_FIELDS` (the cache key's).
+    ordered_fields: tuple[str, ...] = field(init=False)
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "ordered_fields", tuple(f for f in READING_FIELDS if f in self.depends_on))
 
 
 #: Every quantity, by name (filled by the ``quantities_*`` modules of :mod:`wip_pin.paper.truth`).
