@@ -43,8 +43,11 @@ class Override:
 
 
 def _replacing(ctx, name: str, value, tag: tuple):
-    """``ctx`` with ``name`` replaced: the context's own replacement (which keeps shared expressions under
-    ``tag``) when it has one, else an :class:`Override`."""
+    """``ctx`` with ``name`` replaced by ``value``.
+
+    The context's own replacement (which keeps shared expressions under ``tag``) when it has one, else an
+    :class:`Override`.
+    """
     replacing = getattr(type(ctx), "replacing", None)
     if replacing is None:
         return Override(ctx, **{name: value})
