@@ -2,7 +2,7 @@ r"""Check a user's equation file against Pinocchio: every statement under every 
 
 :func:`run_equations_check` takes a loaded file
 (:func:`wip_pin.equations.loader.load_equation_file`), samples states as the
-paper check does (:func:`wip_pin.paper.truth.sample_states`), and for each
+paper check does (:func:`wip_pin.paper.truth.sample.sample_states`), and for each
 statement:
 
 1. measures the units of every term by rescaling the robot (masses x2,

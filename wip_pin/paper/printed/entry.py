@@ -6,8 +6,8 @@ one side, so that the equation says their sum is zero. Printed terms are
 plain arrays (over the sampled states); terms that come from Pinocchio are
 wrapped with :func:`true` so that the dimensional analysis knows them apart.
 ``ctx`` gives the paper's symbols and the true quantities by name; an entry
-declares (``depends_on``) the reading fields its terms depend on, and reads
-only quantities that depend on no others (the check enforces it). The
+declares (``depends_on``) the reading fields its terms depend on, and may
+read only quantities that depend on no other fields (the check enforces it). The
 residual of the terms is :mod:`wip_pin.paper.residuals`'.
 """
 
