@@ -35,7 +35,7 @@ from wip_pin.robot.urdf_writer import build_urdf
 
 #: States per chunk: bounds memory ((N, 6, 6) arrays: about 0.3 GB of working
 #: set at 16384) while the per-call cost of numpy and of the entries' Python
-#: is spread over many states (4096 states per chunk was 6% slower).
+#: is spread over many states (docs/performance.md).
 CHUNK_STATES = 16384
 
 #: Most states one check evaluates: about six minutes at the check's speed
