@@ -11,18 +11,19 @@ from __future__ import annotations
 
 from wip_pin.paper import PAPER_TITLE
 from wip_pin.paper.check import CheckReport, EntryResult
-from wip_pin.paper.entry import HOLDS_TOLERANCE, SECTIONS
-from wip_pin.paper.figures import upright_pitch_text
+from wip_pin.paper.figures import ENTRY_FIGURES, upright_pitch_text
 from wip_pin.paper.findings import FINDINGS, Finding
 from wip_pin.paper.notation import to_math
 from wip_pin.paper.numbering import equation_number, paper_section
+from wip_pin.paper.printed.entry import SECTIONS
 from wip_pin.paper.report import (
     RESIDUAL_DEFINITION,
-    _residual_text,
     holds_under_text,
+    residual_text,
     robot_description,
     summary_counts,
 )
+from wip_pin.paper.residuals import HOLDS_TOLERANCE
 from wip_pin.paper.units import format_units_unicode
 from wip_pin.version import __version__
 
@@ -174,7 +175,7 @@ def report_to_markdown(report: CheckReport) -> str:
         diagnosis = to_math(r.not_evaluable or r.entry.diagnosis).replace("|", "\\|")
         out.append(
             f"| {equation_number(r.entry.id)} | {paper_section(r.entry.id)} | [`{r.entry.id}`](#{_anchor(r.entry.id)})"
-            f" | {r.verdict} | {_residual_text(r.max_rel_residual)} | {holds_under_text(r)} | {diagnosis} |"
+            f" | {r.verdict} | {residual_text(r.max_rel_residual)} | {holds_under_text(r)} | {diagnosis} |"
         )
     out.append("")
     for section in SECTIONS:
@@ -208,12 +209,13 @@ def _entry_markdown(r: EntryResult, report: CheckReport) -> list[str]:
         return lines
     lines.append(
         f"- **Verdict: {r.verdict}** under the primary reading ({r.primary.name}), max relative residual "
-        f"{_residual_text(r.max_rel_residual)}."
+        f"{residual_text(r.max_rel_residual)}."
     )
     lines.append(f"- Holds under: {holds_under_text(r)}.")
     lines.append(f"- Diagnosis: {to_math(e.diagnosis)}.")
-    if e.figures is not None and report.robot is not None:
-        lines.append(f"- Figures (this robot): {e.figures(report.robot)}.")
+    figures = ENTRY_FIGURES.get(e.id)
+    if figures is not None and report.robot is not None:
+        lines.append(f"- Figures (this robot): {figures(report.robot)}.")
     lines.append(f"- Units: {_units_text(r)}.")
     lines.append(
         f"- Evaluation: {'explicit (the paper’s symbols)' if e.explicit else 'general form (Pinocchio ingredients)'}."
@@ -230,7 +232,7 @@ def _entry_markdown(r: EntryResult, report: CheckReport) -> list[str]:
             e.corrected_latex,
             "$$",
             "",
-            f"The corrected form {status} (max relative residual {_residual_text(r.corrected_max_rel_residual)}"
+            f"The corrected form {status} (max relative residual {residual_text(r.corrected_max_rel_residual)}"
             + (", also with random torques" if e.alternative_with_inputs else "")
             + ").",
             "",
@@ -245,14 +247,14 @@ def _entry_markdown(r: EntryResult, report: CheckReport) -> list[str]:
             "$$",
             "",
             f"This form {status} with random torques (max relative residual "
-            f"{_residual_text(r.extended_max_rel_residual)}).",
+            f"{residual_text(r.extended_max_rel_residual)}).",
             "",
         ]
     table = ["| track | wheel angles | torque | verdict | residual |", "|---|---|---|---|---|"]
     for reading in r.readings:
         table.append(
             f"| {reading.reading.track} | {reading.reading.wheel_angles} | {reading.reading.torque} | "
-            f"{reading.verdict} | {_residual_text(reading.max_rel_residual)} |"
+            f"{reading.verdict} | {residual_text(reading.max_rel_residual)} |"
         )
     lines += ["<details><summary>All readings</summary>", "", *table, "", "</details>", ""]
     return lines

@@ -37,10 +37,10 @@ import math
 from wip_pin.engine.coordinates import WHEEL_ANGLE_CONVENTIONS
 from wip_pin.paper import PAPER_TITLE
 from wip_pin.paper.check import CheckReport, EntryResult
-from wip_pin.paper.entry import HOLDS_TOLERANCE
 from wip_pin.paper.notation import to_math
 from wip_pin.paper.numbering import equation_number, paper_section
 from wip_pin.paper.readings import ALL_READINGS, TORQUE_READINGS, Reading
+from wip_pin.paper.residuals import HOLDS_TOLERANCE
 from wip_pin.robot.parameters import WipParameters
 from wip_pin.version import __version__
 
@@ -171,7 +171,8 @@ def report_to_json(report: CheckReport) -> str:
     return json.dumps(report_to_dict(report), indent=2, allow_nan=False) + "\n"
 
 
-def _residual_text(value: float | None) -> str:
+def residual_text(value: float | None) -> str:
+    """A residual as the reports print it (two digits), ``-`` for none."""
     return "-" if value is None else f"{value:.1e}"
 
 

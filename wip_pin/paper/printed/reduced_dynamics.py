@@ -1,7 +1,7 @@
-r"""Entries of section 3, Case II reduced dynamics.
+r"""Entries of section 3, Case II reduced dynamics: Theorem 1, the shape equation and the inputs.
 
-Theorem 2 (constrained reduced Lagrangian), Claim 1 (nonholonomic connection), Theorem 1 (momentum
-and shape dynamics), the summary eqn:5-8 and the inputs u1, u2.
+The momentum equations with rho_pp, sigma, the shape (pitch) dynamics (shape_dynamics_eqn, eqn:8),
+the reduced Lagrangians in Omega and p, eqn:3 and its ingredients, eqn:6-7 and the inputs u1, u2.
 """
 
 from __future__ import annotations
@@ -9,232 +9,42 @@ from __future__ import annotations
 from typing import Any
 
 import numpy as np
-import pinocchio as pin
 
-from wip_pin.paper import symbols as sym
-from wip_pin.paper.calculus import d_dvelocity
-from wip_pin.paper.entries_momentum import (
-    _F_CORRECTED,
-    _free_five,
-    _true_lagrangian_five,
-    forward_momentum_terms,
-    yaw_momentum_terms,
-)
-from wip_pin.paper.entry import entry, true
-from wip_pin.paper.figures import upright_pitch_text
+from wip_pin.paper.printed import symbols as sym
+from wip_pin.paper.printed.calculus import d_dcoordinate
+from wip_pin.paper.printed.entry import entry, true
+from wip_pin.paper.printed.momentum import F_CORRECTED, forward_momentum_terms, free_five, yaw_momentum_terms
+from wip_pin.paper.printed.reduced_connection import POTENTIAL_NOTE, R2
+from wip_pin.paper.printed.symbols import cos_alpha, sin_alpha
 
-cos, sin = sym.cos, sym.sin  # np.cos and np.sin, once per coordinate array
-R2 = "3 Case II: reduced dynamics"
-_POTENTIAL_NOTE = "Lagrangians are compared up to their additive constant (both sides minus their rest value)."
-_XI_DIMS = {"xi1": "m s^-1", "xi2": "m s^-1", "xi3": "s^-1", "xi4": "s^-1"}
-
-
-# -- Theorem 2 --------------------------------------------------------------------------------
-
-_LC2 = (
-    r"l_{c}(\alpha, \dot{\alpha},\xi) = \frac{1}{2} \left((m_{b} + 2m_{w})r^{2} + 2 I_{Wyy} \right) \xi^{2}_{4} +"
-    r" rm_{b}b "
-    r"\cos \alpha \dot{\alpha} \xi_{4} + \frac{1}{2}(I_{\theta} + \frac{d^{2}}{2r^{2}} I_{Wyy}) \xi^{2}_{3} + "
-    r"\frac{1}{2}(m_{b}b^{2} + I_{B}) \dot{\alpha}^{2} - m_{b}gb \cos \alpha"
-)
-
-
-@entry(
-    "theorem2.l_c",
-    section=R2,
-    label="thm2",
-    title="constrained reduced Lagrangian l_c(alpha, alpha_dot, xi)",
-    printed=_LC2,
-    corrected=_LC2 + r",\ " + _F_CORRECTED,
-    dims="kg m^2 s^-2",
-    diagnosis="right form; fails through f(alpha)",
-    notes=_POTENTIAL_NOTE,
-)
-def _theorem2_lc(c, corrected):
-    printed = sym.constrained_reduced_lagrangian(c, c.alphadot, c.xi3, c.xi4, corrected)
-    return [printed, true(-c.true_lagrangian)]
-
-
-_L_REDUCED = (
-    r"l(\alpha,\dot{\alpha},\xi) = \frac{1}{2} (m_{b} + 2m_{w}) \xi^{2}_{1} - m_{b}b \sin \alpha \dot{\theta}"
-    r" \xi_{2} + "
-    r"m_{b}b \cos \alpha \dot{\alpha} \xi_{1} + \frac{1}{2} (m_{b} + 2m_{W}) \xi^{2}_{2} + \frac{1}{2}(I_{\theta} + "
-    r"\frac{d^{2}}{2r^{2}} I_{Wyy}) \xi^{2}_{3} + \frac{1}{2}(m_{b}b^{2} + I_{B}) \dot{\alpha}^{2} + \frac{1}{2} (2"
-    r" I_{Wyy})"
-    r" \xi^{2}_{4} - m_{b}gb \cos \alpha"
-)
-
-
-@entry(
-    "theorem2.l",
-    section=R2,
-    title="reduced Lagrangian l(alpha, alpha_dot, xi) (proof of Theorem 2)",
-    printed=_L_REDUCED,
-    corrected=_L_REDUCED.replace(
-        r"- m_{b}b \sin \alpha \dot{\theta} \xi_{2}", r"+ m_{b}b \sin \alpha \dot{\theta} \xi_{2}"
-    )
-    + r",\ "
-    + _F_CORRECTED,
-    dims="kg m^2 s^-2",
-    diagnosis="sign of m_b b sin(alpha) theta_dot xi_2 (lagrangian2 has +), and f(alpha)",
-    notes=_POTENTIAL_NOTE + " Evaluated off the constraint (xi_2 != 0, xi_1 != r xi_4), theta_dot = xi_3.",
-)
-def _theorem2_l(c, corrected):
-    w, _ = _free_five(c)
-    ald, x1, x2, x3, x4 = w.T
-    return [sym.reduced_lagrangian(c, ald, x1, x2, x3, x4, corrected), true(-c.true_lagrangian_free_five)]
-
-
-def _lc2_fn(corrected):
-    return lambda x: sym.constrained_reduced_lagrangian(x, x.alphadot, x.xi3, x.xi4, corrected)
-
-
-@entry(
-    "theorem2.momenta",
-    section=R2,
-    title="p1 = dl_c/dphi_dot, p2 = dl_c/dtheta_dot",
-    printed=r"p_{1} = \frac{\partial l_{c}}{\partial \dot{\phi}} \quad \quad \mbox{and} \quad p_{2} = \frac{\partial"
-    r" l_{c}}"
-    r"{\partial \dot{\theta}}",
-    corrected=r"\text{the same with the corrected } l_c",
-    dims={"p1": "kg m^2 s^-1", "p2": "kg m^2 s^-1"},
-    diagnosis="p1 holds; p2 fails through f(alpha) in l_c",
-    notes="Derivatives of the paper's l_c (Theorem 2) in xi_4 = phi_dot and xi_3 = theta_dot, exact.",
-)
-def _theorem2_momenta(c, corrected):
-    lagrangian = _lc2_fn(corrected)
-    return {
-        "p1": [d_dvelocity(lagrangian, c, "xi4", c.rate_unit), true(-c.true_p[:, 0])],
-        "p2": [d_dvelocity(lagrangian, c, "xi3", c.rate_unit), true(-c.true_p[:, 1])],
-    }
-
-
-# -- Claim 1: the nonholonomic connection -------------------------------------------------------
-
-
-@entry(
-    "claim1.momentum",
-    section=R2,
-    label="claim1",
-    title="momenta in the proof of Claim 1",
-    printed=r"p_{1} = h \dot{\phi} + m_{b}b r \cos \alpha \dot{\alpha}, \quad p_{2} = f(\alpha) \dot{\theta}",
-    corrected=r"p_{1} = h \dot{\phi} + m_{b}b r \cos \alpha \dot{\alpha}, \quad p_{2} = f(\alpha) \dot{\theta},\ "
-    + _F_CORRECTED,
-    dims={"p1": "kg m^2 s^-1", "p2": "kg m^2 s^-1"},
-    diagnosis="p1 holds; p2 fails through f(alpha)",
-)
-def _claim1_momentum(c, corrected):
-    return {
-        "p1": [sym.h_forward(c) * c.phidot + c.m_b * c.b * c.r * cos(c.alpha) * c.alphadot, true(-c.true_p[:, 0])],
-        "p2": [sym.f_yaw(c, corrected) * c.thetadot, true(-c.true_p[:, 1])],
-    }
-
-
-@entry(
-    "claim1.A",
-    section=R2,
-    label="claim1",
-    title="local form of the nonholonomic connection",
-    printed=r"\mathcal{A}(\alpha) = r \left( \frac{m_{b}b}{h} \cos \alpha \right) \mbox{d} \alpha e_{1} + \left( "
-    r"\frac{m_{b}b}{h} \cos \alpha \right) \mbox{d}\alpha e_{4}",
-    corrected=r"\mathcal{A}(\alpha) = r^{2} \frac{m_{b}b}{h} \cos \alpha \, \mbox{d} \alpha e_{1} + r \frac{m_{b}b}{h} "
-    r"\cos \alpha \, \mbox{d}\alpha e_{4}",
-    dims={"e1": "m", "e2": "m", "e3": "1", "e4": "1"},
-    diagnosis="a factor r missing in both components: phi_dot = (p1 - r m_b b cos(alpha) alpha_dot)/h and "
-    "xi_1 = r phi_dot (units differ)",
-    notes="Truth: xi + Acal alpha_dot = Gamma p solved from Pinocchio's metric restricted to D.",
-    term_labels={"e1": ("r (m_b b / h) cos α",), "e2": ("0",), "e3": ("0",), "e4": ("(m_b b / h) cos α",)},
-)
-def _claim1_A(c, corrected):
-    printed = sym.connection_local_form(c, corrected)
-    Acal, _ = c.true_connection
-    return {f"e{k + 1}": [printed[k] + 0.0 * c.alpha, true(-Acal[:, k])] for k in range(4)}
-
-
-@entry(
-    "claim1.Gamma",
-    section=R2,
-    label="claim1",
-    title="Gamma(alpha), the inverse locked inertia on S",
-    printed=r"\Gamma(\alpha) = \frac{r}{h} e_{1} + \frac{1}{f(\alpha)} e_{3} + \frac{1}{h}e_{4}",
-    corrected=r"\Gamma(\alpha) = \frac{r}{h} e_{1} + \frac{1}{f(\alpha)} e_{3} + \frac{1}{h}e_{4},\ " + _F_CORRECTED,
-    dims={"e1": "kg^-1 m^-1", "e2": "kg^-1 m^-1", "e3": "kg^-1 m^-2", "e4": "kg^-1 m^-2"},
-    diagnosis="right form (with e1, e4 acting on p1 and e3 on p2); fails through f(alpha)",
-    notes="As a map p -> xi: the 4 x 2 matrix printed with A^{nhc}(q) q_dot = Gamma p.",
-)
-def _claim1_gamma(c, corrected):
-    printed = sym.connection_gamma(c, corrected)
-    _, Gamma = c.true_connection
-    return {
-        f"e{k + 1}": [np.stack([printed[k][j] + 0.0 * c.alpha for j in range(2)], axis=1), true(-Gamma[:, k, :])]
-        for k in range(4)
-    }
-
-
-def _connection_equation(c, corrected):
-    Acal = sym.connection_local_form(c, corrected)
-    Gamma = sym.connection_gamma(c, corrected)
-    p1, p2 = c.true_p[:, 0], c.true_p[:, 1]
-    xi = (c.xi1, c.xi2, c.xi3, c.xi4)
-    out = {}
-    for k in range(4):
-        out[f"xi{k + 1}"] = [true(xi[k]), Acal[k] * c.alphadot, -Gamma[k][0] * p1, -Gamma[k][1] * p2]
-    return out
-
-
-_CONNECTION_EQ = r"g^{-1}\dot{g} + \mathcal{A}(\alpha)\dot{\alpha} = \Gamma(\alpha)p"
-_CONNECTION_NOTE = "With Acal and Gamma as printed in Claim 1; xi and p from Pinocchio."
-
-
-_CONNECTION_ENTRY: dict[str, Any] = dict(
-    section=R2,
-    printed=_CONNECTION_EQ,
-    corrected=_CONNECTION_EQ + r"\ \text{with the corrected } \mathcal{A}, \Gamma",
-    dims=_XI_DIMS,
-    notes=_CONNECTION_NOTE,
-    term_labels={f"xi{k}": (f"𝒜{k} α̇", f"−Γ{k}₁ p₁", f"−Γ{k}₂ p₂") for k in range(1, 5)},
-)
-# The same equation, printed twice: in Claim 1 and in the summary.
-entry(
-    "nonholo_connection",
-    label="nonholo_connection",
-    title="the constraints through the nonholonomic connection",
-    diagnosis="Acal misses a factor r in both components (claim1.A); Gamma fails through f(alpha)",
-    **_CONNECTION_ENTRY,
-)(_connection_equation)
-entry(
-    "eqn:5",
-    label="eqn:5",
-    title="reconstruction through the nonholonomic connection (summary)",
-    diagnosis="as nonholo_connection",
-    **_CONNECTION_ENTRY,
-)(_connection_equation)
-
+cos, sin = np.cos, np.sin
 
 # -- Theorem 1 -----------------------------------------------------------------------------------
 
 
 @entry(
     "theorem1.p1",
+    depends_on=("track", "torque"),
     section=R2,
     label="thm1",
     title="p1 momentum equation with rho_pp",
     printed=r"\dot{p}_{1} = p_{2} \rho_{pp}(\alpha) p_{2},\ \rho_{pp}= (m_{b}rb \sin \alpha)/f^{2}(\alpha)",
     corrected=r"\dot{p}_{1} = p_{2} \rho_{pp}(\alpha) p_{2} + u_1,\ \rho_{pp}= (m_{b}rb \sin \alpha)/f^{2}(\alpha),\ "
-    r"u_1 = \tau_1 + \tau_2,\ " + _F_CORRECTED,
+    r"u_1 = \tau_1 + \tau_2,\ " + F_CORRECTED,
     corrected_inputs=True,
     dims="kg m^2 s^-2",
     diagnosis="right form; fails through f(alpha)",
 )
 def _theorem1_p1(c, corrected):
     p2 = c.true_p[:, 1]
-    rho = c.m_b * c.r * c.b * sin(c.alpha) / sym.f_yaw(c, corrected) ** 2
+    rho = c.m_b * c.r * c.b * sin_alpha(c) / sym.f_yaw(c, corrected) ** 2
     terms = [true(c.true_pdot[:, 0]), -p2 * rho * p2]
     return terms + [-sym.u1(c, True)] if corrected else terms
 
 
 @entry(
     "theorem1.sigma",
+    depends_on=("track", "torque"),
     section=R2,
     label="thm1",
     title="p2 momentum equation with sigma_alphadot_p, sigma_pp",
@@ -255,11 +65,11 @@ def _theorem1_sigma(c, corrected):
     f, h = sym.f_yaw(c, corrected), sym.h_forward(c)
     if corrected:
         sigma_ap = c.m_b**2 * c.b**2 * c.r**2 * sin(2 * c.alpha) / (2 * f * h)
-        sigma_pp = -c.m_b * c.b * c.r * sin(c.alpha) / (f * h)
+        sigma_pp = -c.m_b * c.b * c.r * sin_alpha(c) / (f * h)
         lhs = c.true_pdot[:, 1]
     else:
         sigma_ap = c.m_b**2 * c.b**2 * c.r * sin(2 * c.alpha) / (2 * f * h)
-        sigma_pp = c.m_b * c.b * c.r * sin(c.alpha) / (2 * f * h)
+        sigma_pp = c.m_b * c.b * c.r * sin_alpha(c) / (2 * f * h)
         lhs = c.true_pdot[:, 0]
     terms = [true(lhs), -sigma_ap * c.alphadot * p2, -sigma_pp * p1 * p2]
     return terms + [-sym.u2(c, True)] if corrected else terms
@@ -274,13 +84,13 @@ def _shape_terms(c, corrected):
     if corrected:
         velocity = r**2 * mb**2 * b**2 * sin(2 * c.alpha) / (2 * h) * c.alphadot**2
         yaw = 0.5 * (h * f_prime - r**2 * mb**2 * b**2 * sin(2 * c.alpha)) / (h * f**2) * p2**2
-        gravity = mb * c.g * b * sin(c.alpha)
-        torque = -(1.0 + r * mb * b * cos(c.alpha) / h) * (c.tau1 + c.tau2)
+        gravity = mb * c.g * b * sin_alpha(c)
+        torque = -(1.0 + r * mb * b * cos_alpha(c) / h) * (c.tau1 + c.tau2)
         return [inertia * c.alphaddot, velocity, -yaw, -gravity, -torque]
     velocity = mb * b * sin(2 * c.alpha) / (2 * h) * c.alphadot**2
     yaw = 0.5 * (mb**2 * b**2 * r * sin(2 * c.alpha) - h * f_prime) / (h * f**2) * p2**2
-    gravity = -mb * c.g * b * sin(c.alpha)
-    coupling = mb**2 * b**2 * cos(c.alpha) ** 2 / h  # the printed inertia's last part, kept apart for its units
+    gravity = -mb * c.g * b * sin_alpha(c)
+    coupling = mb**2 * b**2 * cos_alpha(c) ** 2 / h  # the printed inertia's last part, kept apart for its units
     return [(inertia + coupling) * c.alphaddot, -coupling * c.alphaddot, velocity, -yaw, -gravity]
 
 
@@ -295,7 +105,7 @@ _SHAPE_CORRECTED = (
     r"\left( m_{b}b^{2} + I_{B} - \frac{r^{2} m_{b}^{2}b^{2}\cos^{2} \alpha}{h} \right) \ddot{\alpha} = - \frac{r^{2} "
     r"m_{b}^{2} b^{2} \sin 2 \alpha}{2h} \dot{\alpha}^{2} + \frac{1}{2} \frac{\left(h f^{\prime}(\alpha) - r^{2} "
     r"m_{b}^{2}b^{2} \sin 2 \alpha \right)}{h f(\alpha)^{2}}p_{2}^{2} + m_{b}gb \sin \alpha - \left(1 + \frac{r m_b b "
-    r"\cos\alpha}{h}\right)(\tau_1 + \tau_2),\ " + _F_CORRECTED
+    r"\cos\alpha}{h}\right)(\tau_1 + \tau_2),\ " + F_CORRECTED
 )
 _SHAPE_DIAGNOSIS = (
     "r^2 missing in the reduced pitch inertia and in the alpha_dot^2 term (which also lacks an m_b b: units "
@@ -317,7 +127,7 @@ _SHAPE_ENTRY: dict[str, Any] = dict(
     dims="kg m^2 s^-2",
     diagnosis=_SHAPE_DIAGNOSIS,
     notes=_SHAPE_NOTE,
-    figures=upright_pitch_text,
+    depends_on=("track", "torque"),
     term_labels={
         "": (
             r"(m_b b² + I_B) α̈",
@@ -337,6 +147,7 @@ entry("eqn:8", label="eqn:8", title="shape (pitch) dynamics, summary", **_SHAPE_
 
 @entry(
     "theorem1.l_Omega",
+    depends_on=("track", "wheel_angles"),
     section=R2,
     title="reduced Lagrangian in (alpha, alpha_dot, Omega) (proof of Theorem 1)",
     printed=r"l(\alpha, \dot{\alpha},\Omega) = \frac{1}{2}(m_{b} + 2m_{W})[\Omega_{1}^{2} + A_{1}^{2}"
@@ -346,19 +157,19 @@ entry("eqn:8", label="eqn:8", title="shape (pitch) dynamics, summary", **_SHAPE_
     r"\dot{\alpha}] + m_{b}b\sin \alpha \Omega_{3} \Omega_{2} + m_{b}b \cos \alpha \dot{\alpha} \Omega_{1} - m_{b}b"
     r" \cos "
     r"\alpha A_{1} \dot{\alpha}^{2} - m_{b}gb \cos \alpha",
-    corrected=r"\text{the same, with } f(\alpha) \text{ corrected},\ " + _F_CORRECTED,
+    corrected=r"\text{the same, with } f(\alpha) \text{ corrected},\ " + F_CORRECTED,
     dims="kg m^2 s^-2",
     diagnosis="fails through f(alpha) only: the expansion is an identity for any A1, A2 (l at xi = (-A1 alpha_dot + "
     "Omega1, Omega2, Omega3, -A2 alpha_dot + Omega4)), with the + sign that theorem2.l lacks; the printed A1, A2 "
     "lack a factor r (claim1.A), which makes the terms mix units but not the identity fail",
-    notes=_POTENTIAL_NOTE + " Evaluated with A1, A2 as printed and Omega free; the truth is Pinocchio's L at that xi.",
+    notes=POTENTIAL_NOTE + " Evaluated with A1, A2 as printed and Omega free; the truth is Pinocchio's L at that xi.",
 )
 def _l_omega(c, corrected):
-    w, _ = _free_five(c)
+    w, _ = free_five(c)
     ald, o1, o2, o3, o4 = w.T
     h = sym.h_forward(c)
-    A1 = c.r * c.m_b * c.b * cos(c.alpha) / h  # as printed, in the printed and the corrected form
-    A2 = c.m_b * c.b * cos(c.alpha) / h
+    A1 = c.r * c.m_b * c.b * cos_alpha(c) / h  # as printed, in the printed and the corrected form
+    A2 = c.m_b * c.b * cos_alpha(c) / h
     m = sym.m_total(c)
     f = sym.f_yaw(c, corrected)
     printed = (
@@ -366,22 +177,18 @@ def _l_omega(c, corrected):
         + 0.5 * f * o3**2
         + 0.5 * sym.c_pitch(c) * ald**2
         + 0.5 * c.I_Wyy * 2 * (o4**2 + A2**2 * ald**2 - 2 * A2 * o4 * ald)
-        + c.m_b * c.b * sin(c.alpha) * o3 * o2
-        + c.m_b * c.b * cos(c.alpha) * ald * o1
-        - c.m_b * c.b * cos(c.alpha) * A1 * ald**2
-        - c.m_b * c.g * c.b * (cos(c.alpha) - 1.0)
+        + c.m_b * c.b * sin_alpha(c) * o3 * o2
+        + c.m_b * c.b * cos_alpha(c) * ald * o1
+        - c.m_b * c.b * cos_alpha(c) * A1 * ald**2
+        - c.m_b * c.g * c.b * (cos_alpha(c) - 1.0)
     )
     xi_w = np.column_stack([ald, -A1 * ald + o1, o2, o3, -A2 * ald + o4])
-    return [printed, true(-_true_lagrangian_five(c, xi_w))]
-
-
-def _true_omega(c):
-    _, Gamma = c.true_connection
-    return np.einsum("nij,nj->ni", Gamma, c.true_p)
+    return [printed, true(-c.true_lagrangian_five(xi_w))]
 
 
 @entry(
     "theorem1.constraint_space",
+    depends_on=("wheel_angles",),
     section=R2,
     title="the constraint space b^S",
     printed=r"\mathfrak{b}^{\mathfrak{S}} = \{ \Omega_{1} = r\Omega_{4} \quad \mbox{and} \quad \Omega_{2}=0 \}",
@@ -390,12 +197,13 @@ def _true_omega(c):
     notes="Omega = Gamma p with Pinocchio's Gamma and p.",
 )
 def _constraint_space(c, corrected):
-    omega = _true_omega(c)
+    omega = c.true_omega
     return {"Omega1": [true(omega[:, 0]), true(-c.r * omega[:, 3])], "Omega2": [true(omega[:, 1])]}
 
 
 @entry(
     "theorem1.l_c_Omega",
+    depends_on=("track", "wheel_angles"),
     section=R2,
     title="constrained reduced Lagrangian in Omega",
     printed=r"l_{c}(\alpha, \dot{\alpha}, \Omega) = \frac{1}{2}h \Omega_{4}^{2} + \frac{1}{2} f(\alpha)"
@@ -406,30 +214,31 @@ def _constraint_space(c, corrected):
     r" \Omega^{2}_{3} "
     r"+ \frac{1}{2}(m_{b}b^{2} + I_{B} - \frac{r^{2}m_{b}^{2}b^{2} \cos^{2} \alpha}{h}) \dot{\alpha}^{2} - m_{b}gb"
     r" \cos "
-    r"\alpha,\ " + _F_CORRECTED,
+    r"\alpha,\ " + F_CORRECTED,
     dims="kg m^2 s^-2",
     diagnosis="r for r^2 in the reduced pitch inertia (units differ), and f(alpha)",
-    notes=_POTENTIAL_NOTE + " Omega = Gamma p from Pinocchio.",
+    notes=POTENTIAL_NOTE + " Omega = Gamma p from Pinocchio.",
     term_labels={
         "": ("½ h Ω₄²", "½ f(α) Ω₃²", "½ (m_b b² + I_B) α̇²", "−½ (r m_b² b² cos² α / h) α̇²", "−m_b g b cos α")
     },
 )
 def _lc_omega(c, corrected):
-    omega = _true_omega(c)
+    omega = c.true_omega
     rr = c.r**2 if corrected else c.r
-    coupling = rr * c.m_b**2 * c.b**2 * cos(c.alpha) ** 2 / sym.h_forward(c)
+    coupling = rr * c.m_b**2 * c.b**2 * cos_alpha(c) ** 2 / sym.h_forward(c)
     printed = [  # term by term, for their units (the coupling part of the pitch inertia apart)
         0.5 * sym.h_forward(c) * omega[:, 3] ** 2,
         0.5 * sym.f_yaw(c, corrected) * omega[:, 2] ** 2,
         0.5 * sym.c_pitch(c) * c.alphadot**2,
         -0.5 * coupling * c.alphadot**2,
-        -c.m_b * c.g * c.b * (cos(c.alpha) - 1.0),
+        -c.m_b * c.g * c.b * (cos_alpha(c) - 1.0),
     ]
     return [*printed, true(-c.true_lagrangian)]
 
 
 @entry(
     "theorem1.l_c_p",
+    depends_on=("track",),
     section=R2,
     title="constrained reduced Lagrangian in p",
     printed=r"l_{c} = \frac{1}{2} \left( \frac{p_{1}^{2}}{h} + \frac{p_{2}^{2}}{f(\alpha)} \right) +"
@@ -438,10 +247,10 @@ def _lc_omega(c, corrected):
     corrected=r"l_{c} = \frac{1}{2} \left( \frac{p_{1}^{2}}{h} + \frac{p_{2}^{2}}{f(\alpha)} \right) +"
     r" \frac{1}{2}(m_{b}b^{2}"
     r" + I_{B} - \frac{r^{2} m_{b}^{2}b^{2} \cos^{2} \alpha}{h}) \dot{\alpha}^{2} -m_{b}gb \cos \alpha,\ "
-    + _F_CORRECTED,
+    + F_CORRECTED,
     dims="kg m^2 s^-2",
     diagnosis="r^2 missing in the reduced pitch inertia (units differ), and f(alpha)",
-    notes=_POTENTIAL_NOTE,
+    notes=POTENTIAL_NOTE,
     term_labels={
         "": ("½ p₁² / h", "½ p₂² / f(α)", "½ (m_b b² + I_B) α̇²", "−½ (m_b² b² cos² α / h) α̇²", "−m_b g b cos α")
     },
@@ -455,7 +264,7 @@ def _lc_p(c, corrected):
         0.5 * p2**2 / sym.f_yaw(c, corrected),
         0.5 * sym.c_pitch(c) * c.alphadot**2,
         -0.5 * coupling * c.alphadot**2,
-        -c.m_b * c.g * c.b * (cos(c.alpha) - 1.0),
+        -c.m_b * c.g * c.b * (cos_alpha(c) - 1.0),
     ]
     return [*printed, true(-c.true_lagrangian)]
 
@@ -463,56 +272,9 @@ def _lc_p(c, corrected):
 # -- eqn:3 and its ingredients ------------------------------------------------------------------
 
 
-def structure_constants() -> np.ndarray:
-    r"""C[i, j, k] with [e_i, e_j] = C[i, j, k] e_k on se(2) (basis: forward, lateral, yaw).
-
-    From Pinocchio's spatial algebra: se(2) sits in se(3) as Motion(linear=(v1, v2, 0),
-    angular=(0, 0, w)) and the bracket is the motion cross product.
-    """
-    basis = [
-        pin.Motion(np.array([1.0, 0.0, 0.0]), np.zeros(3)),
-        pin.Motion(np.array([0.0, 1.0, 0.0]), np.zeros(3)),
-        pin.Motion(np.zeros(3), np.array([0.0, 0.0, 1.0])),
-    ]
-    C = np.zeros((3, 3, 3))
-    for i, a in enumerate(basis):
-        for j, b in enumerate(basis):
-            bracket = a.cross(b)
-            C[i, j] = [bracket.linear[0], bracket.linear[1], bracket.angular[2]]
-    return C
-
-
-_C = structure_constants()
-#: Nonzero structure constants (i, j, k, C[i, j, k]): the bracket is a sum over these few.
-_C_TERMS = tuple((i, j, k, float(_C[i, j, k])) for i, j, k in zip(*np.nonzero(_C), strict=True))
-
-
-def bracket(xi: np.ndarray, eta: np.ndarray) -> np.ndarray:
-    """[xi, eta] on se(2) (N, 3) from Pinocchio's structure constants."""
-    out = np.zeros((xi.shape[0], 3))
-    for i, j, k, value in _C_TERMS:
-        out[:, k] += value * xi[:, i] * eta[:, j]
-    return out
-
-
-def true_coadjoint(xi: np.ndarray, mu: np.ndarray) -> np.ndarray:
-    r"""ad*_xi mu = -(ad_xi)^T mu on se(2) x R (N, 4), ad from Pinocchio's structure constants.
-
-    With the sign convention under which the paper's first two components
-    read (-mu_2 xi_3, mu_1 xi_3); the R factor is abelian (component 0).
-    """
-    out = np.zeros_like(mu)
-    for i, j, k, value in _C_TERMS:  # (ad_xi)_{kj} = sum_i xi_i C[i, j, k]
-        out[:, j] -= value * xi[:, i] * mu[:, k]
-    return out
-
-
-def _xi_state(c):
-    return np.column_stack([c.xi1, c.xi2, c.xi3, c.xi4])
-
-
 @entry(
     "eqn:3.ad_star",
+    depends_on=("wheel_angles",),
     section=R2,
     label="eqn:3",
     title="coadjoint action ad*_xi dl/dxi on se(2) x R",
@@ -530,8 +292,8 @@ def _xi_state(c):
 )
 def _ad_star(c, corrected):
     mu = c.true_dl_dxi
-    xi = _xi_state(c)
-    truth = true_coadjoint(xi, mu)
+    xi = c.true_xi
+    truth = c.true_coadjoint_dl_dxi
     third = (xi[:, 0] * mu[:, 1] - xi[:, 1] * mu[:, 0]) if corrected else (xi[:, 1] * mu[:, 2] - xi[:, 0] * mu[:, 2])
     printed = (-mu[:, 1] * xi[:, 2], mu[:, 0] * xi[:, 2], third, 0.0 * xi[:, 0])
     return {f"e{k + 1}": [printed[k], true(-truth[:, k])] for k in range(4)}
@@ -539,6 +301,7 @@ def _ad_star(c, corrected):
 
 @entry(
     "eqn:3.dl_dxi",
+    depends_on=("track", "wheel_angles"),
     section=R2,
     label="eqn:3",
     title="dl/dxi in the proof of Theorem 1",
@@ -549,13 +312,13 @@ def _ad_star(c, corrected):
     corrected=r"\frac{\partial l}{\partial \xi} = \begin{bmatrix} (m_{b} + 2m_{W})\xi_{1} + m_{b}b \cos \alpha"
     r" \dot{\alpha} "
     r"\\ m_{b}b \sin \alpha \xi_{3} + (m_{b} + 2m_{W}) \xi_{2} \\ m_{b}b \sin \alpha \xi_{2} + f(\alpha) \xi_{3} \\ "
-    r"2 I_{Wyy} \xi_{4} \end{bmatrix},\ " + _F_CORRECTED,
+    r"2 I_{Wyy} \xi_{4} \end{bmatrix},\ " + F_CORRECTED,
     dims={"xi1": "kg m s^-1", "xi2": "kg m s^-1", "xi3": "kg m^2 s^-1", "xi4": "kg m^2 s^-1"},
     diagnosis="the three m_b b couplings have the wrong sign, 2 I_Wyy / r^2 for 2 I_Wyy (units differ), and f(alpha)",
     notes="Derivative of Pinocchio's reduced Lagrangian at velocities off the constraint.",
 )
 def _dl_dxi(c, corrected):
-    w, _ = _free_five(c)
+    w, _ = free_five(c)
     ald, x1, x2, x3, x4 = w.T
     m = sym.m_total(c)
     mbb = c.m_b * c.b
@@ -563,9 +326,9 @@ def _dl_dxi(c, corrected):
     f = sym.f_yaw(c, corrected)
     wheel = 2.0 * c.I_Wyy * x4 if corrected else c.I_Wyy * 2.0 / c.r**2 * x4
     printed = (
-        m * x1 + s * mbb * cos(c.alpha) * ald,
-        s * mbb * sin(c.alpha) * x3 + m * x2,
-        s * mbb * sin(c.alpha) * x2 + f * x3,
+        m * x1 + s * mbb * cos_alpha(c) * ald,
+        s * mbb * sin_alpha(c) * x3 + m * x2,
+        s * mbb * sin_alpha(c) * x2 + f * x3,
         wheel,
     )
     actual = c.true_dl_dw_free[:, 1:5]  # W^T M W w at w = w_free
@@ -574,6 +337,7 @@ def _dl_dxi(c, corrected):
 
 @entry(
     "eqn:3.dA",
+    depends_on=(),
     section=R2,
     label="eqn:3",
     title="dA(alpha_dot, .) = 0",
@@ -585,8 +349,6 @@ def _dl_dxi(c, corrected):
     notes="Evaluated with the printed Acal, differentiated exactly.",
 )
 def _dA(c, corrected):
-    from wip_pin.paper.calculus import d_dcoordinate
-
     out = {}
     for k in range(4):
 
@@ -599,33 +361,11 @@ def _dA(c, corrected):
     return out
 
 
-def true_shape_pieces(c):
-    """Pieces of the shape equation from Pinocchio's l_c(alpha, alpha_dot, p) (shared per wheel convention).
+def shape_equation_terms(c, corrected, literal_product: bool):
+    """The terms of the general shape equation (eqn:3, shape_dynamics) from Pinocchio's l_c(alpha, alpha_dot, p).
 
-    Returns:
-        (reduced pitch inertia, its alpha derivative, d/dalpha (1/2 p^T K_gg^-1 p),
-        <ad*_xi dl/dxi, Acal>, <dl/dxi, d(Gamma p)/dalpha>, K_gg^-1).
+    ``literal_product``: the appendix's <dl/dxi, dA(.) d(Gamma p)/dr>, which vanishes with dA = 0.
     """
-    K, dK, _ = c.metric("case2")
-    K_gg, K_ga, K_aa = K[:, 1:3, 1:3], K[:, 1:3, 0], K[:, 0, 0]
-    dK_gg, dK_ga, dK_aa = dK[:, 1:3, 1:3], dK[:, 1:3, 0], dK[:, 0, 0]
-    inv = np.linalg.inv(K_gg)
-    x = np.einsum("nij,nj->ni", inv, K_ga)
-    inertia = K_aa - np.einsum("ni,ni->n", K_ga, x)
-    d_inertia = dK_aa - 2.0 * np.einsum("ni,ni->n", dK_ga, x) + np.einsum("ni,nij,nj->n", x, dK_gg, x)
-    p = c.true_p
-    y = np.einsum("nij,nj->ni", inv, p)
-    d_kinetic_p = -0.5 * np.einsum("ni,nij,nj->n", y, dK_gg, y)  # d/dalpha (1/2 p^T K_gg^-1 p)
-    Acal, Gamma = c.true_connection
-    mu = c.true_dl_dxi
-    coadjoint = np.einsum("ni,ni->n", true_coadjoint(_xi_state(c), mu), Acal)
-    # d(Gamma p)/dalpha = d(Xi K_gg^-1)/dalpha p = -Gamma dK_gg K_gg^-1 p
-    d_gamma_p = -np.matmul(Gamma, np.matmul(dK_gg, y[..., None]))[..., 0]
-    gamma_term = np.einsum("ni,ni->n", mu, d_gamma_p)
-    return inertia, d_inertia, d_kinetic_p, coadjoint, gamma_term, inv
-
-
-def _eqn3(c, corrected, literal_product: bool):
     inertia, d_inertia, d_kinetic_p, coadjoint, gamma_term, inv = c.true_shape_terms
     lhs = [
         true(inertia * c.alphaddot),
@@ -634,11 +374,7 @@ def _eqn3(c, corrected, literal_product: bool):
         true(c.true_dV_dq[:, 3]),
     ]
     if corrected:
-        S2, _ = c.case_basis("case2")
-        force = c.truth.generalized_force(c.reading.torque) @ S2  # (alpha, phi, theta)
-        K, _, _ = c.metric("case2")
-        reduced_force = force[:, 0] - np.einsum("ni,nij,nj->n", K[:, 1:3, 0], inv, force[:, 1:3])
-        return lhs + [true(-coadjoint), true(gamma_term), true(-reduced_force)]
+        return lhs + [true(-coadjoint), true(gamma_term), true(-c.true_case2_reduced_force)]
     if literal_product:
         return lhs + [true(-coadjoint)]  # <dl/dxi, dA(.) dGamma p / dr> with dA = 0
     return lhs + [true(-coadjoint), true(-gamma_term)]
@@ -667,6 +403,7 @@ _EQN3_NOTE = (
 
 @entry(
     "eqn:3",
+    depends_on=("wheel_angles", "torque"),
     section=R2,
     label="eqn:3",
     title="shape dynamics, general form",
@@ -679,7 +416,7 @@ _EQN3_NOTE = (
     notes=_EQN3_NOTE,
 )
 def _eqn3_entry(c, corrected):
-    return _eqn3(c, corrected, literal_product=False)
+    return shape_equation_terms(c, corrected, literal_product=False)
 
 
 # -- eqn:6, eqn:7 and the inputs -------------------------------------------------------------------
@@ -687,6 +424,7 @@ def _eqn3_entry(c, corrected):
 
 @entry(
     "eqn:6",
+    depends_on=("track", "torque"),
     section=R2,
     label="eqn:6",
     title="controlled forward momentum equation",
@@ -695,7 +433,7 @@ def _eqn3_entry(c, corrected):
     r"\tau_{2})}{2}",
     corrected=r"\dot{p}_{1} = \frac{m_{b} r b \sin \alpha}{ [f(\alpha)]^{2}} p_{2}^{2} + u_{1},\ u_{1} = \tau_{1} +"
     r" \tau_{2}"
-    r",\ " + _F_CORRECTED,
+    r",\ " + F_CORRECTED,
     dims="kg m^2 s^-2",
     has_inputs=True,
     diagnosis="u_1 = r (tau1 + tau2)/2 has units N m^2: the rolling generator turns each wheel by 1 rad per unit, so "
@@ -708,6 +446,7 @@ def _eqn6(c, corrected):
 
 @entry(
     "eqn:7",
+    depends_on=("track", "torque"),
     section=R2,
     label="eqn:7",
     title="controlled yaw momentum equation",
@@ -715,7 +454,7 @@ def _eqn6(c, corrected):
     r" \dot{\alpha} + "
     r"p_{1} \right] + u_{2},\ u_{2}=\frac{r(\tau_{2}-\tau_{1})}{d}",
     corrected=r"\dot{p}_{2} = - \frac{m_{b} b r \sin \alpha p_{2}}{ f(\alpha) h } \left[ p_{1} - r m_{b} b \cos \alpha "
-    r"\dot{\alpha} \right] + u_{2},\ u_{2}=\frac{d(\tau_{2}-\tau_{1})}{2r},\ " + _F_CORRECTED,
+    r"\dot{\alpha} \right] + u_{2},\ u_{2}=\frac{d(\tau_{2}-\tau_{1})}{2r},\ " + F_CORRECTED,
     dims="kg m^2 s^-2",
     has_inputs=True,
     diagnosis="as momentum_dyn2, and the input map is inverted: u_2 = d (tau2 - tau1)/(2 r), not r (tau2 - tau1)/d",
@@ -727,12 +466,9 @@ def _eqn7(c, corrected):
     return yaw_momentum_terms(c, corrected) + [-sym.u2(c, corrected)]
 
 
-def _generator_force(c, index: int):
-    return c.truth.generalized_force(c.reading.torque) @ c.truth.generators[:, index]
-
-
 @entry(
     "u1",
+    depends_on=("torque",),
     section=R2,
     title="forward input u_1",
     printed=r"u_{1} = \frac{r(\tau_{1} + \tau_{2})}{2}",
@@ -746,11 +482,12 @@ def _generator_force(c, index: int):
     term_labels={"": ("r (τ₁ + τ₂) / 2",)},
 )
 def _u1(c, corrected):
-    return [sym.u1(c, corrected), true(-_generator_force(c, 0))]
+    return [sym.u1(c, corrected), true(-c.true_generator_forces[0])]
 
 
 @entry(
     "u2",
+    depends_on=("track", "torque"),
     section=R2,
     title="yaw input u_2",
     printed=r"u_{2}=\frac{r(\tau_{2}-\tau_{1})}{d}",
@@ -763,4 +500,4 @@ def _u1(c, corrected):
     notes="Truth: the motors' generalized force paired with (xi_2)_Q.",
 )
 def _u2(c, corrected):
-    return [sym.u2(c, corrected), true(-_generator_force(c, 1))]
+    return [sym.u2(c, corrected), true(-c.true_generator_forces[1])]

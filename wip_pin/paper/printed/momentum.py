@@ -4,10 +4,11 @@ from __future__ import annotations
 
 import numpy as np
 
-from wip_pin.paper import symbols as sym
-from wip_pin.paper.entry import entry, true
+from wip_pin.paper.printed import symbols as sym
+from wip_pin.paper.printed.entry import entry, true
+from wip_pin.paper.printed.symbols import cos_alpha, cos_theta, sin_alpha, sin_theta
 
-cos, sin = sym.cos, sym.sin  # np.cos and np.sin, once per coordinate array
+cos, sin = np.cos, np.sin
 C2 = "3 Case II: SE(2) x S^1"
 
 _POTENTIAL_NOTE = "Lagrangians are compared up to their additive constant (both sides minus their rest value)."
@@ -15,24 +16,18 @@ _F_DIAGNOSIS = (
     "f(alpha) mixes conventions: its I_theta reads d as half-track (2 m_W d^2) while d^2/(2 r^2) I_Wyy reads d as "
     "the full track, so no single reading of d makes it right"
 )
-_F_CORRECTED = (
+F_CORRECTED = (
     r"f(\alpha) = I_{\theta}(\alpha) + \frac{d^{2}}{2r^{2}} I_{W_{yy}},\ I_\theta \text{ with } \frac{1}{2} m_W d^2"
 )
 
 
-def _free_five(c):
+def free_five(c):
     """The Case II free velocity as (alpha_dot, xi1..xi4) and as 5-D paper rates."""
-    w = c.truth.sample.w_free
+    w = c.w_free
     ald, x1, x2, x3, x4 = w.T
-    xd = cos(c.theta) * x1 - sin(c.theta) * x2
-    yd = sin(c.theta) * x1 + cos(c.theta) * x2
+    xd = cos_theta(c) * x1 - sin_theta(c) * x2
+    yd = sin_theta(c) * x1 + cos_theta(c) * x2
     return w, (xd, yd, x3, ald, x4)
-
-
-def _true_lagrangian_five(c, w):
-    """Pinocchio's L at the Case II velocity w = (alpha_dot, xi1, xi2, xi3, xi4), minus its rest value."""
-    kinetic = 0.5 * np.einsum("na,nab,nb->n", w, c.case2_metric, w)
-    return kinetic - c.truth.V
 
 
 def lagrangian2(c, xd, yd, thd, ald, phd, corrected=False):
@@ -44,9 +39,9 @@ def lagrangian2(c, xd, yd, thd, ald, phd, corrected=False):
         + 0.5 * sym.f_yaw(c, corrected) * thd**2
         + 0.5 * (c.m_b * c.b**2 + c.I_Byy) * ald**2
         + 0.5 * c.I_Wyy * 2.0 * phd**2
-        + mbb * sin(c.alpha) * thd * (-sin(c.theta) * xd + cos(c.theta) * yd)
-        + mbb * cos(c.alpha) * ald * (cos(c.theta) * xd + sin(c.theta) * yd)
-        - mbb * c.g * (cos(c.alpha) - 1.0)
+        + mbb * sin_alpha(c) * thd * (-sin_theta(c) * xd + cos_theta(c) * yd)
+        + mbb * cos_alpha(c) * ald * (cos_theta(c) * xd + sin_theta(c) * yd)
+        - mbb * c.g * (cos_alpha(c) - 1.0)
     )
 
 
@@ -61,23 +56,25 @@ _L2_LATEX = (
 
 @entry(
     "lagrangian2",
+    depends_on=("track", "wheel_angles"),
     section=C2,
     label="lagrangian2",
     title="the Lagrangian on the Case II space (x, y, theta, alpha, phi)",
     printed=_L2_LATEX,
-    corrected=_L2_LATEX + r",\ " + _F_CORRECTED,
+    corrected=_L2_LATEX + r",\ " + F_CORRECTED,
     dims="kg m^2 s^-2",
     diagnosis=_F_DIAGNOSIS,
     notes=_POTENTIAL_NOTE + " The 5-D space holds the wheel-angle difference to the yaw (holonomic part of D). "
     "Evaluated at velocities off the constraint.",
 )
 def _lagrangian2(c, corrected):
-    _, rates = _free_five(c)
+    _, rates = free_five(c)
     return [lagrangian2(c, *rates, corrected=corrected), true(-c.true_lagrangian_free_five)]
 
 
 @entry(
     "L_c.case2",
+    depends_on=("track", "wheel_angles"),
     section=C2,
     title="constrained Lagrangian, Case II",
     printed=r"L_{c} = (m_{b} + 2m_{W})r^{2} \dot{\phi}^{2} + rm_{b}b \cos \alpha \dot{\phi} \dot{\alpha} +"
@@ -101,16 +98,16 @@ def _lc_case2(c, corrected):
     if corrected:
         printed = (
             0.5 * sym.m_total(c) * c.r**2 * c.phidot**2
-            + c.r * c.m_b * c.b * cos(c.alpha) * c.phidot * c.alphadot
+            + c.r * c.m_b * c.b * cos_alpha(c) * c.phidot * c.alphadot
             + 0.5 * f * c.thetadot**2
             + 0.5 * (c.m_b * c.b**2 + c.I_Byy) * c.alphadot**2
             + 0.5 * 2.0 * c.I_Wyy * c.phidot**2
-            - c.m_b * c.b * c.g * (cos(c.alpha) - 1.0)
+            - c.m_b * c.b * c.g * (cos_alpha(c) - 1.0)
         )
     else:
         printed = (
             sym.m_total(c) * c.r**2 * c.phidot**2
-            + c.r * c.m_b * c.b * cos(c.alpha) * c.phidot * c.alphadot
+            + c.r * c.m_b * c.b * cos_alpha(c) * c.phidot * c.alphadot
             + 0.5 * f * c.thetadot**2
             + 0.5 * (c.m_b * c.b**2 + c.I_Byy) * c.alphadot
             + 0.5 * 2.0 * c.I_Wyy * c.phidot**2
@@ -125,31 +122,18 @@ def _dL_dqdot_printed(c, xd, yd, thd, ald, phd, corrected):
     """The five components of dL/dq_dot printed inside momentum_1 and momentum_2."""
     m = sym.m_total(c)
     mbb = c.m_b * c.b
-    th, al = c.theta, c.alpha
     return (
-        m * xd - mbb * sin(al) * sin(th) * thd + mbb * cos(al) * cos(th) * ald,
-        m * yd + mbb * sin(al) * cos(th) * thd + mbb * cos(al) * sin(th) * ald,
-        sym.f_yaw(c, corrected) * thd + mbb * sin(al) * (-sin(th) * xd + cos(th) * yd),
-        (c.m_b * c.b**2 + c.I_Byy) * ald + mbb * cos(al) * (cos(th) * xd + sin(th) * yd),
+        m * xd - mbb * sin_alpha(c) * sin_theta(c) * thd + mbb * cos_alpha(c) * cos_theta(c) * ald,
+        m * yd + mbb * sin_alpha(c) * cos_theta(c) * thd + mbb * cos_alpha(c) * sin_theta(c) * ald,
+        sym.f_yaw(c, corrected) * thd + mbb * sin_alpha(c) * (-sin_theta(c) * xd + cos_theta(c) * yd),
+        (c.m_b * c.b**2 + c.I_Byy) * ald + mbb * cos_alpha(c) * (cos_theta(c) * xd + sin_theta(c) * yd),
         2.0 * c.I_Wyy * phd,
-    )
-
-
-def _true_dL_dqdot_five(c):
-    """Pinocchio's dL/dq_dot on the 5-D space at w_free, in (x_dot, y_dot, theta_dot, alpha_dot, phi_dot)."""
-    dl_dw = c.true_dl_dw_free  # d/d(alpha_dot, xi1, xi2, xi3, xi4)
-    ct, st = cos(c.theta), sin(c.theta)
-    return (
-        ct * dl_dw[:, 1] - st * dl_dw[:, 2],
-        st * dl_dw[:, 1] + ct * dl_dw[:, 2],
-        dl_dw[:, 3],
-        dl_dw[:, 0],
-        dl_dw[:, 4],
     )
 
 
 @entry(
     "momentum_1.covector",
+    depends_on=("track", "wheel_angles"),
     section=C2,
     label="momentum_1",
     title="dL/dq_dot as printed in momentum_1 and momentum_2",
@@ -163,7 +147,7 @@ def _true_dL_dqdot_five(c):
     notes="Evaluated at velocities off the constraint, against Pinocchio's M on the 5-D Case II space.",
 )
 def _covector(c, corrected):
-    _, rates = _free_five(c)
+    _, rates = free_five(c)
     printed = _dL_dqdot_printed(c, *rates, corrected)
     actual = c.true_dL_dqdot_free_five  # shared by the readings with one wheel-angle convention
     return {q: [printed[k], true(-actual[k])] for k, q in enumerate(("x", "y", "theta", "alpha", "phi"))}
@@ -171,6 +155,7 @@ def _covector(c, corrected):
 
 @entry(
     "momentum_1",
+    depends_on=("wheel_angles",),
     section=C2,
     label="momentum_1",
     title="forward nonholonomic momentum p1",
@@ -179,16 +164,17 @@ def _covector(c, corrected):
     diagnosis="holds with absolute wheel angles",
 )
 def _momentum_1(c, corrected):
-    return [sym.h_forward(c) * c.phidot + c.r * c.m_b * c.b * cos(c.alpha) * c.alphadot, true(-c.true_p[:, 0])]
+    return [sym.h_forward(c) * c.phidot + c.r * c.m_b * c.b * cos_alpha(c) * c.alphadot, true(-c.true_p[:, 0])]
 
 
 @entry(
     "momentum_2",
+    depends_on=("track",),
     section=C2,
     label="momentum_2",
     title="yaw nonholonomic momentum p2",
     printed=r"p_{2} = \left[ I_{\theta}(\alpha) + \frac{d^{2}}{2r^{2}}I_{W_{yy}} \right] \dot{\theta}",
-    corrected=r"p_{2} = f(\alpha) \dot{\theta},\ " + _F_CORRECTED,
+    corrected=r"p_{2} = f(\alpha) \dot{\theta},\ " + F_CORRECTED,
     dims="kg m^2 s^-1",
     diagnosis=_F_DIAGNOSIS,
 )
@@ -198,6 +184,7 @@ def _momentum_2(c, corrected):
 
 @entry(
     "h",
+    depends_on=("wheel_angles",),
     section=C2,
     title="h, the forward inertia",
     printed=r"h = \left( (m_{b} + 2 m_{w})r^{2} + 2I_{W_{yy}} \right)",
@@ -206,22 +193,23 @@ def _momentum_2(c, corrected):
     notes="Truth: p1 = h phi_dot + ... : the (phi, phi) entry of the metric restricted to D (case2 basis).",
 )
 def _h(c, corrected):
-    K, _, _ = c.metric("case2")
+    K, _, _ = c.true_case2_metric
     return [sym.h_forward(c), true(-K[:, 1, 1])]
 
 
 @entry(
     "f_alpha",
+    depends_on=("track", "wheel_angles"),
     section=C2,
     title="f(alpha), the yaw inertia on D",
     printed=r"f(\alpha) = \left( I_{\theta}(\alpha) + \frac{d^{2}}{2r^{2}} I_{W_{yy}} \right)",
-    corrected=_F_CORRECTED,
+    corrected=F_CORRECTED,
     dims="kg m^2",
     diagnosis=_F_DIAGNOSIS,
     notes="Truth: the (theta, theta) entry of the metric restricted to D (case2 basis).",
 )
 def _f(c, corrected):
-    K, _, _ = c.metric("case2")
+    K, _, _ = c.true_case2_metric
     return [sym.f_yaw(c, corrected), true(-K[:, 2, 2])]
 
 
@@ -232,6 +220,7 @@ _ZERO_TORQUE = "holds with zero torque (the printed form has no input)"
 
 @entry(
     "p1_rate.expression",
+    depends_on=("torque",),
     section=C2,
     title="d p1/dt = <dL/dq_dot, [d xi_1/dt]_Q>, expanded",
     printed=r"\frac{d}{dt} p_{1} = - \left( (m_{b} + 2m_{W})\dot{x} - m_{b}b \sin \alpha \dot{\theta}\sin \theta +"
@@ -247,19 +236,20 @@ _ZERO_TORQUE = "holds with zero torque (the printed form has no input)"
 def _p1_rate_expression(c, corrected):
     m = sym.m_total(c)
     mbb = c.m_b * c.b
-    first = m * c.xdot - mbb * sin(c.alpha) * c.thetadot * sin(c.theta) + mbb * cos(c.alpha) * c.alphadot * cos(c.theta)
+    first = m * c.xdot - mbb * sin_alpha(c) * c.thetadot * sin_theta(c) + mbb * cos_alpha(c) * c.alphadot * cos_theta(c)
     second = (
-        m * c.ydot + mbb * sin(c.alpha) * c.thetadot * cos(c.theta) + mbb * cos(c.alpha) * c.alphadot * sin(c.theta)
+        m * c.ydot + mbb * sin_alpha(c) * c.thetadot * cos_theta(c) + mbb * cos_alpha(c) * c.alphadot * sin_theta(c)
     )
     return [
-        -first * c.r * sin(c.theta) * c.thetadot,
-        second * c.r * cos(c.theta) * c.thetadot,
+        -first * c.r * sin_theta(c) * c.thetadot,
+        second * c.r * cos_theta(c) * c.thetadot,
         true(-c.true_pdot[:, 0]),
     ]
 
 
 @entry(
     "p1_rate",
+    depends_on=("torque",),
     section=C2,
     title="d p1/dt = m_b r b sin(alpha) theta_dot^2",
     printed=r"\frac{d}{dt} p_{1}(\xi^{q}_{1}) = m_{b} r b \sin \alpha \dot{\theta}^{2}",
@@ -268,12 +258,13 @@ def _p1_rate_expression(c, corrected):
     diagnosis=_ZERO_TORQUE,
 )
 def _p1_rate(c, corrected):
-    terms = [c.m_b * c.r * c.b * sin(c.alpha) * c.thetadot**2, true(-c.true_pdot[:, 0])]
+    terms = [c.m_b * c.r * c.b * sin_alpha(c) * c.thetadot**2, true(-c.true_pdot[:, 0])]
     return terms + [sym.u1(c, True)] if corrected else terms
 
 
 @entry(
     "p2_rate.expression",
+    depends_on=("torque",),
     section=C2,
     title="d p2/dt = <dL/dq_dot, [d xi_2/dt]_Q>, expanded",
     printed=r"\frac{d}{dt} p_{2} = \left((m_{b} + 2m_{W})\dot{x} - m_{b}b \sin \alpha \dot{\theta}\sin \theta + m_{b}b "
@@ -285,15 +276,16 @@ def _p1_rate(c, corrected):
 def _p2_rate_expression(c, corrected):
     m = sym.m_total(c)
     mbb = c.m_b * c.b
-    first = m * c.xdot - mbb * sin(c.alpha) * c.thetadot * sin(c.theta) + mbb * cos(c.alpha) * c.alphadot * cos(c.theta)
+    first = m * c.xdot - mbb * sin_alpha(c) * c.thetadot * sin_theta(c) + mbb * cos_alpha(c) * c.alphadot * cos_theta(c)
     second = (
-        m * c.ydot + mbb * sin(c.alpha) * c.thetadot * cos(c.theta) + mbb * cos(c.alpha) * c.alphadot * sin(c.theta)
+        m * c.ydot + mbb * sin_alpha(c) * c.thetadot * cos_theta(c) + mbb * cos_alpha(c) * c.alphadot * sin_theta(c)
     )
     return [first * c.ydot, -second * c.xdot, true(-c.true_pdot[:, 1])]
 
 
 @entry(
     "p2_rate",
+    depends_on=("track", "wheel_angles", "torque"),
     section=C2,
     title="d p2/dt = -m_b b r sin(alpha) phi_dot theta_dot",
     printed=r"\frac{d}{dt} p_{2}(\xi^{q}_{2}) = - m_{b} b r \sin \alpha \dot{\phi} \dot{\theta}",
@@ -303,7 +295,7 @@ def _p2_rate_expression(c, corrected):
     diagnosis=_ZERO_TORQUE,
 )
 def _p2_rate(c, corrected):
-    terms = [-c.m_b * c.b * c.r * sin(c.alpha) * c.phidot * c.thetadot, true(-c.true_pdot[:, 1])]
+    terms = [-c.m_b * c.b * c.r * sin_alpha(c) * c.phidot * c.thetadot, true(-c.true_pdot[:, 1])]
     return terms + [sym.u2(c, True)] if corrected else terms
 
 
@@ -314,7 +306,7 @@ def _p(c):
 def forward_momentum_terms(c, corrected):
     """p1_dot - m_b r b sin(alpha) p2^2 / f^2, as terms (momentum_dyn1, eqn:6)."""
     _, p2 = _p(c)
-    return [true(c.true_pdot[:, 0]), -c.m_b * c.r * c.b * sin(c.alpha) / sym.f_yaw(c, corrected) ** 2 * p2**2]
+    return [true(c.true_pdot[:, 0]), -c.m_b * c.r * c.b * sin_alpha(c) / sym.f_yaw(c, corrected) ** 2 * p2**2]
 
 
 def yaw_momentum_terms(c, corrected):
@@ -323,22 +315,23 @@ def yaw_momentum_terms(c, corrected):
     Printed bracket: m_b b cos(alpha) alpha_dot + p1; corrected: p1 - r m_b b cos(alpha) alpha_dot.
     """
     p1, p2 = _p(c)
-    k = c.m_b * c.b * c.r * sin(c.alpha) * p2 / (sym.f_yaw(c, corrected) * sym.h_forward(c))
+    k = c.m_b * c.b * c.r * sin_alpha(c) * p2 / (sym.f_yaw(c, corrected) * sym.h_forward(c))
     if corrected:
-        bracket = [p1, -c.r * c.m_b * c.b * cos(c.alpha) * c.alphadot]
+        bracket = [p1, -c.r * c.m_b * c.b * cos_alpha(c) * c.alphadot]
     else:
-        bracket = [c.m_b * c.b * cos(c.alpha) * c.alphadot, p1]
+        bracket = [c.m_b * c.b * cos_alpha(c) * c.alphadot, p1]
     return [true(c.true_pdot[:, 1])] + [k * t for t in bracket]
 
 
 @entry(
     "momentum_dyn1",
+    depends_on=("track", "torque"),
     section=C2,
     label="momentum_dyn1",
     title="p1 dynamics in the momenta",
     printed=r"\dot{p}_{1} = \frac{m_{b} r b \sin \alpha}{ [f(\alpha)]^{2}} p_{2}^{2}",
     corrected=r"\dot{p}_{1} = \frac{m_{b} r b \sin \alpha}{ [f(\alpha)]^{2}} p_{2}^{2} + \tau_1 + \tau_2,\ "
-    + _F_CORRECTED,
+    + F_CORRECTED,
     corrected_inputs=True,
     dims="kg m^2 s^-2",
     diagnosis="right form; fails through f(alpha) (" + _F_DIAGNOSIS + ")",
@@ -351,6 +344,7 @@ def _momentum_dyn1(c, corrected):
 
 @entry(
     "momentum_dyn2",
+    depends_on=("track", "torque"),
     section=C2,
     label="momentum_dyn2",
     title="p2 dynamics in the momenta",
@@ -358,7 +352,7 @@ def _momentum_dyn1(c, corrected):
     r" \dot{\alpha} + "
     r"p_{1} \right]",
     corrected=r"\dot{p}_{2} = - \frac{m_{b} b r \sin \alpha p_{2}}{ f(\alpha) h } \left[ p_{1} - r m_{b} b \cos \alpha "
-    r"\dot{\alpha} \right] + \frac{d(\tau_2 - \tau_1)}{2r},\ " + _F_CORRECTED,
+    r"\dot{\alpha} \right] + \frac{d(\tau_2 - \tau_1)}{2r},\ " + F_CORRECTED,
     corrected_inputs=True,
     dims="kg m^2 s^-2",
     diagnosis="eliminating phi_dot = (p1 - r m_b b cos(alpha) alpha_dot)/h: the alpha_dot term has the wrong sign "

@@ -10,8 +10,9 @@ paper's own expressions. Two exact tools:
   degree at most 2 that Lagrangians are in the velocities (the truncation
   error involves the third derivative, which vanishes).
 
-Expressions are functions of a context; :class:`Override` replaces a few of
-its attributes.
+Expressions are functions of a context; the derivatives evaluate them on the
+context with one symbol replaced (its own ``replacing``, or an
+:class:`Override` of any object).
 """
 
 from __future__ import annotations
@@ -20,18 +21,13 @@ from collections.abc import Callable
 
 import numpy as np
 
-from wip_pin.paper.symbols import reusing
+from wip_pin.paper.complex_step import COMPLEX_STEP
 
-#: Complex step [same unit as the variable]: far below rounding of any term.
-COMPLEX_STEP = 1e-30
+__all__ = ["COMPLEX_STEP", "Override", "d_dcoordinate", "d_dvelocity"]
 
 
 class Override:
     """A view of ``base`` with some attributes replaced."""
-
-    #: Never cache expressions on a view: its symbols differ from its base's.
-    memo = None
-    velocity_memo = None
 
     def __init__(self, base, **values):
         object.__setattr__(self, "_base", base)
@@ -41,21 +37,27 @@ class Override:
     def __getattr__(self, name):
         return getattr(self._base, name)
 
+    def evaluate_expression(self, fn, fields, args):
+        """A shared expression of the replaced symbols: computed anew (never the base's value)."""
+        return fn(self, *args)
 
-def _add_step(value):
-    return value + 1j * COMPLEX_STEP
 
+def _replacing(ctx, name: str, value, tag: tuple):
+    """``ctx`` with ``name`` replaced by ``value``.
 
-#: value + i h; for a read-only coordinate array, one read-only array per chunk, so that every
-#: complex-step derivative in that coordinate sees the same array and the formulas' sin and cos
-#: of it are computed once (symbols.reusing).
-_stepped = reusing(_add_step)
+    The context's own replacement (which keeps shared expressions under ``tag``) when it has one, else an
+    :class:`Override`.
+    """
+    replacing = getattr(type(ctx), "replacing", None)
+    if replacing is None:
+        return Override(ctx, **{name: value})
+    return replacing(ctx, name, value, tag)
 
 
 def d_dcoordinate(fn: Callable, ctx, name: str) -> np.ndarray:
     """D fn / d ctx.<name> by the complex step."""
     value = getattr(ctx, name)
-    shifted = fn(Override(ctx, **{name: _stepped(value)}))
+    shifted = fn(_replacing(ctx, name, value + 1j * COMPLEX_STEP, ("complex step",)))
     return np.imag(shifted) / COMPLEX_STEP
 
 
@@ -70,6 +72,6 @@ def d_dvelocity(fn: Callable, ctx, name: str, step) -> np.ndarray:
             quadratic; the unit avoids rounding).
     """
     value = getattr(ctx, name)
-    plus = fn(Override(ctx, **{name: value + step}))
-    minus = fn(Override(ctx, **{name: value - step}))
+    plus = fn(_replacing(ctx, name, value + step, ("plus", step)))
+    minus = fn(_replacing(ctx, name, value - step, ("minus", step)))
     return (plus - minus) / (2.0 * step)

@@ -1,304 +1,26 @@
-r"""Entries of section 2 (System description).
+r"""Entries of section 2 (System description): Lagrangians, curvature and the equations of motion.
 
-constraints, Ehresmann connection, Lagrangian, constrained Lagrangian, curvature, reduced
-Euler-Lagrange equations.
+The Lagrangian, the constrained Lagrangian (Case I) and its coefficients, the reduced Euler-Lagrange
+equations with curvature (eq:2:1-3), the curvature, and the explicit equations of motion.
 """
 
 from __future__ import annotations
 
 import numpy as np
 
-from wip_pin.paper import symbols as sym
-from wip_pin.paper.calculus import d_dcoordinate
-from wip_pin.paper.entry import entry, true
+from wip_pin.paper.printed import symbols as sym
+from wip_pin.paper.printed.calculus import d_dcoordinate
+from wip_pin.paper.printed.entry import entry, shared_expression, true
+from wip_pin.paper.printed.section2_kinematics import S2, printed_connection
+from wip_pin.paper.printed.symbols import cos_alpha, cos_theta, sin_alpha, sin_theta
 
-cos, sin = sym.cos, sym.sin  # np.cos and np.sin, once per coordinate array
-S2 = "2 System description"
+cos, sin = np.cos, np.sin
 
 _POTENTIAL_NOTE = (
     "Lagrangians are compared up to their additive constant: both sides minus their value at rest upright "
     "(the paper's -m_b b g cos(alpha) becomes -m_b b g (cos(alpha) - 1))."
 )
 _SYMBOL_NOTE = "I_Bz is read as I_Bzz and m_B as m_b."
-
-
-# -- wheel_constraint ---------------------------------------------------------------
-
-
-@entry(
-    "wheel_constraint.contact_points",
-    section=S2,
-    label="wheel_constraint",
-    title="positions of the wheel contact points",
-    printed=r"x_{L} = x - (d/2) \sin\theta,\ y_{L} = y + (d/2) \cos\theta,\ "
-    r"x_{R} = x + (d/2) \sin\theta,\ y_{R} = y - (d/2) \cos\theta",
-    dims="m",
-    diagnosis="holds with d the track width",
-)
-def _contact_points(c, corrected):
-    points = c.true_contact_points
-    half = c.d / 2.0
-    return {
-        "x_L": [c.x - half * sin(c.theta), true(-points[:, 0, 0])],
-        "y_L": [c.y + half * cos(c.theta), true(-points[:, 0, 1])],
-        "x_R": [c.x + half * sin(c.theta), true(-points[:, 1, 0])],
-        "y_R": [c.y - half * cos(c.theta), true(-points[:, 1, 1])],
-    }
-
-
-def _wheel_rolling(c, wheel: int):
-    velocity = c.true_wheel_velocities[:, wheel, :]
-    rate = c.phi1dot if wheel == 0 else c.phi2dot
-    return [velocity[:, 0] * cos(c.theta), velocity[:, 1] * sin(c.theta), -c.r * rate]
-
-
-@entry(
-    "wheel_constraint.left",
-    section=S2,
-    label="wheel_constraint",
-    title="left wheel rolls without slipping",
-    printed=r"\dot{x}_{L} \cos \theta + \dot{y}_{L} \sin \theta = r \dot{\phi}_{1}",
-    dims="m s^-1",
-    diagnosis="holds with absolute wheel angles (the rolling rate is alpha_dot + phi1_dot_rel)",
-    notes="x_L_dot, y_L_dot: the left wheel centre's velocity from Pinocchio (the contact point moves with it).",
-)
-def _wheel_left(c, corrected):
-    return _wheel_rolling(c, 0)
-
-
-@entry(
-    "wheel_constraint.right",
-    section=S2,
-    label="wheel_constraint",
-    title="right wheel rolls without slipping",
-    printed=r"\dot{x}_{R} \cos \theta + \dot{y}_{R} \sin \theta = r \dot{\phi}_{2}",
-    dims="m s^-1",
-    diagnosis="holds with absolute wheel angles",
-)
-def _wheel_right(c, corrected):
-    return _wheel_rolling(c, 1)
-
-
-@entry(
-    "wheel_constraint.lateral",
-    section=S2,
-    label="wheel_constraint",
-    title="no sideways slip at either wheel",
-    printed=r"-\dot{x}_{L/R} \sin \theta + \dot{y}_{L/R} \cos \theta =0",
-    dims="m s^-1",
-    diagnosis="holds",
-)
-def _wheel_lateral(c, corrected):
-    v = c.true_wheel_velocities
-    return {
-        "left": [-v[:, 0, 0] * sin(c.theta), v[:, 0, 1] * cos(c.theta)],
-        "right": [-v[:, 1, 0] * sin(c.theta), v[:, 1, 1] * cos(c.theta)],
-    }
-
-
-# -- constraint_eqn1..3 ----------------------------------------------------------------
-
-
-@entry(
-    "constraint_eqn1",
-    section=S2,
-    label="constraint_eqn1",
-    title="x rate from the wheel rates",
-    printed=r"\dot{x} - r \cos \theta (\dot{\phi}_{1} + \dot{\phi}_{2}) =0",
-    corrected=r"\dot{x} - \frac{r}{2} \cos \theta (\dot{\phi}_{1} + \dot{\phi}_{2}) =0",
-    dims="m s^-1",
-    diagnosis="missing factor 1/2: the axle midpoint moves at the mean of the two wheel speeds",
-)
-def _constraint_eqn1(c, corrected):
-    k = 0.5 if corrected else 1.0
-    return [c.xdot, -k * c.r * cos(c.theta) * (c.phi1dot + c.phi2dot)]
-
-
-@entry(
-    "constraint_eqn2",
-    section=S2,
-    label="constraint_eqn2",
-    title="y rate from the wheel rates",
-    printed=r"\dot{y} - r \sin \theta (\dot{\phi}_{1} + \dot{\phi}_{2})=0",
-    corrected=r"\dot{y} - \frac{r}{2} \sin \theta (\dot{\phi}_{1} + \dot{\phi}_{2})=0",
-    dims="m s^-1",
-    diagnosis="missing factor 1/2 (as constraint_eqn1)",
-)
-def _constraint_eqn2(c, corrected):
-    k = 0.5 if corrected else 1.0
-    return [c.ydot, -k * c.r * sin(c.theta) * (c.phi1dot + c.phi2dot)]
-
-
-@entry(
-    "constraint_eqn3",
-    section=S2,
-    label="constraint_eqn3",
-    title="yaw rate from the wheel rates",
-    printed=r"\dot{\theta} - \frac{r}{d} (\dot{\phi}_{2} - \dot{\phi}_{1})=0",
-    dims="s^-1",
-    diagnosis="holds with d the track width (either wheel-angle convention: alpha_dot cancels)",
-)
-def _constraint_eqn3(c, corrected):
-    return [c.thetadot, -c.r / c.d * (c.phi2dot - c.phi1dot)]
-
-
-def _printed_A(c, corrected):
-    """The matrix A printed after constraint_eqn3 (rows x, y, theta; columns alpha, phi1, phi2)."""
-    if corrected:  # the printed signs, the factor 1/2 added (read with s_dot + A r_dot = 0)
-        k = 0.5 * c.r
-        return [
-            [0.0, -k * cos(c.theta), -k * cos(c.theta)],
-            [0.0, -k * sin(c.theta), -k * sin(c.theta)],
-            [0.0, c.r / c.d, -c.r / c.d],
-        ]
-    return [
-        [0.0, -c.r * cos(c.theta), -c.r * cos(c.theta)],
-        [0.0, -c.r * sin(c.theta), -c.r * sin(c.theta)],
-        [0.0, c.r / c.d, -c.r / c.d],
-    ]
-
-
-def _matrix_row(c, corrected, row: int, rate):
-    """s_dot - A r_dot as the text states it; the correction reads s_dot + A r_dot = 0."""
-    A = _printed_A(c, corrected)[row]
-    sign = 1.0 if corrected else -1.0
-    return [rate, sign * A[0] * c.alphadot, sign * A[1] * c.phi1dot, sign * A[2] * c.phi2dot]
-
-
-_MATRIX_LATEX = (
-    r"\dot{s}^{a} - A_{\beta}^{a}\dot{r}^{\beta}=0,\ A = \begin{bmatrix} 0 & - r \cos \theta & - r \cos \theta \\ "
-    r"0 & - r \sin \theta & - r \sin \theta \\ 0 & \frac{r}{d} & -\frac{r}{d} \end{bmatrix}"
-)
-_MATRIX_CORRECTED = (
-    r"\dot{s}^{a} + A_{\beta}^{a}\dot{r}^{\beta}=0,\ A = \begin{bmatrix} 0 & - \frac{r}{2} \cos \theta & "
-    r"- \frac{r}{2} \cos \theta \\ 0 & - \frac{r}{2} \sin \theta & - \frac{r}{2} \sin \theta \\ 0 & \frac{r}{d} & "
-    r"-\frac{r}{d} \end{bmatrix}"
-)
-_MATRIX_DIAGNOSIS = (
-    "the text's s_dot - A r_dot = 0 has the wrong sign for the printed A: the smallest fix is s_dot + A r_dot = 0 "
-    "(the convention of ehresmann_connection, which the paper writes with the same symbol A), keeping every sign "
-    "of A"
-)
-
-
-@entry(
-    "constraint_matrix.x",
-    section=S2,
-    title="constraint matrix A, x row",
-    printed=_MATRIX_LATEX,
-    corrected=_MATRIX_CORRECTED,
-    dims="m s^-1",
-    diagnosis=_MATRIX_DIAGNOSIS + ", and the factor 1/2 in the x, y rows (as constraint_eqn1-2)",
-    notes="Unlabelled matrix after constraint_eqn3, read with the stated s_dot - A r_dot = 0.",
-)
-def _matrix_x(c, corrected):
-    return _matrix_row(c, corrected, 0, c.xdot)
-
-
-@entry(
-    "constraint_matrix.y",
-    section=S2,
-    title="constraint matrix A, y row",
-    printed=_MATRIX_LATEX,
-    corrected=_MATRIX_CORRECTED,
-    dims="m s^-1",
-    diagnosis=_MATRIX_DIAGNOSIS + ", and the factor 1/2 in the x, y rows (as constraint_eqn1-2)",
-)
-def _matrix_y(c, corrected):
-    return _matrix_row(c, corrected, 1, c.ydot)
-
-
-@entry(
-    "constraint_matrix.theta",
-    section=S2,
-    title="constraint matrix A, theta row",
-    printed=_MATRIX_LATEX,
-    corrected=_MATRIX_CORRECTED,
-    dims="s^-1",
-    diagnosis=_MATRIX_DIAGNOSIS + " (the theta row itself is right)",
-)
-def _matrix_theta(c, corrected):
-    return _matrix_row(c, corrected, 2, c.thetadot)
-
-
-# -- ehresmann_connection ---------------------------------------------------------------
-
-
-def _printed_connection(c, corrected):
-    """A^a_beta of ehresmann_connection (rows x, y, theta; columns alpha, phi1, phi2)."""
-    k = 0.5 * c.r if corrected else c.r
-    zero = 0.0 * c.theta
-    return [
-        [zero, -k * cos(c.theta), -k * cos(c.theta)],
-        [zero, -k * sin(c.theta), -k * sin(c.theta)],
-        [zero, zero + c.r / c.d, zero - c.r / c.d],
-    ]
-
-
-def _connection_row(c, corrected, row: int):
-    printed = _printed_connection(c, corrected)[row]
-    truth = c.true_ehresmann[:, row, :]
-    names = ("alpha", "phi1", "phi2")
-    return {name: [printed[k], true(-truth[:, k])] for k, name in enumerate(names)}
-
-
-_CONNECTION_LATEX = (
-    r"A_{\alpha}^{x} =0,\ A_{\phi_{1}}^{x}= - r \cos \theta,\ A_{\phi_{2}}^{x}= -r \cos \theta,\ "
-    r"A_{\alpha}^{y} =0,\ A_{\phi_{1}}^{y}= - r \sin \theta,\ A_{\phi_{2}}^{y}= -r \sin \theta,\ "
-    r"A_{\alpha}^{\theta} =0,\ A_{\phi_{1}}^{\theta}= \frac{r}{d},\ A_{\phi_{2}}^{\theta}= - \frac{r}{d}"
-)
-_CONNECTION_CORRECTED = (
-    r"A_{\alpha}^{x} =0,\ A_{\phi_{1}}^{x}= A_{\phi_{2}}^{x}= -\frac{r}{2} \cos \theta,\ "
-    r"A_{\alpha}^{y} =0,\ A_{\phi_{1}}^{y}= A_{\phi_{2}}^{y}= -\frac{r}{2} \sin \theta,\ "
-    r"A_{\alpha}^{\theta} =0,\ A_{\phi_{1}}^{\theta}= \frac{r}{d},\ A_{\phi_{2}}^{\theta}= - \frac{r}{d}"
-)
-_CONNECTION_NOTE = "Truth: s_dot = -A r_dot on D, from the horizontal lifts of Pinocchio's distribution (case1 basis)."
-
-
-@entry(
-    "ehresmann_connection.x",
-    section=S2,
-    label="ehresmann_connection",
-    title="Ehresmann connection, x components",
-    printed=_CONNECTION_LATEX,
-    corrected=_CONNECTION_CORRECTED,
-    dims="m",
-    diagnosis="missing factor 1/2 (inherited from constraint_eqn1)",
-    notes=_CONNECTION_NOTE,
-)
-def _connection_x(c, corrected):
-    return _connection_row(c, corrected, 0)
-
-
-@entry(
-    "ehresmann_connection.y",
-    section=S2,
-    label="ehresmann_connection",
-    title="Ehresmann connection, y components",
-    printed=_CONNECTION_LATEX,
-    corrected=_CONNECTION_CORRECTED,
-    dims="m",
-    diagnosis="missing factor 1/2 (inherited from constraint_eqn2)",
-    notes=_CONNECTION_NOTE,
-)
-def _connection_y(c, corrected):
-    return _connection_row(c, corrected, 1)
-
-
-@entry(
-    "ehresmann_connection.theta",
-    section=S2,
-    label="ehresmann_connection",
-    title="Ehresmann connection, theta components",
-    printed=_CONNECTION_LATEX,
-    dims="1",
-    diagnosis="holds with d the track width, in either wheel-angle convention (the yaw rate depends only on the "
-    "difference of the wheel rates, in which alpha_dot cancels)",
-    notes=_CONNECTION_NOTE,
-)
-def _connection_theta(c, corrected):
-    return _connection_row(c, corrected, 2)
-
 
 # -- Lagrangian ------------------------------------------------------------------------------
 
@@ -322,6 +44,7 @@ _D_HALF = "2 m_W d^2 in I_theta reads d as half the track: each wheel's mass is 
 
 @entry(
     "lagrangian",
+    depends_on=("track", "wheel_angles"),
     section=S2,
     label="lagrangian",
     title="the Lagrangian L = T - V on TQ",
@@ -338,6 +61,7 @@ def _lagrangian(c, corrected):
 
 @entry(
     "I_theta",
+    depends_on=("track", "wheel_angles"),
     section=S2,
     title="yaw inertia I_theta(alpha)",
     printed=_I_THETA_LATEX,
@@ -380,12 +104,13 @@ _NEEDS_I_THETA = (
 
 
 def _case1_metric(c):
-    K, _, _ = c.metric("case1")
+    K, _, _ = c.true_case1_metric
     return K
 
 
 @entry(
     "L_c.definition",
+    depends_on=("track", "wheel_angles"),
     section=S2,
     title="constrained Lagrangian by substitution",
     printed=r"L_{c}(\alpha, \dot{\alpha}, \dot{\phi}_{1}, \dot{\phi}_{2}) = L (\theta,\alpha, r \cos \theta"
@@ -407,8 +132,8 @@ def _lc_definition(c, corrected):
     yaw = c.r / c.d * (c.phi2dot - (c.phi1dot if corrected else c.phi2dot))
     printed = sym.lagrangian(
         c,
-        k * c.r * cos(c.theta) * total,
-        k * c.r * sin(c.theta) * total,
+        k * c.r * cos_theta(c) * total,
+        k * c.r * sin_theta(c) * total,
         yaw,
         c.alphadot,
         c.phi1dot,
@@ -420,6 +145,7 @@ def _lc_definition(c, corrected):
 
 @entry(
     "L_c",
+    depends_on=("track", "wheel_angles"),
     section=S2,
     title="constrained Lagrangian (Case I) in a_1, a_2, a_3, c",
     printed=_LC_LATEX + r",\ " + _A1 + r",\ " + _A2 + r",\ " + _A3 + r",\ c = (m_{b}b^{2} + I_{Byy})",
@@ -435,6 +161,7 @@ def _lc(c, corrected):
 
 @entry(
     "L_c.a1",
+    depends_on=("track", "wheel_angles"),
     section=S2,
     title="coefficient a_1 of phi_i_dot^2 / 2",
     printed=_A1,
@@ -450,6 +177,7 @@ def _a1(c, corrected):
 
 @entry(
     "L_c.a2",
+    depends_on=("wheel_angles",),
     section=S2,
     title="coefficient a_2 of alpha_dot (phi1_dot + phi2_dot) / 2",
     printed=_A2,
@@ -463,11 +191,12 @@ def _a2(c, corrected):
     if corrected:
         return [sym.a2(c, True), true(-2.0 * _case1_metric(c)[:, 0, 1])]
     # the printed sum in its two parts, for their units: (m_b + 2 m_W) r^2 [kg m^2] and m_b b cos(alpha) [kg m]
-    return [sym.m_total(c) * c.r**2, c.m_b * c.b * cos(c.alpha), true(-2.0 * _case1_metric(c)[:, 0, 1])]
+    return [sym.m_total(c) * c.r**2, c.m_b * c.b * cos_alpha(c), true(-2.0 * _case1_metric(c)[:, 0, 1])]
 
 
 @entry(
     "L_c.a3",
+    depends_on=("track", "wheel_angles"),
     section=S2,
     title="coefficient a_3 of phi1_dot phi2_dot",
     printed=_A3,
@@ -481,6 +210,7 @@ def _a3(c, corrected):
 
 @entry(
     "L_c.c",
+    depends_on=("wheel_angles",),
     section=S2,
     title="coefficient c of alpha_dot^2 / 2",
     printed=r"c = (m_{b}b^{2} + I_{Byy})",
@@ -523,32 +253,11 @@ _NO_INPUT = {
 }
 
 
-def reduced_el_motion_pieces(c):
-    """(dK/dalpha nu alpha_dot, dL_c/dr, curvature term), each (N, 3): the pieces of eq:2:1-3 free of torques."""
-    K, dK, nu = c.metric("case1")
-    metric_rate = np.matmul(dK, nu[..., None])[..., 0] * c.alphadot[:, None]
-    dL_dr = np.zeros_like(nu)  # M and V do not depend on the wheel angles
-    dL_dr[:, 0] = 0.5 * np.einsum("ni,nij,nj->n", nu, dK, nu) - c.true_dV_dq[:, 3]
-    B = np.ascontiguousarray(c.true_curvature)  # states first in memory, as einsum has always summed it
-    curvature = np.einsum("nb,nbkg,ng->nk", c.true_dL_dqdot[:, 0:3], B, nu)
-    return metric_rate, dL_dr, curvature
-
-
-def reduced_el_pieces(c):
-    """(d/dt dL_c/dr_dot (N, 3), dL_c/dr (N, 3), curvature term (N, 3)) from Pinocchio, shared by eq:2:1-3."""
-    K, _, _, nu_dot = c.reduced("case1")
-    metric_rate, dL_dr, curvature = c.true_reduced_el_motion_pieces
-    momentum_rate = metric_rate + np.matmul(K, nu_dot[..., None])[..., 0]
-    return momentum_rate, dL_dr, curvature
-
-
 def _reduced_el(c, corrected, beta: int):
     momentum_rate, dL_dr, curvature = c.true_reduced_el_pieces
     terms = [true(momentum_rate[:, beta]), true(-dL_dr[:, beta]), true(curvature[:, beta])]
     if corrected:
-        S1, _ = c.case_basis("case1")
-        force = c.truth.generalized_force(c.reading.torque) @ S1
-        terms.append(true(-force[:, beta]))
+        terms.append(true(-c.true_case1_generalized_force[:, beta]))
     return terms
 
 
@@ -573,6 +282,7 @@ for _beta, (_id, _latex) in enumerate((("eq:2:1", _EQ21), ("eq:2:2", _EQ22), ("e
         diagnosis=_NO_INPUT[_beta] + " (the general form holds in every wheel-angle convention)",
         explicit=False,
         notes=_GENERAL_NOTE,
+        depends_on=("wheel_angles", "torque"),
     )(_make(_beta))
 
 
@@ -581,6 +291,7 @@ for _beta, (_id, _latex) in enumerate((("eq:2:1", _EQ21), ("eq:2:2", _EQ22), ("e
 
 @entry(
     "curvature.formula",
+    depends_on=("wheel_angles",),
     section=S2,
     title="curvature of the Ehresmann connection in coordinates",
     printed=r"B_{\beta \gamma}^{b} = \frac{\partial A_{\beta}^{b}}{\partial r^{\gamma}} - \frac{\partial"
@@ -594,25 +305,19 @@ for _beta, (_id, _latex) in enumerate((("eq:2:1", _EQ21), ("eq:2:2", _EQ22), ("e
     "horizontal lifts.",
 )
 def _curvature_formula(c, corrected):
-    A = c.true_ehresmann  # (N, 3, 3): rows x, y, theta
-    dA_dtheta = -c.true_horizontal_lifts_theta_derivative[:, 0:3, :]  # A = -X[0:3], A depends on theta only
-    # states last (as true_curvature), so that the products run along the states
-    A_theta = np.ascontiguousarray(A[:, 2, :].T)  # (3, N): A^theta_beta
-    dA = np.ascontiguousarray(np.moveaxis(dA_dtheta, 0, -1))  # (3, 3, N): dA^a_gamma/dtheta
-    # formula[a, b, g, n] = A^theta_b dA^a_g/dtheta - A^theta_g dA^a_b/dtheta (one product each)
-    first = A_theta[None, :, None, :] * dA[:, None, :, :]
-    formula = first - A_theta[None, None, :, :] * dA[:, :, None, :]
+    formula = c.true_curvature_formula  # (3, 3, 3, N): states last
     B = c.true_curvature
     return {name: [true(np.moveaxis(formula[k], -1, 0)), true(-B[:, k])] for k, name in enumerate(("x", "y", "theta"))}
 
 
-@sym.memo
+@shared_expression("track")
 def _printed_connection_theta_derivative(c, corrected):
-    return d_dcoordinate(lambda x: np.array(_printed_connection(x, corrected), dtype=complex), c, "theta")
+    return d_dcoordinate(lambda x: np.array(printed_connection(x, corrected), dtype=complex), c, "theta")
 
 
 @entry(
     "curvature.zero",
+    depends_on=("wheel_angles",),
     section=S2,
     title="vanishing curvature components",
     printed=r"B_{\alpha \alpha}^{b} = B_{\alpha \phi_{1} }^{b} = B_{\alpha \phi_{2}}^{b} = B_{\phi_{1} \alpha}^{b} = "
@@ -630,10 +335,10 @@ def _curvature_zero(c, corrected):
     return out
 
 
-@sym.memo
+@shared_expression("track")
 def _printed_connection_array(c, corrected):
     """The printed (or corrected) connection as a (3, 3, N) array."""
-    return np.array(_printed_connection(c, corrected), dtype=float)
+    return np.array(printed_connection(c, corrected), dtype=float)
 
 
 def _printed_curvature(c, corrected, beta: int, gamma: int):
@@ -652,6 +357,7 @@ def _curvature_entry(c, corrected, beta, gamma):
 
 @entry(
     "curvature.phi1phi2",
+    depends_on=("track", "wheel_angles"),
     section=S2,
     title="curvature component B_phi1phi2",
     printed=r"B_{\phi_{1} \phi_{2}}^{b} = A_{\phi_{1}}^{\theta} \frac{\partial A_{\phi_{2}}^{b}}{\partial \theta} - "
@@ -668,6 +374,7 @@ def _curvature_12(c, corrected):
 
 @entry(
     "curvature.phi2phi1",
+    depends_on=("track", "wheel_angles"),
     section=S2,
     title="curvature component B_phi2phi1",
     printed=r"B_{\phi_{2} \phi_{1}}^{b} = A_{\phi_{2}}^{\theta} \frac{\partial A_{\phi_{1}}^{b}}{\partial \theta} - "
@@ -692,16 +399,16 @@ def lc_metric(c, corrected):
     return np.stack([np.stack([cc, half, half], -1), np.stack([half, a1, a3], -1), np.stack([half, a3, a1], -1)], -2)
 
 
-@sym.memo
+@shared_expression("track")
 def _lc_derivatives(c, corrected):
     """(K, dK/dalpha, dV/dalpha) of the printed L_c, the derivatives exact (complex step)."""
     K = lc_metric(c, corrected)
     dK = d_dcoordinate(lambda x: lc_metric(x, corrected), c, "alpha")
-    dV = c.m_b * c.b * c.g * (-sin(c.alpha))  # V = m_b b g cos(alpha)
+    dV = c.m_b * c.b * c.g * (-sin_alpha(c))  # V = m_b b g cos(alpha)
     return K, dK, dV
 
 
-@sym.memo_velocities
+@shared_expression("track", "wheel_angles")
 def _lc_metric_rate(c, corrected, index: int):
     """(dK/dalpha nu)_index alpha_dot, the part of :func:`_lc_momentum_rate` the accelerations do not enter."""
     _, dK, _ = _lc_derivatives(c, corrected)
@@ -716,7 +423,7 @@ def _lc_momentum_rate(c, corrected, index: int):
     return _lc_metric_rate(c, corrected, index) + np.einsum("nj,nj->n", K[:, index, :], nu_dot)
 
 
-@sym.memo_velocities
+@shared_expression("track", "wheel_angles")
 def _lc_pitch_derivative(c, corrected):
     """dL_c/dalpha of the printed (or corrected) L_c."""
     _, dK, dV = _lc_derivatives(c, corrected)
@@ -733,6 +440,7 @@ _EL_NOTE = (
 
 @entry(
     "euler_lagrange.alpha",
+    depends_on=("track", "wheel_angles", "torque"),
     section=S2,
     label="euler_lagrange",
     title="equation of motion in alpha (Case I)",
@@ -759,14 +467,15 @@ def _el_wheel(c, corrected, wheel: int):
     sign = -1.0 if wheel == 0 else 1.0  # printed: -2 ... phi2_dot for phi1, +2 ... phi1_dot for phi2
     yaw = c.r / c.d * (c.phi2dot - c.phi1dot)
     if corrected:
-        coupling = -sign * c.r**2 / c.d * c.m_b * c.b * sin(c.alpha) * yaw * other
+        coupling = -sign * c.r**2 / c.d * c.m_b * c.b * sin_alpha(c) * yaw * other
     else:
-        coupling = sign * 2.0 * c.m_b * c.b * c.r**2 / c.d * sin(c.alpha) * yaw * other
+        coupling = sign * 2.0 * c.m_b * c.b * c.r**2 / c.d * sin_alpha(c) * yaw * other
     return [_lc_momentum_rate(c, corrected, 1 + wheel), -coupling, -tau]
 
 
 @entry(
     "euler_lagrange.phi1",
+    depends_on=("track", "wheel_angles", "torque"),
     section=S2,
     label="euler_lagrange",
     title="equation of motion in phi1 (Case I)",
@@ -787,6 +496,7 @@ def _el_phi1(c, corrected):
 
 @entry(
     "euler_lagrange.phi2",
+    depends_on=("track", "wheel_angles", "torque"),
     section=S2,
     label="euler_lagrange",
     title="equation of motion in phi2 (Case I)",
