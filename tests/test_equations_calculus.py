@@ -27,8 +27,10 @@ from wip_pin.equations import (
     theta,
     theta_dot,
 )
-from wip_pin.equations.expr import additive_terms, evaluate, to_text
+from wip_pin.equations.expr import to_text
+from wip_pin.equations.numeric import evaluate
 from wip_pin.equations.symbols import RATE_OF, SYMBOLS
+from wip_pin.equations.terms import additive_terms
 
 STEP = 1e-20  # complex step: exact first derivatives of analytic functions
 

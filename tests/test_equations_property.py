@@ -31,8 +31,9 @@ from wip_pin.equations import (
 from wip_pin.equations.api import I_Bxx, I_Wzz
 from wip_pin.equations.check import run_equations_check
 from wip_pin.equations.declarations import FileCollector, collecting, stop_collecting
-from wip_pin.equations.expr import Const, additive_terms, mul, to_text
+from wip_pin.equations.expr import Const, mul, to_text
 from wip_pin.equations.loader import LoadedFile
+from wip_pin.equations.terms import additive_terms
 
 PERTURBATION = 1e-6
 

@@ -38,14 +38,6 @@ PAPER_TRUTH = "wip_pin.paper.truth"
 #: engine, Pinocchio, the truth side.
 NOT_PRINTED = ("wip_pin.engine", "pinocchio", PAPER_TRUTH)
 
-#: Import circles known to exist, each with what removes it. The test fails
-#: when one disappears, so that the entry is deleted with it.
-KNOWN_CIRCLES = {
-    # Expr.dot differentiates through calculus, whose rules build Expr nodes;
-    # merging the two modules (or a derivative method per node class) removes it
-    frozenset({"wip_pin.equations.calculus", "wip_pin.equations.expr"}),
-}
-
 
 def _module_name(path: Path) -> str:
     parts = list(path.relative_to(PACKAGE.parent).with_suffix("").parts)
@@ -233,7 +225,7 @@ def test_circle_finder_finds_a_circle():
 
 def test_no_import_circles():
     graph = {module: imports for module, imports in GRAPH.items() if module != "wip_pin"}
-    assert set(_circles(graph)) == KNOWN_CIRCLES
+    assert _circles(graph) == []
 
 
 def test_the_version_is_written_in_one_place():

@@ -55,7 +55,6 @@ from wip_pin.equations.api import (
     y_ddot,
     y_dot,
 )
-from wip_pin.equations.calculus import diff, dt
 from wip_pin.equations.declarations import (
     DeclarationError,
     accelerations,
@@ -71,7 +70,7 @@ from wip_pin.equations.declarations import (
     momenta,
     symbols,
 )
-from wip_pin.equations.expr import Expr, ExpressionError
+from wip_pin.equations.expr import Expr, ExpressionError, diff, dt
 from wip_pin.equations.symbols import unknown_symbol_message
 
 

@@ -17,10 +17,10 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from wip_pin.equations.calculus import dt
-from wip_pin.equations.expr import Const, Expr, Named, Sym, additive_terms, as_expr, free_symbols, to_text
+from wip_pin.equations.expr import Const, Expr, Named, Sym, as_expr, dt, free_symbols, to_text
 from wip_pin.equations.readings import FIELD_VALUES
 from wip_pin.equations.symbols import RATES, SYMBOLS, TORQUE_DEPENDENT, unknown_symbol_message
+from wip_pin.equations.terms import additive_terms
 from wip_pin.exceptions import WipError
 
 #: Where a statement is evaluated: at random states on D (the constraint

@@ -34,6 +34,7 @@ from wip_pin.equations.expr import (
     Mul,
     Pow,
     Sym,
+    dt,
     format_number,
     free_symbols,
     mul,
@@ -407,8 +408,6 @@ def linear_model_row(statement, i: int, reading: EquationReading, evaluation: Ev
     d/dt z_i = a z + b u over the samples, exact when z_i's rate is a linear
     function of the declared state and inputs.
     """
-    from wip_pin.equations.calculus import dt
-
     z, u, A_rows, B_rows = statement.model
     values = evaluation.values(reading, "upright")
     n = evaluation.states

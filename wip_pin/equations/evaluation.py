@@ -13,8 +13,9 @@ import numpy as np
 
 from wip_pin.engine.model import WipModel, load_wip
 from wip_pin.equations.declarations import Component
-from wip_pin.equations.expr import Expr, UndefinedSymbolError, to_text
+from wip_pin.equations.expr import Expr, to_text
 from wip_pin.equations.linearization import COMPLEX_STEP, LinearSample, LinearTruth, upright_values
+from wip_pin.equations.numeric import UndefinedSymbolError
 from wip_pin.equations.readings import EquationReading
 from wip_pin.equations.values import EvaluationError, StateValues, Values
 from wip_pin.paper.printed.entry import true

@@ -5,20 +5,21 @@ A user's file builds its equations from the symbols of
 ``cos``... (numpy's ufuncs work too). Each operation returns an
 :class:`Expr`, a small tree that the check evaluates over the sampled states
 under every reading (so one file is executed once, whatever the number of
-readings), splits into its additive terms (for the residual, the units and
-the diagnosis) and differentiates exactly (``dt``, ``diff``). Evaluating
-the tree gives numpy arrays, real or complex (the linear check takes the
-complex step).
+readings), differentiates exactly (``dt``, ``diff``, here), splits into its additive
+terms (:mod:`wip_pin.equations.terms`: for the residual, the units and the
+diagnosis) and evaluates (:mod:`wip_pin.equations.numeric`: numpy arrays,
+real or complex, as the linear check takes the complex step).
 """
 
 from __future__ import annotations
 
 import math
-from collections.abc import Callable, Mapping
+from collections.abc import Callable
 from fractions import Fraction
-from typing import Any
 
 import numpy as np
+
+from wip_pin.equations.symbols import RATE_OF, SYMBOLS
 
 #: Functions of one argument an expression may contain: numpy ufunc and derivative.
 FUNCTIONS: dict[str, Callable] = {
@@ -47,9 +48,6 @@ _UNARY_UFUNCS = {getattr(np, name): name for name in FUNCTIONS}
 _UNARY_UFUNCS[np.negative] = "neg"
 _UNARY_UFUNCS[np.positive] = "pos"
 _UNARY_UFUNCS[np.square] = "square"
-
-#: Largest number of monomials one product is expanded into (beyond it the product stays one term).
-MAX_EXPANDED_TERMS = 64
 
 
 class ExpressionError(TypeError):
@@ -162,8 +160,6 @@ class Expr:
     @property
     def dot(self) -> Expr:
         """The time derivative along the motion (see :func:`dt`)."""
-        from wip_pin.equations.calculus import dt
-
         return dt(self)
 
     @property
@@ -242,7 +238,8 @@ class Named(Expr):
 # -- constructors that fold the trivial cases ---------------------------------------------------
 
 
-def _is_const(e: Expr, value: float | None = None) -> bool:
+def is_constant(e: Expr, value: float | None = None) -> bool:
+    """Whether ``e`` is a constant (equal to ``value`` when given)."""
     return isinstance(e, Const) and (value is None or e.value == value)
 
 
@@ -251,7 +248,7 @@ def add(*args: Expr) -> Expr:
     flat: list[Expr] = []
     for a in args:
         flat.extend(a.args if isinstance(a, Add) else (a,))
-    flat = [a for a in flat if not _is_const(a, 0.0)]
+    flat = [a for a in flat if not is_constant(a, 0.0)]
     if not flat:
         return Const(0.0)
     return flat[0] if len(flat) == 1 else Add(tuple(flat))
@@ -262,9 +259,9 @@ def mul(*args: Expr) -> Expr:
     flat: list[Expr] = []
     for a in args:
         flat.extend(a.args if isinstance(a, Mul) else (a,))
-    if any(_is_const(a, 0.0) for a in flat):
+    if any(is_constant(a, 0.0) for a in flat):
         return Const(0.0)
-    flat = [a for a in flat if not _is_const(a, 1.0)]
+    flat = [a for a in flat if not is_constant(a, 1.0)]
     constants = [a for a in flat if isinstance(a, Const)]
     if len(constants) > 1:  # fold the numbers into one leading constant
         value = math.prod(c.value for c in constants)
@@ -283,9 +280,9 @@ def neg(a: Expr) -> Expr:
 
 def power(base: Expr, exponent: Expr) -> Expr:
     """``base ** exponent`` (x**1 is x, x**0 is 1)."""
-    if _is_const(exponent, 1.0):
+    if is_constant(exponent, 1.0):
         return base
-    if _is_const(exponent, 0.0):
+    if is_constant(exponent, 0.0):
         return Const(1.0)
     if isinstance(base, Const) and isinstance(exponent, Const):
         with np.errstate(all="ignore"):
@@ -300,71 +297,6 @@ def function(name: str, arg) -> Expr:
     if name not in FUNCTIONS:
         raise ExpressionError(f"unknown function {name!r}: use one of {', '.join(sorted(FUNCTIONS))}")
     return Func(name, as_expr(arg))
-
-
-# -- evaluation --------------------------------------------------------------------------------
-
-
-class UndefinedSymbolError(KeyError):
-    """A symbol has no value where the statement is evaluated (say an acceleration on TQ)."""
-
-    def __init__(self, symbol: str, where: str):
-        self.symbol = symbol
-        self.where = where
-        super().__init__(f"{symbol} has no value {where}")
-
-    def __str__(self) -> str:
-        return f"{self.symbol} has no value {self.where}"
-
-
-def evaluate(expr: Expr, values: Mapping[str, object], where: str = "here"):
-    """The value of ``expr`` (an array over the states, or a float) with the symbols' ``values``.
-
-    Raises:
-        UndefinedSymbolError: When a symbol has no value in ``values``.
-    """
-    cache: dict[int, object] = {}
-
-    def walk(e: Expr) -> Any:
-        key = id(e)
-        if key in cache:
-            return cache[key]
-        out: Any
-        if isinstance(e, Const):
-            out = e.value
-        elif isinstance(e, Sym):
-            if e.canonical not in values:
-                raise UndefinedSymbolError(e.display, where)
-            out = values[e.canonical]
-        elif isinstance(e, Add):
-            out = walk(e.args[0])
-            for a in e.args[1:]:
-                out = out + walk(a)
-        elif isinstance(e, Mul):
-            out = walk(e.args[0])
-            for a in e.args[1:]:
-                out = out * walk(a)
-        elif isinstance(e, Pow):
-            base, exponent = walk(e.base), walk(e.exponent)
-            if isinstance(e.exponent, Const) and float(e.exponent.value).is_integer():
-                out = (
-                    np.power(base, int(e.exponent.value))
-                    if e.exponent.value >= 0
-                    else 1.0 / np.power(base, -int(e.exponent.value))
-                )
-            else:
-                out = np.power(base, exponent)
-        elif isinstance(e, Func):
-            out = FUNCTIONS[e.name](walk(e.arg))
-        elif isinstance(e, Named):
-            out = walk(e.expr)
-        else:  # pragma: no cover - every node type is listed above
-            raise TypeError(f"unknown node {type(e).__name__}")
-        cache[key] = out
-        return out
-
-    with np.errstate(all="ignore"):  # a NaN or an infinity is reported by the check, per term
-        return walk(expr)
 
 
 def free_symbols(expr: Expr) -> set[str]:
@@ -384,37 +316,6 @@ def free_symbols(expr: Expr) -> set[str]:
         elif isinstance(e, Named):
             stack.append(e.expr)
     return out
-
-
-# -- additive terms ---------------------------------------------------------------------------
-
-
-def additive_terms(expr: Expr) -> list[Expr]:
-    """The additive terms of ``expr``: its sums expanded through products and small integer powers.
-
-    ``((2 m + M) R^2 + 2 J) theta_ddot`` gives ``2 m R^2 theta_ddot``,
-    ``M R^2 theta_ddot``, ``2 J theta_ddot``. Arguments of functions, named
-    combinations and denominators stay whole; a product that would expand
-    into more than :data:`MAX_EXPANDED_TERMS` terms stays one term.
-    """
-    if isinstance(expr, Add):
-        return [t for a in expr.args for t in additive_terms(a)]
-    if isinstance(expr, Mul):
-        products: list[Expr] = [Const(1.0)]
-        for factor in expr.args:
-            parts = additive_terms(factor)
-            if len(products) * len(parts) > MAX_EXPANDED_TERMS:
-                return [expr]
-            products = [mul(p, q) for p in products for q in parts]
-        return [p for p in products if not _is_const(p, 0.0)]
-    if (
-        isinstance(expr, Pow)
-        and isinstance(expr.exponent, Const)
-        and expr.exponent.value in (2.0, 3.0)
-        and isinstance(expr.base, Add)
-    ):
-        return additive_terms(Mul((expr.base,) * int(expr.exponent.value)))
-    return [expr]
 
 
 def split_coefficient(term: Expr) -> tuple[float, list[Expr]]:
@@ -459,7 +360,7 @@ def _text(e: Expr) -> tuple[str, int]:
     if isinstance(e, Func):
         return f"{e.name}({to_text(e.arg)})", _PRECEDENCE["atom"]
     if isinstance(e, Pow):
-        if _is_const(e.exponent, -1.0):
+        if is_constant(e.exponent, -1.0):
             base, p = _text(e.base)
             return "1/" + (base if p >= _PRECEDENCE["pow"] else f"({base})"), _PRECEDENCE["mul"]
         base, p = _text(e.base)
@@ -471,7 +372,7 @@ def _text(e: Expr) -> tuple[str, int]:
         coefficient, factors = split_coefficient(e)
         numerator, denominator = [], []
         for f in _merged_powers(factors):
-            if isinstance(f, Pow) and _is_const(f.exponent, -1.0):
+            if isinstance(f, Pow) and is_constant(f.exponent, -1.0):
                 denominator.append(f.base)
             elif isinstance(f, Pow) and isinstance(f.exponent, Const) and f.exponent.value < 0:
                 denominator.append(Pow(f.base, Const(-f.exponent.value)))
@@ -555,3 +456,133 @@ def to_text(expr: Expr) -> str:
 def sum_text(terms: list[Expr]) -> str:
     """Terms joined with their signs: ``a - 2*b + c`` (``0`` for none)."""
     return to_text(add(*terms)) if terms else "0"
+
+
+# -- derivatives: partial (diff) and along the motion (dt) ---------------------------------
+
+
+def _derivative_of_function(name: str, arg: Expr) -> Expr:
+    if name == "sin":
+        return function("cos", arg)
+    if name == "cos":
+        return neg(function("sin", arg))
+    if name == "tan":
+        return add(Const(1.0), power(function("tan", arg), Const(2.0)))
+    if name == "exp":
+        return function("exp", arg)
+    if name == "log":
+        return power(arg, Const(-1.0))
+    if name == "sqrt":
+        return mul(Const(0.5), power(function("sqrt", arg), Const(-1.0)))
+    if name == "arctan":
+        return power(add(Const(1.0), power(arg, Const(2.0))), Const(-1.0))
+    if name == "sinh":
+        return function("cosh", arg)
+    if name == "cosh":
+        return function("sinh", arg)
+    if name == "tanh":
+        return add(Const(1.0), neg(power(function("tanh", arg), Const(2.0))))
+    raise ExpressionError(f"no derivative for {name}")  # pragma: no cover
+
+
+def diff(expr, symbol) -> Expr:
+    """The partial derivative of ``expr`` with respect to a symbol of wip_pin.equations (exact).
+
+    Args:
+        expr: An expression (or a number).
+        symbol: A symbol (``alpha``, or the user's alias of it).
+    """
+    expr = as_expr(expr)
+    if not isinstance(symbol, Sym):
+        raise ExpressionError(f"diff(expr, s): s must be a symbol of wip_pin.equations, not {symbol!r}")
+    return _diff(expr, symbol.canonical)
+
+
+def _diff(e: Expr, name: str) -> Expr:
+    if name not in free_symbols(e):
+        return Const(0.0)
+    if isinstance(e, Sym):
+        return Const(1.0)
+    if isinstance(e, Named):
+        return _diff(e.expr, name)
+    if isinstance(e, Add):
+        return add(*(_diff(a, name) for a in e.args))
+    if isinstance(e, Mul):
+        parts = []
+        for i, a in enumerate(e.args):
+            da = _diff(a, name)
+            if not (isinstance(da, Const) and da.value == 0.0):
+                parts.append(mul(*e.args[:i], da, *e.args[i + 1 :]))
+        return add(*parts)
+    if isinstance(e, Pow):
+        if name not in free_symbols(e.exponent):
+            exponent = e.exponent
+            return mul(exponent, power(e.base, add(exponent, Const(-1.0))), _diff(e.base, name))
+        # d(b^x) = b^x (x' log b + x b'/b)
+        log_base = function("log", e.base)
+        return mul(
+            e,
+            add(
+                mul(_diff(e.exponent, name), log_base), mul(e.exponent, _diff(e.base, name), power(e.base, Const(-1.0)))
+            ),
+        )
+    if isinstance(e, Func):
+        return mul(_derivative_of_function(e.name, e.arg), _diff(e.arg, name))
+    raise TypeError(f"unknown node {type(e).__name__}")  # pragma: no cover
+
+
+def dt(expr) -> Expr:
+    """The time derivative of ``expr`` along the motion: the chain rule through every symbol's rate.
+
+    Coordinates give their rates, rates their accelerations, the momenta
+    p1, p2 their rates, v its rate v_dot; parameters are constant. The
+    torques and the accelerations have no sampled rate.
+
+    Raises:
+        ExpressionError: When ``expr`` contains a torque or an acceleration.
+    """
+    expr = as_expr(expr)
+    return _dt(expr)
+
+
+def _dt(e: Expr) -> Expr:
+    if isinstance(e, Named):
+        inner = _dt(e.expr)
+        return Named(e.name + "_dot" if not e.name.endswith("_dot") else e.name[:-4] + "_ddot", inner)
+    parts = []
+    for name in sorted(free_symbols(e)):
+        if SYMBOLS[name].kind == "parameter":
+            continue
+        rate = RATE_OF.get(name)
+        if rate is None:
+            raise ExpressionError(
+                f"dt(): {name} has no sampled rate (torques and accelerations cannot be differentiated)"
+            )
+        partial = _diff(e, name)
+        if isinstance(partial, Const) and partial.value == 0.0:
+            continue
+        parts.append(mul(partial, _rate_symbol(e, name, rate)))
+    return add(*parts)
+
+
+def _rate_symbol(e: Expr, name: str, rate: str) -> Sym:
+    """The rate symbol of ``name``, named after the user's alias of ``name`` when ``e`` has one."""
+    display = None
+    stack = [e]
+    while stack and display is None:
+        node = stack.pop()
+        if isinstance(node, Sym) and node.canonical == name:
+            display = node.display
+        elif isinstance(node, (Add, Mul)):
+            stack.extend(node.args)
+        elif isinstance(node, Pow):
+            stack += [node.base, node.exponent]
+        elif isinstance(node, Func):
+            stack.append(node.arg)
+        elif isinstance(node, Named):
+            stack.append(node.expr)
+    if display is None or display == name:
+        return Sym(rate)
+    if display.endswith("_dot"):
+        return Sym(rate, display[:-4] + "_ddot")
+    return Sym(rate, display + "_dot")

@@ -23,7 +23,8 @@ from collections.abc import Iterator, Mapping
 import numpy as np
 
 from wip_pin.engine.coordinates import V_FORWARD
-from wip_pin.equations.expr import Expr, evaluate, free_symbols, to_text
+from wip_pin.equations.expr import Expr, free_symbols, to_text
+from wip_pin.equations.numeric import evaluate
 from wip_pin.equations.readings import EquationReading
 from wip_pin.equations.symbols import COORDINATES, RATES
 from wip_pin.paper.truth.context import Context
