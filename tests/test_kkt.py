@@ -64,3 +64,21 @@ def test_pinocchios_kkt_call_lives_in_one_module():
         str(path.relative_to(package)) for path in package.rglob("*.py") if "forwardDynamics" in path.read_text()
     )
     assert callers == ["engine/kkt.py"]
+
+
+@pytest.mark.parametrize("backend", ["pinocchio", "projection"])
+def test_the_bound_solve_is_the_constrained_accelerations(wip, rng, monkeypatch, backend):
+    """The solve bound to one model and data (the evaluator's) gives the projection's accelerations."""
+    if backend == "projection":
+        monkeypatch.setattr(kkt, "_KKT", None)
+    data = wip.model.createData()
+    solve = kkt.bind_constrained_accelerations(wip.model, data)
+    for _ in range(20):
+        q, v, tau = random_state(wip, rng)
+        A = compute_constraint_matrix(wip, q)
+        drift = compute_constraint_drift(wip, q, v)
+        generalized = wip.actuation_matrix() @ tau
+        pin.crba(wip.model, data, q)
+        pin.nonLinearEffects(wip.model, data, q, v)
+        projected = kkt.compute_projected_accelerations(wip.model, data, generalized, A, drift)
+        assert relative_difference(solve(generalized, A, drift), projected) < KKT_AGREEMENT

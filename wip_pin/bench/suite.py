@@ -143,7 +143,7 @@ def _format_value(value: float) -> str:
 def bench_reduced_dynamics(wip: WipModel, quick: bool = False) -> list[BenchRow]:
     """Reduced dynamics of one state against ``pin.aba`` on the same model, and the evaluator's Pinocchio floor."""
     from wip_pin.engine.constraints import compute_constraint_matrix
-    from wip_pin.engine.kkt import compute_constrained_accelerations
+    from wip_pin.engine.kkt import bind_constrained_accelerations
 
     model, data = wip.model, wip.model.createData()
     evaluator = wip.reduced_dynamics
@@ -154,13 +154,14 @@ def bench_reduced_dynamics(wip: WipModel, quick: bool = False) -> list[BenchRow]
     generalized = wip.generalized_torque(*BENCH_TAU)
     A = compute_constraint_matrix(wip, q)
     zero = np.zeros(A.shape[0])
+    solve = bind_constrained_accelerations(model, data)
     scalars = (BENCH_ALPHA, *BENCH_NU, *BENCH_TAU)
 
     def pinocchio_calls() -> np.ndarray:
         # the evaluator's own Pinocchio work: M and h, then the KKT solve that reads them
         pin.crba(model, data, q)
         pin.nonLinearEffects(model, data, q, v)
-        return compute_constrained_accelerations(model, data, generalized, A, zero)
+        return solve(generalized, A, zero)
 
     comparison = compare_interleaved(
         {

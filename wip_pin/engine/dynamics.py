@@ -37,7 +37,7 @@ from wip_pin.engine.constraints import (
     selection_matrix,
 )
 from wip_pin.engine.coordinates import Q_ALPHA
-from wip_pin.engine.kkt import compute_constrained_accelerations
+from wip_pin.engine.kkt import bind_constrained_accelerations, compute_constrained_accelerations
 from wip_pin.exceptions import ConstraintError, StateError
 
 if TYPE_CHECKING:  # the model is an argument only: no import of the layer that builds it
@@ -294,23 +294,20 @@ class ReducedDynamics:
         self.S = compute_distribution_basis(wip, q0, "body")
         # nu = E v with E a selection matrix: the indices it picks
         E = selection_matrix(wip, "body")
-        self._nu_index = np.array([int(np.flatnonzero(row)[0]) for row in E])
-        # buffers of the evaluation, private to this evaluator (Pinocchio copies its inputs'
-        # values); those written float by float are numpy views of array.array buffers
-        self._q_values = array.array("d", q0.tolist())
-        self._q = np.frombuffer(self._q_values)
-        self._nu_values = array.array("d", bytes(8 * 3))
-        self._nu = np.frombuffer(self._nu_values)
-        self._velocity = np.zeros(wip.model.nv)
-        self._S_dot = self.S.dot
+        self._nu_index = tuple(int(np.flatnonzero(row)[0]) for row in E)
         lo, hi = wip.clear_tilt_range()
         self._clear_tilt = (lo + CLEAR_TILT_MARGIN, hi - CLEAR_TILT_MARGIN)
         self.accelerations = self._bind_accelerations()
-        self.body_accelerations = self._bind_body_accelerations()
 
     def _bind_accelerations(self) -> Callable[[np.ndarray, np.ndarray, Sequence[float] | np.ndarray], np.ndarray]:
-        """The evaluators as closures over their constants and buffers (local names: no attribute look-ups)."""
-        model, data, S_dot, A, nu_index = self.model, self.data, self.S.dot, self.A, self._nu_index
+        """The evaluators as closures over their constants and buffers (local names: no attribute look-ups).
+
+        The buffers are private to this evaluator (Pinocchio copies its inputs' values); those
+        written float by float are numpy views of ``array.array`` buffers.
+        """
+        model, data, S_dot, A = self.model, self.data, self.S.dot, self.A
+        pitch, forward, yaw = self._nu_index
+        nu_index = np.array(self._nu_index)
         velocity = np.zeros(model.nv)
         torque_values = array.array("d", bytes(8 * model.nv))
         generalized_torque = np.frombuffer(torque_values)  # B tau: the motors act on the wheel joints only
@@ -319,17 +316,18 @@ class ReducedDynamics:
             raise ConstraintError(f"the wheel joints are not adjacent in v (slots {left}, {right})")
         wheel_torques = generalized_torque[left :: right - left][:2]  # a view, written in place
         zero_drift = np.zeros(A.shape[0])
-        crba, nonlinear_effects, solve = pin.crba, pin.nonLinearEffects, compute_constrained_accelerations
+        crba, nonlinear_effects = pin.crba, pin.nonLinearEffects
+        solve = bind_constrained_accelerations(model, data)
 
-        # the same three steps in both closures, written out: a shared inner function would add a
-        # Python call to every evaluation
+        # the same three steps (crba, nonLinearEffects, the KKT solve from data) in each closure,
+        # written out: a shared inner function would add a Python call to every evaluation
         def accelerations(q: np.ndarray, nu: np.ndarray, tau: Sequence[float] | np.ndarray) -> np.ndarray:
             """nu_dot (3,) at configuration q, reduced velocity nu (3,), torques tau (2,)."""
             wheel_torques[...] = tau
             S_dot(nu, out=velocity)
             crba(model, data, q)
             nonlinear_effects(model, data, q, velocity)
-            return solve(model, data, generalized_torque, A, zero_drift)[nu_index]
+            return solve(generalized_torque, A, zero_drift)[nu_index]
 
         def velocity_accelerations(q: np.ndarray, v: np.ndarray, tau_left: float, tau_right: float) -> list[float]:
             """[alpha_ddot, v_dot, theta_ddot] at q and a velocity v = S nu (nv,) in D, torques as floats."""
@@ -337,58 +335,15 @@ class ReducedDynamics:
             torque_values[right] = tau_right
             crba(model, data, q)
             nonlinear_effects(model, data, q, v)
-            return solve(model, data, generalized_torque, A, zero_drift)[nu_index].tolist()
+            a = solve(generalized_torque, A, zero_drift).tolist()
+            return [a[pitch], a[forward], a[yaw]]
 
-        self.velocity_accelerations = velocity_accelerations
-        return accelerations
-
-    #: velocity_accelerations(q, v, tau_left, tau_right) -> [alpha_ddot, v_dot, theta_ddot]: the
-    #: evaluator given the Pinocchio velocity v = S nu (nv,) instead of nu, torques as floats [N m]
-    #: (a caller that has v already, as the simulator does, saves computing it twice). No
-    #: validation; v must lie in D.
-    velocity_accelerations: Callable[[np.ndarray, np.ndarray, float, float], list[float]]
-
-    def float_accelerations(
-        self,
-        q: np.ndarray,
-        alpha_dot: float,
-        forward_velocity: float,
-        yaw_rate: float,
-        tau_left: float,
-        tau_right: float,
-    ) -> list[float]:
-        """:attr:`accelerations` with nu and tau as Python floats: [alpha_ddot, v_dot, theta_ddot], unvalidated."""
-        nu = self._nu_values
-        nu[0] = alpha_dot
-        nu[1] = forward_velocity
-        nu[2] = yaw_rate
-        v = self._velocity
-        self._S_dot(self._nu, out=v)
-        return self.velocity_accelerations(q, v, tau_left, tau_right)
-
-    #: body_accelerations(alpha, alpha_dot, v, theta_dot, tau_left, tau_right) -> (alpha_ddot,
-    #: v_dot, theta_ddot) at the origin, heading 0, wheels 0, validated: the checks of
-    #: :meth:`WipModel.check_state` (real, finite numbers; a tilt at which the body clears the
-    #: ground), with a fast path for the common case: six Python floats with a finite sum and a
-    #: pitch inside :meth:`WipModel.clear_tilt_range`; anything else goes through ``check_state``
-    #: itself. Raises :class:`StateError` on a non-finite or non-numeric input, a tilt that puts
-    #: the body through the ground, or inputs so large the dynamics overflow.
-    body_accelerations: Callable[[float, float, float, float, float, float], tuple[float, float, float]]
-
-    def _bind_body_accelerations(
-        self,
-    ) -> Callable[[float, float, float, float, float, float], tuple[float, float, float]]:
-        """:attr:`body_accelerations` as a closure over the evaluator's buffers (local names)."""
         lo, hi = self._clear_tilt
-        check_state, velocity_accelerations = self.wip.check_state, self.velocity_accelerations
-        q_values, q, nu_values, nu, v, S_dot = (
-            self._q_values,
-            self._q,
-            self._nu_values,
-            self._nu,
-            self._velocity,
-            self._S_dot,
-        )
+        check_state = self.wip.check_state
+        q_values = array.array("d", self.wip.configuration().tolist())
+        q_body = np.frombuffer(q_values)  # the origin, heading 0, wheels 0: only the pitch is written
+        nu_values = array.array("d", bytes(8 * 3))
+        nu_body = np.frombuffer(nu_values)
         isfinite = math.isfinite
 
         def body_accelerations(
@@ -420,16 +375,38 @@ class ReducedDynamics:
                     tau_right=tau_right,
                 )
             q_values[Q_ALPHA] = alpha
-            nu_values[0] = alpha_dot  # float_accelerations, written out (one call less per evaluation)
+            nu_values[0] = alpha_dot
             nu_values[1] = forward_velocity
             nu_values[2] = yaw_rate
-            S_dot(nu, out=v)
-            alpha_ddot, v_dot, theta_ddot = velocity_accelerations(q, v, tau_left, tau_right)
+            S_dot(nu_body, out=velocity)
+            torque_values[left] = tau_left
+            torque_values[right] = tau_right
+            crba(model, data, q_body)
+            nonlinear_effects(model, data, q_body, velocity)
+            a = solve(generalized_torque, A, zero_drift).tolist()
+            alpha_ddot, v_dot, theta_ddot = a[pitch], a[forward], a[yaw]
             if not isfinite(alpha_ddot + v_dot + theta_ddot):  # finite inputs so large the dynamics overflow
                 raise _overflow_error(alpha_dot, forward_velocity, yaw_rate, tau_left, tau_right)
             return (alpha_ddot, v_dot, theta_ddot)
 
-        return body_accelerations
+        self.velocity_accelerations = velocity_accelerations
+        self.body_accelerations = body_accelerations
+        return accelerations
+
+    #: velocity_accelerations(q, v, tau_left, tau_right) -> [alpha_ddot, v_dot, theta_ddot]: the
+    #: evaluator given the Pinocchio velocity v = S nu (nv,) instead of nu, torques as floats [N m]
+    #: (a caller that has v already, as the simulator does, saves computing it twice). No
+    #: validation; v must lie in D.
+    velocity_accelerations: Callable[[np.ndarray, np.ndarray, float, float], list[float]]
+
+    #: body_accelerations(alpha, alpha_dot, v, theta_dot, tau_left, tau_right) -> (alpha_ddot,
+    #: v_dot, theta_ddot) at the origin, heading 0, wheels 0, validated: the checks of
+    #: :meth:`WipModel.check_state` (real, finite numbers; a tilt at which the body clears the
+    #: ground), with a fast path for the common case: six Python floats with a finite sum and a
+    #: pitch inside :meth:`WipModel.clear_tilt_range`; anything else goes through ``check_state``
+    #: itself. Raises :class:`StateError` on a non-finite or non-numeric input, a tilt that puts
+    #: the body through the ground, or inputs so large the dynamics overflow.
+    body_accelerations: Callable[[float, float, float, float, float, float], tuple[float, float, float]]
 
     def configuration_at_pitch(self, alpha: float) -> np.ndarray:
         """A configuration at the origin, heading 0, wheels 0, pitch alpha (a fresh array)."""

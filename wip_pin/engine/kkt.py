@@ -24,6 +24,7 @@ rank, and a damping biases the accelerations (1e-10 gives about 1e-8).
 
 from __future__ import annotations
 
+import functools
 from collections.abc import Callable
 
 import numpy as np
@@ -104,8 +105,22 @@ def compute_constrained_accelerations(
     return _KKT(model, data, tau, J, gamma, 0.0)
 
 
+def bind_constrained_accelerations(model: pin.Model, data: pin.Data) -> Callable[..., np.ndarray]:
+    """:func:`compute_constrained_accelerations` with ``model`` and ``data`` bound: ``solve(tau, J, gamma) -> a``.
+
+    For loops that solve on one model and data many times: the bound call is
+    Pinocchio's own (``functools.partial``, no Python frame between the caller
+    and Pinocchio; its damping defaults to 0), or the projection when this pin
+    has no usable KKT call. Which one is chosen when this is called.
+    """
+    if _KKT is None:
+        return functools.partial(compute_projected_accelerations, model, data)
+    return functools.partial(_KKT, model, data)
+
+
 __all__ = [
     "KKT_BACKEND",
+    "bind_constrained_accelerations",
     "compute_constrained_accelerations",
     "compute_projected_accelerations",
 ]

@@ -467,8 +467,12 @@ class WipModel:
             StateError: On a non-finite input or a tilt that puts the body
                 through the ground.
         """
-        evaluator = self.reduced_dynamics
-        return evaluator.body_accelerations(alpha, alpha_dot, forward_velocity, yaw_rate, tau_left, tau_right)
+        evaluator = self.reduced_dynamics.body_accelerations
+        # From now on this instance's reduced_accelerations is the evaluator itself (the instance
+        # attribute shadows this method): a call then costs no Python frame of its own, which is
+        # a tenth of the whole evaluation. Same arguments, same checks, same results.
+        self.__dict__["reduced_accelerations"] = evaluator
+        return evaluator(alpha, alpha_dot, forward_velocity, yaw_rate, tau_left, tau_right)
 
 
 def load_wip(
