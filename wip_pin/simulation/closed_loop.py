@@ -17,7 +17,7 @@ Values are lists of Python floats (see :mod:`wip_pin.simulation.system`).
 from __future__ import annotations
 
 import math
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 
 from wip_pin.engine.model import WipModel
 from wip_pin.exceptions import SimulationError
@@ -32,6 +32,9 @@ QUADRATURE_STATES = 3
 class ClosedLoop:
     """dy/dt of ``system`` under ``controller`` with the quadratures (see the module docstring).
 
+    Calling the object evaluates the field; :attr:`field` is the same function without the
+    object around it (the integrators take it: it runs 40,000 times in a 10 s run at 1 kHz).
+
     Args:
         wip: The robot (the true plant: its momenta and motor power).
         system: The right-hand side.
@@ -39,22 +42,20 @@ class ClosedLoop:
 
     Attributes:
         size: Length of the system's state (y has ``size + 3`` entries).
-        evaluations: Number of evaluations so far.
+        field: f(t, state) -> dy/dt, see :meth:`__call__`.
     """
 
     def __init__(self, wip: WipModel, system: ReducedSystem, controller: Controller):
         self.system = system
         self.controller = controller
         self.size = len(system.state_names)
-        self.evaluations = 0
-        motion = PinocchioMotion(wip)
-        # bound once: the field runs 40,000 times in a 10 s run at 1 kHz
-        self._torque = controller.torque
-        self._body_state = system.body_state
-        self._derivative = system.derivative
-        self._momentum_rates = MomentumEvaluator(wip).float_rates
-        self._motion, self._q, self._v, self._v_values = motion, motion.q, motion.v, motion.v_values
-        self._wheel_v = tuple(int(i) for i in wip.layout.wheel_v)
+        self._count = [0]
+        self.field = self._bind_field(wip)
+
+    @property
+    def evaluations(self) -> int:
+        """Number of evaluations so far."""
+        return self._count[0]
 
     def __call__(self, t: float, state: Sequence[float]) -> list[float]:
         """dy/dt (size + 3 floats) at time t [s] and the system's state (size floats).
@@ -65,21 +66,35 @@ class ClosedLoop:
         Raises:
             SimulationError: When the derivative is not finite.
         """
-        self.evaluations += 1
-        tau_left, tau_right = self._torque(t, *self._body_state(state))
-        out = self._derivative(state, tau_left, tau_right, self._motion)
-        p1_dot, p2_dot = self._momentum_rates(self._q, self._v, tau_left, tau_right)
-        v = self._v_values
-        left, right = self._wheel_v
-        out.append(tau_left * v[left] + tau_right * v[right])  # compute_motor_power
-        out.append(p1_dot)
-        out.append(p2_dot)
-        if not math.isfinite(sum(out)):
-            raise SimulationError(
-                f"the dynamics became non-finite at t = {t:.6g} s (the integration blew up; "
-                "try a smaller dt or tighter tolerances)"
-            )
-        return out
+        return self.field(t, state)
+
+    def _bind_field(self, wip: WipModel) -> Callable[[float, Sequence[float]], list[float]]:
+        """The field as a closure over its parts (local names, no attribute look-ups per call)."""
+        count = self._count
+        torque = self.controller.torque
+        body_state = self.system.body_state
+        derivative = self.system.derivative
+        momentum_rates = MomentumEvaluator(wip).float_rates
+        motion = PinocchioMotion(wip)
+        q, v, v_values = motion.q, motion.v, motion.v_values
+        left, right = (int(i) for i in wip.layout.wheel_v)
+        isfinite = math.isfinite
+
+        def field(t: float, state: Sequence[float]) -> list[float]:
+            """dy/dt at time t [s] and the system's state."""
+            count[0] += 1
+            tau_left, tau_right = torque(t, *body_state(state))
+            out = derivative(state, tau_left, tau_right, motion)
+            p1_dot, p2_dot = momentum_rates(q, v, tau_left, tau_right)
+            out += (tau_left * v_values[left] + tau_right * v_values[right], p1_dot, p2_dot)  # compute_motor_power
+            if not isfinite(sum(out)):
+                raise SimulationError(
+                    f"the dynamics became non-finite at t = {t:.6g} s (the integration blew up; "
+                    "try a smaller dt or tighter tolerances)"
+                )
+            return out
+
+        return field
 
 
 __all__ = ["QUADRATURE_STATES", "ClosedLoop"]

@@ -152,6 +152,10 @@ class SpeedProfile:
         object.__setattr__(self, "_t", np.asarray(self.times, dtype=float))
         object.__setattr__(self, "_v", np.asarray(self.forward_velocity, dtype=float))
         object.__setattr__(self, "_w", np.asarray(self.yaw_rate, dtype=float))
+        # the knots as Python floats, for :meth:`at` (the fields keep the values as given)
+        object.__setattr__(self, "_knots", tuple(float(x) for x in self.times))
+        object.__setattr__(self, "_speeds", tuple(float(x) for x in self.forward_velocity))
+        object.__setattr__(self, "_yaw_rates", tuple(float(x) for x in self.yaw_rate))
 
     @classmethod
     def constant(cls, forward_velocity: float = 0.0, yaw_rate: float = 0.0) -> SpeedProfile:
@@ -166,19 +170,21 @@ class SpeedProfile:
         f[j]) / (t[j+1] - t[j]) times (t - t[j]) plus f[j]) on Python floats,
         as the controller is evaluated at every integrator stage.
         """
-        times = self.times
-        if t <= times[0] or len(times) == 1:
-            return (float(self.forward_velocity[0]), float(self.yaw_rate[0]))
+        times: tuple[float, ...] = self._knots  # type: ignore[attr-defined]
+        v: tuple[float, ...] = self._speeds  # type: ignore[attr-defined]
+        w: tuple[float, ...] = self._yaw_rates  # type: ignore[attr-defined]
         if t >= times[-1]:
-            return (float(self.forward_velocity[-1]), float(self.yaw_rate[-1]))
-        if t != t:  # NaN, as np.interp
-            return (math.nan, math.nan)
+            return (v[-1], w[-1])
+        if t <= times[0]:
+            return (v[0], w[0])
+        if t != t:  # NaN, as np.interp (a single knot holds for every t)
+            return (math.nan, math.nan) if len(times) > 1 else (v[0], w[0])
         j = bisect.bisect_right(times, t) - 1
-        t0, span = times[j], times[j + 1] - times[j]
-        v, w = self.forward_velocity, self.yaw_rate
+        t0 = times[j]
+        span = times[j + 1] - t0
         return (
-            float((v[j + 1] - v[j]) / span * (t - t0) + v[j]),
-            float((w[j + 1] - w[j]) / span * (t - t0) + w[j]),
+            (v[j + 1] - v[j]) / span * (t - t0) + v[j],
+            (w[j + 1] - w[j]) / span * (t - t0) + w[j],
         )
 
     def sample(self, times: np.ndarray) -> np.ndarray:
@@ -374,18 +380,29 @@ class LqrController:
         self.linear_model = linear_model
         self.model_source = model_source
         self._k = [float(x) for x in gains.ravel()]
+        self._reference_at = self.reference.at
 
     def torque(
         self, t: float, alpha: float, alpha_dot: float, forward_velocity: float, yaw_rate: float
     ) -> tuple[float, float]:
-        """-K (x - x_ref(t)), each motor clipped to +-torque_limit [N m]."""
-        v_ref, w_ref = self.reference.at(t)
+        """-K (x - x_ref(t)), each motor clipped to +-torque_limit [N m] (a NaN stays NaN)."""
+        v_ref, w_ref = self._reference_at(t)
         k0, k1, k2, k3, k4, k5, k6, k7 = self._k
-        e2, e3 = forward_velocity - v_ref, yaw_rate - w_ref
+        e2 = forward_velocity - v_ref
+        e3 = yaw_rate - w_ref
         left = -(k0 * alpha + k1 * alpha_dot + k2 * e2 + k3 * e3)
         right = -(k4 * alpha + k5 * alpha_dot + k6 * e2 + k7 * e3)
         limit = self.torque_limit
-        return (min(max(left, -limit), limit), min(max(right, -limit), limit))
+        # comparisons, not min/max: the builtins cost more than the law itself
+        if left > limit:
+            left = limit
+        elif left < -limit:
+            left = -limit
+        if right > limit:
+            right = limit
+        elif right < -limit:
+            right = -limit
+        return (left, right)
 
     def closed_loop_poles(self) -> np.ndarray:
         """Eigenvalues of A - B K of the design model [1/s] (empty without one)."""

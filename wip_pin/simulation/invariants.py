@@ -28,6 +28,7 @@ mode) then adds to the integrator's; ``quadrature`` says which was used.
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import asdict, dataclass
 from typing import Any
 
@@ -80,6 +81,7 @@ class MomentumEvaluator:
         #: potential is invariant under the symmetry group, as it is when the
         #: wheels' centres of mass lie on their axes, and the rates omit it.
         self.gravity_pairing_vanishes = self._gravity_pairing_vanishes(wip, samples, seed)
+        self.float_rates = self._bind_float_rates()
 
     def _gravity_pairing_vanishes(self, wip: WipModel, samples: int, seed: int) -> bool:
         rng = np.random.default_rng(seed)
@@ -96,19 +98,27 @@ class MomentumEvaluator:
         """(p1, p2) [kg m^2/s]."""
         return self.G_T @ (pin.crba(self.model, self.data, q) @ v)
 
-    def float_rates(self, q: np.ndarray, v: np.ndarray, tau_left: float, tau_right: float) -> tuple[float, float]:
-        """(p1_dot, p2_dot) [kg m^2/s^2] along the constrained motion through (q, v) at torques [N m].
+    #: float_rates(q, v, tau_left, tau_right) -> (p1_dot, p2_dot) [kg m^2/s^2] along the
+    #: constrained motion through (q, v) at torques [N m]: p_dot = G^T (C^T v - g + B tau) with
+    #: Pinocchio's Coriolis matrix C (see :func:`wip_pin.engine.dynamics.compute_momentum_rates`).
+    float_rates: Callable[[np.ndarray, np.ndarray, float, float], tuple[float, float]]
 
-        p_dot = G^T (C^T v - g + B tau) with Pinocchio's Coriolis matrix C
-        (see :func:`wip_pin.engine.dynamics.compute_momentum_rates`).
-        """
-        model, data = self.model, self.data
-        force = np.dot(v, pin.computeCoriolisMatrix(model, data, q, v))  # C^T v
-        if not self.gravity_pairing_vanishes:
-            force -= pin.computeGeneralizedGravity(model, data, q)
-        p1_dot, p2_dot = np.dot(self.G_T, force).tolist()
+    def _bind_float_rates(self) -> Callable[[np.ndarray, np.ndarray, float, float], tuple[float, float]]:
+        """:attr:`float_rates` as a closure over the evaluator's constants (local names, array methods)."""
+        model, data, pair = self.model, self.data, self.G_T.dot
+        coriolis, gravity = pin.computeCoriolisMatrix, pin.computeGeneralizedGravity
         (b11, b12), (b21, b22) = self._G_T_B
-        return (p1_dot + (b11 * tau_left + b12 * tau_right), p2_dot + (b21 * tau_left + b22 * tau_right))
+        with_gravity = not self.gravity_pairing_vanishes
+
+        def float_rates(q: np.ndarray, v: np.ndarray, tau_left: float, tau_right: float) -> tuple[float, float]:
+            """(p1_dot, p2_dot) [kg m^2/s^2] at (q, v) and torques [N m]."""
+            force = v.dot(coriolis(model, data, q, v))  # C^T v
+            if with_gravity:
+                force -= gravity(model, data, q)
+            p1_dot, p2_dot = pair(force).tolist()
+            return (p1_dot + (b11 * tau_left + b12 * tau_right), p2_dot + (b21 * tau_left + b22 * tau_right))
+
+        return float_rates
 
     def rates(self, q: np.ndarray, v: np.ndarray, tau: np.ndarray) -> np.ndarray:
         """:meth:`float_rates` with tau (2,) [N m], as an array (2,)."""

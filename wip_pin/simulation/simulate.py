@@ -144,10 +144,10 @@ def simulate(
     grid = build_time_grid(options.duration, options.dt)
     started = time.perf_counter()
     if options.integrator == "rk4":
-        times, ys, contact = integrate_rk4(closed_loop, ground, y0, grid, size, progress)
+        times, ys, contact = integrate_rk4(closed_loop.field, ground, y0, grid, size, progress)
     else:
         times, ys, contact = integrate_adaptive(
-            closed_loop, ground, y0, grid, size, options.rtol, options.atol, progress
+            closed_loop.field, ground, y0, grid, size, options.rtol, options.atol, progress
         )
     states = ys[:, :size]
     quadratures = RunQuadratures(ys[:, size].copy(), ys[:, size + 1 :].copy())

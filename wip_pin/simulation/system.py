@@ -26,7 +26,7 @@ from __future__ import annotations
 import array
 import dataclasses
 import math
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from typing import Protocol
 
@@ -92,58 +92,65 @@ class PinocchioMotion:
 
     def __init__(self, wip: WipModel):
         self.layout = wip.layout
-        self._q_values = array.array("d", wip.configuration().tolist())
+        q_values = array.array("d", wip.configuration().tolist())
         #: Velocity S nu (nv,) of the last state written [m/s, rad/s], items as Python floats.
         self.v_values = array.array("d", bytes(8 * wip.model.nv))
         #: Configuration (nq,) of the last state written.
-        self.q = np.frombuffer(self._q_values)
+        self.q = np.frombuffer(q_values)
         #: :attr:`v_values` as a numpy array (the same memory).
         self.v = np.frombuffer(self.v_values)
-        self._wheels = tuple(zip(wip.layout.wheel_q, wip.layout.wheel_nq, strict=True))
-        self._nu_values = array.array("d", bytes(8 * 3))
-        self._nu = np.frombuffer(self._nu_values)
-        self._S_dot = wip.reduced_dynamics.S.dot
+        self.write = self._bind_write(wip, q_values)
 
-    def write(
-        self,
-        x: float,
-        y: float,
-        theta: float,
-        alpha: float,
-        phi_left: float,
-        phi_right: float,
-        alpha_dot: float,
-        forward_velocity: float,
-        yaw_rate: float,
-    ) -> tuple[float, float, list[float]]:
-        """Write q and v for these coordinates [m, rad] and body velocities [rad/s, m/s, rad/s].
+    #: write(x, y, theta, alpha, phi_left, phi_right, alpha_dot, forward_velocity, yaw_rate) ->
+    #: (cos theta, sin theta, v as a list of floats): writes q and v for these coordinates [m, rad]
+    #: and body velocities [rad/s, m/s, rad/s].
+    write: Callable[[float, float, float, float, float, float, float, float, float], tuple[float, float, list[float]]]
 
-        Returns:
-            (cos theta, sin theta, v as a list of floats).
-        """
-        values = self._q_values
-        values[0] = x
-        values[1] = y
-        values[2] = c = math.cos(theta)
-        values[3] = s = math.sin(theta)
-        values[4] = alpha
-        (left, left_size), (right, right_size) = self._wheels
-        if left_size == 2:
-            values[left] = math.cos(phi_left)
-            values[left + 1] = math.sin(phi_left)
-        else:
-            values[left] = phi_left
-        if right_size == 2:
-            values[right] = math.cos(phi_right)
-            values[right + 1] = math.sin(phi_right)
-        else:
-            values[right] = phi_right
-        nu = self._nu_values
-        nu[0] = alpha_dot
-        nu[1] = forward_velocity
-        nu[2] = yaw_rate
-        self._S_dot(self._nu, out=self.v)  # the evaluator's v = S nu, to the last bit
-        return c, s, self.v_values.tolist()
+    def _bind_write(
+        self, wip: WipModel, q_values: array.array
+    ) -> Callable[[float, float, float, float, float, float, float, float, float], tuple[float, float, list[float]]]:
+        """:attr:`write` as a closure over the buffers (local names: it runs at every field evaluation)."""
+        (left, left_size), (right, right_size) = zip(wip.layout.wheel_q, wip.layout.wheel_nq, strict=True)
+        left_angle, right_angle = left_size == 1, right_size == 1  # else (cos, sin)
+        nu_values = array.array("d", bytes(8 * 3))
+        nu = np.frombuffer(nu_values)
+        S_dot, v, v_values = wip.reduced_dynamics.S.dot, self.v, self.v_values
+        cos, sin = math.cos, math.sin
+
+        def write(
+            x: float,
+            y: float,
+            theta: float,
+            alpha: float,
+            phi_left: float,
+            phi_right: float,
+            alpha_dot: float,
+            forward_velocity: float,
+            yaw_rate: float,
+        ) -> tuple[float, float, list[float]]:
+            """Write q and v of this state; (cos theta, sin theta, v as a list of floats)."""
+            q_values[0] = x
+            q_values[1] = y
+            q_values[2] = c = cos(theta)
+            q_values[3] = s = sin(theta)
+            q_values[4] = alpha
+            if left_angle:
+                q_values[left] = phi_left
+            else:
+                q_values[left] = cos(phi_left)
+                q_values[left + 1] = sin(phi_left)
+            if right_angle:
+                q_values[right] = phi_right
+            else:
+                q_values[right] = cos(phi_right)
+                q_values[right + 1] = sin(phi_right)
+            nu_values[0] = alpha_dot
+            nu_values[1] = forward_velocity
+            nu_values[2] = yaw_rate
+            S_dot(nu, out=v)  # the evaluator's v = S nu, to the last bit
+            return c, s, v_values.tolist()
+
+        return write
 
 
 class ReducedSystem(Protocol):
@@ -195,6 +202,7 @@ class PinocchioReducedSystem:
     def __init__(self, wip: WipModel):
         self.wip = wip
         self.dynamics: ReducedDynamics = wip.reduced_dynamics
+        self._accelerations = self.dynamics.velocity_accelerations
         self._wheel_v = tuple(int(i) for i in wip.layout.wheel_v)
 
     def initial_state(self, initial: InitialState) -> list[float]:
@@ -211,8 +219,9 @@ class PinocchioReducedSystem:
         """(reconstruction, nu_dot): see the module docstring."""
         x, y, theta, alpha, phi_left, phi_right, alpha_dot, forward_velocity, yaw_rate = state
         c, s, v = motion.write(x, y, theta, alpha, phi_left, phi_right, alpha_dot, forward_velocity, yaw_rate)
-        alpha_ddot, v_dot, theta_ddot = self.dynamics.velocity_accelerations(motion.q, motion.v, tau_left, tau_right)
-        forward, lateral = v[V_FORWARD], v[V_LATERAL]
+        alpha_ddot, v_dot, theta_ddot = self._accelerations(motion.q, motion.v, tau_left, tau_right)
+        forward = v[V_FORWARD]
+        lateral = v[V_LATERAL]
         left, right = self._wheel_v
         return [
             c * forward - s * lateral,
