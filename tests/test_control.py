@@ -254,3 +254,13 @@ def test_lqr_controller_validates_its_inputs():
         LqrController(np.zeros((2, 4)), 0.0)
     with pytest.raises(wip_pin.StateError, match="weights.alpha"):
         LqrWeights(alpha=-1.0).matrices(1.0)
+
+
+def test_speed_profile_at_is_np_interp_bit_for_bit():
+    """The controller's reference on floats against np.interp: knots, between them, before and after."""
+    profile = SpeedProfile((0.0, 0.3, 1.7, 2.0, 5.5), (0.0, 0.7, 0.7, -0.2, 1.3), (0.1, -0.4, 0.9, 0.9, 0.0))
+    times = np.concatenate([np.linspace(-1.0, 7.0, 4001), profile.times, np.random.default_rng(3).uniform(0, 6, 2000)])
+    expected = profile.sample(times)
+    assert np.array_equal(np.array([profile.at(t) for t in times.tolist()]), expected)
+    constant = SpeedProfile.constant(0.4, -0.1)
+    assert constant.at(-1.0) == constant.at(0.0) == constant.at(1e9) == (0.4, -0.1)

@@ -445,3 +445,36 @@ def test_any_controller_with_the_protocol_runs_and_its_torques_are_stored(wip):
     for k in (0, len(run) // 2, len(run) - 1):
         expected = controller.torque(run.time[k], run.q_paper[k, 3], *run.nu[k])
         assert np.array_equal(run.tau[k], expected)
+
+
+#: The simulator's RK4 run against the plain reference (numpy RK4 on the
+#: projection) over REFERENCE_STEPS steps of a saturating closed loop,
+#: relative per state component over the run [-]: KKT solve and projection
+#: agree to ~1e-15 per evaluation and the stable closed loop does not grow
+#: the difference (measured 1e-15 on both robots).
+REFERENCE_AGREEMENT = 1e-12
+REFERENCE_STEPS = 300
+REFERENCE_DT = 1e-3  # [s]
+
+
+def test_rk4_run_agrees_with_a_plain_numpy_rk4_on_the_projection(wip):
+    """The float field and its RK4 (the only ones) against tests/helpers/reference_rk4.py, step by step."""
+    from helpers.reference_rk4 import reference_rk4
+
+    from wip_pin.simulation.integrators import Ground, integrate_rk4
+
+    limit = compute_torque_limit(wip)
+    controller = design_lqr(wip, limit, SpeedProfile((0.0, 0.2), (0.0, 0.5), (0.0, 0.4)))
+    initial = InitialState(x=0.3, y=-0.2, theta=0.7, alpha=0.3, phi_left=0.4, phi_right=-1.1, yaw_rate=0.2)
+    system = PinocchioReducedSystem(wip)
+    y0 = [*system.initial_state(initial), 0.0, 0.0, 0.0]
+    field = ClosedLoop(wip, system, controller)
+    grid = REFERENCE_DT * np.arange(REFERENCE_STEPS + 1)
+    never = Ground(lambda y: 1.0, 3, (-math.pi, math.pi))
+    times, ys, contact = integrate_rk4(field.field, never, y0, grid, len(STATE_NAMES))
+    assert contact is None and field.evaluations == 4 * REFERENCE_STEPS
+    expected = reference_rk4(wip, controller, np.array(y0), REFERENCE_DT, REFERENCE_STEPS)
+    taus = np.array([controller.torque(t, y[3], *y[6:9]) for t, y in zip(times, ys, strict=True)])
+    assert np.max(np.abs(taus)) == pytest.approx(limit, rel=ROUNDING)  # the run saturates: the clipping is exercised
+    scale = np.maximum(np.max(np.abs(expected), axis=0), 1e-300)
+    assert np.max(np.abs(ys - expected) / scale) < REFERENCE_AGREEMENT

@@ -276,8 +276,14 @@ def bench_simulation(wip: WipModel, quick: bool = False) -> list[BenchRow]:
     options = SimulationOptions(duration=duration, dt=SIMULATION_DT, integrator="rk4")
     case2 = CorrectedCase2System(wip)
     simulate(wip, initial, SimulationOptions(duration=0.05, dt=SIMULATION_DT), controller)  # warm caches
-    ours, floor, integration = [], [], []
+    model, data = wip.model, wip.model.createData()
+    q = wip.configuration(alpha=BENCH_ALPHA)
+    v = wip.reduced_dynamics.S @ np.array(BENCH_NU)
+    generalized = wip.generalized_torque(*BENCH_TAU)
+    ours, floor, integration, aba_times = [], [], [], []
     for _ in range(rounds):
+        # pin.aba around each run, so that the cost of one field evaluation reads in its units
+        aba_times.append(time_batch(lambda: pin.aba(model, data, q, v, generalized), 2000))
         start = time.perf_counter()
         trajectory = simulate(wip, initial, options, controller)
         ours.append(time.perf_counter() - start)
@@ -285,7 +291,9 @@ def bench_simulation(wip: WipModel, quick: bool = False) -> list[BenchRow]:
         start = time.perf_counter()
         simulate(wip, initial, options, controller, system=case2)
         floor.append(time.perf_counter() - start)
+        aba_times.append(time_batch(lambda: pin.aba(model, data, q, v, generalized), 2000))
     wall = float(np.median(ours))
+    aba = float(np.median(aba_times))
     ratio = float(np.median([a / b for a, b in zip(ours, floor, strict=True)]))
     samples = len(trajectory)
     # the right-hand sides alone, one call each
@@ -311,7 +319,9 @@ def bench_simulation(wip: WipModel, quick: bool = False) -> list[BenchRow]:
             f"<= {SIMULATION_TIME_TARGET:g}",
             _verdict(wall <= SIMULATION_TIME_TARGET, quick),
             f"{real_time:.1f}x real time; integration {float(np.median(integration)):.3f} s for {evaluations} RHS "
-            f"calls ({float(np.median(integration)) / evaluations * 1e6:.1f} us each), {samples} samples",
+            f"calls ({float(np.median(integration)) / evaluations * 1e6:.1f} us each = "
+            f"{float(np.median(integration)) / evaluations / aba:.1f} pin.aba of {_us(aba)}), {samples} samples, "
+            f"samples and invariants {wall - float(np.median(integration)):.3f} s",
         ),
         BenchRow(
             "simulation: same run / same run on the corrected Case II system",
