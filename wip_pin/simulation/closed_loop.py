@@ -83,7 +83,8 @@ class ClosedLoop:
         def field(t: float, state: Sequence[float]) -> list[float]:
             """dy/dt at time t [s] and the system's state."""
             count[0] += 1
-            tau_left, tau_right = torque(t, *body_state(state))
+            alpha, alpha_dot, forward_velocity, yaw_rate = body_state(state)
+            tau_left, tau_right = torque(t, alpha, alpha_dot, forward_velocity, yaw_rate)
             out = derivative(state, tau_left, tau_right, motion)
             p1_dot, p2_dot = momentum_rates(q, v, tau_left, tau_right)
             out += (tau_left * v_values[left] + tau_right * v_values[right], p1_dot, p2_dot)  # compute_motor_power
