@@ -469,8 +469,8 @@ class WipModel:
         """
         evaluator = self.reduced_dynamics.body_accelerations
         # From now on this instance's reduced_accelerations is the evaluator itself (the instance
-        # attribute shadows this method): a call then costs no Python frame of its own, which is
-        # a tenth of the whole evaluation. Same arguments, same checks, same results.
+        # attribute shadows this method): a call then costs no Python frame of its own, which
+        # matters in a function this close to Pinocchio's own cost. Same arguments, checks, results.
         self.__dict__["reduced_accelerations"] = evaluator
         return evaluator(alpha, alpha_dot, forward_velocity, yaw_rate, tau_left, tau_right)
 

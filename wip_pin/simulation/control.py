@@ -393,7 +393,7 @@ class LqrController:
         left = -(k0 * alpha + k1 * alpha_dot + k2 * e2 + k3 * e3)
         right = -(k4 * alpha + k5 * alpha_dot + k6 * e2 + k7 * e3)
         limit = self.torque_limit
-        # comparisons, not min/max: the builtins cost more than the law itself
+        # comparisons, not min/max: the builtins' call overhead dominates a law this small
         if left > limit:
             left = limit
         elif left < -limit:

@@ -108,8 +108,8 @@ def rk4_step(f: Field, t: float, y: list[float], h: float, size: int) -> list[fl
     """
     half = 0.5 * h
     system = y[:size]
-    # zip without strict=: a keyword argument costs a quarter of the step's own arithmetic, and
-    # the lengths are the field's (size + 3 rates for y's size + 3 entries)
+    # zip without strict=: the keyword is measurable in a step this small (docs/performance.md),
+    # and the lengths are the field's (size + 3 rates for y's size + 3 entries)
     k1 = f(t, system)
     k2 = f(t + half, [a + half * b for a, b in zip(system, k1)])  # noqa: B905
     k3 = f(t + half, [a + half * b for a, b in zip(system, k2)])  # noqa: B905
