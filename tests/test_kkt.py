@@ -35,6 +35,23 @@ def test_the_kkt_solve_equals_the_projection(wip, rng):
         assert np.max(np.abs(A @ solved + drift)) < KKT_AGREEMENT * (np.max(np.abs(solved)) + 1.0)
 
 
+def test_the_projection_of_a_rank_deficient_jacobian_equals_the_kkt_solve_of_its_independent_rows(wip, rng):
+    """Rows that are combinations of others (coaxial wheels' lateral rows at one q) change nothing.
+
+    The projection gets A with a dependent row appended (its drift the same
+    combination, as for a motion that keeps both); Pinocchio's KKT solve gets
+    the independent rows only.
+    """
+    for data, tau, A, drift in _solves(wip, rng):
+        weights = rng.normal(size=A.shape[0])
+        deficient = np.vstack([A, weights @ A])
+        deficient_drift = np.append(drift, weights @ drift)
+        assert np.linalg.matrix_rank(deficient) == A.shape[0]
+        solved = kkt.compute_constrained_accelerations(wip.model, data, tau, A, drift)
+        projected = kkt.compute_projected_accelerations(wip.model, data, tau, deficient, deficient_drift)
+        assert relative_difference(solved, projected) < KKT_AGREEMENT
+
+
 def test_without_pinocchios_call_the_projection_runs(wip, rng, monkeypatch):
     monkeypatch.setattr(kkt, "_KKT", None)
     for data, tau, A, drift in _solves(wip, rng):

@@ -12,14 +12,18 @@ reads M and h from data (Cholesky of M, then of the Delassus matrix
 J M^-1 J^T). pin 4.x declares that function ``PINOCCHIO_UNSUPPORTED``
 (``include/pinocchio/algorithm/contact-dynamics.hpp`` in the wheel), so it
 may disappear: then :func:`compute_projected_accelerations` runs instead,
-automatically. That is the reference: with S a basis of ker J and a_p =
--J^+ gamma a particular solution of J a = -gamma, a = S nu_dot + a_p where
+automatically. That is the reference: with J = U Sigma V^T (SVD) of
+numerical rank k (:data:`SINGULAR_RANK_TOLERANCE`), S = V[:, k:] an
+orthonormal basis of ker J and a_p = -V_k Sigma_k^-1 U_k^T gamma the
+least-norm solution of J a = -gamma, a = S nu_dot + a_p where
 
     S^T M S nu_dot = S^T (tau - h) - S^T M a_p
 
 (the projection onto D = ker J, with S_dot nu = a_p). The tests hold both
-equal. The damping is 0: the constraint Jacobians given here have full row
-rank, and a damping biases the accelerations (1e-10 gives about 1e-8).
+equal. The projection accepts a J of lower row rank (rows that become
+dependent at special configurations, as two coaxial wheels' lateral rows
+do); Pinocchio's solve needs full row rank. The damping is 0: a damping
+biases the accelerations (1e-10 gives about 1e-8).
 """
 
 from __future__ import annotations
@@ -28,6 +32,11 @@ from collections.abc import Callable
 
 import numpy as np
 import pinocchio as pin
+
+#: Singular values of J below this fraction of the largest are rounding at a
+#: configuration where rows become dependent (they are ~1e-17 there, and
+#: above 1e-3 of the largest at the robots' working configurations) [-].
+SINGULAR_RANK_TOLERANCE = 1e-10
 
 
 def _symmetric_mass_matrix(data: pin.Data) -> np.ndarray:
@@ -45,15 +54,18 @@ def compute_projected_accelerations(
         model: The Pinocchio model.
         data: Its data, holding M (``pin.crba``) and h (``pin.nonLinearEffects``).
         tau: Generalized force (nv,).
-        J: Constraint Jacobian (m, nv), full row rank.
+        J: Constraint Jacobian (m, nv), of any row rank; dependent rows
+            (singular values below :data:`SINGULAR_RANK_TOLERANCE`) get the
+            least-norm treatment.
         gamma: Drift J_dot v (m,), so that J a = -gamma.
     """
     M = _symmetric_mass_matrix(data)
     h = np.asarray(data.nle)
     J = np.asarray(J, dtype=float)
-    _, _, vt = np.linalg.svd(J)
-    S = vt[J.shape[0] :].T  # orthonormal basis of ker J (J has full row rank)
-    particular = -np.linalg.pinv(J) @ np.asarray(gamma, dtype=float)
+    U, singular, vt = np.linalg.svd(J)
+    k = int(np.sum(singular > SINGULAR_RANK_TOLERANCE * singular[0])) if singular.size else 0
+    S = vt[k:].T  # orthonormal basis of ker J
+    particular = -vt[:k].T @ ((U[:, :k].T @ np.asarray(gamma, dtype=float)) / singular[:k])
     nu_dot = np.linalg.solve(S.T @ M @ S, S.T @ (np.asarray(tau, dtype=float) - h) - S.T @ (M @ particular))
     return S @ nu_dot + particular
 
@@ -106,6 +118,7 @@ def compute_constrained_accelerations(
 
 __all__ = [
     "KKT_BACKEND",
+    "SINGULAR_RANK_TOLERANCE",
     "compute_constrained_accelerations",
     "compute_projected_accelerations",
 ]

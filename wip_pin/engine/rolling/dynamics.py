@@ -11,11 +11,12 @@ lambda the constraint forces of the kept rows. Two independent solves:
 
 * :func:`forward_dynamics`: Pinocchio's Cholesky solve of the constraint
   forces (the Schur complement A M^-1 A^T), certified by the residual of
-  A v_dot + b, else (A of lower rank at this q) :func:`projected_accelerations`,
-  the projection on D: with A = U Sigma V^T (SVD)
-  of numerical rank k, S = V[:, k:] is an orthonormal basis of D = ker A and
-  v_p = -V_k Sigma_k^{-1} U_k^T b the least-norm solution of A v_p = -b; then
-  v_dot = v_p + S nu_dot with S^T M S nu_dot = S^T (tau - h - M v_p).
+  A v_dot + b, else (A of lower rank at this q) the projection on D of
+  :func:`wip_pin.engine.kkt.compute_projected_accelerations`, the engine's
+  one projection: with A = U Sigma V^T (SVD) of numerical rank k, S = V[:, k:]
+  is an orthonormal basis of D = ker A and v_p = -V_k Sigma_k^{-1} U_k^T b the
+  least-norm solution of A v_p = -b; then v_dot = v_p + S nu_dot with
+  S^T M S nu_dot = S^T (tau - h - M v_p).
   This is S^T M S nu_dot = S^T (tau - h) - S^T M (S_dot nu) written without
   differentiating S: S_dot nu solves A x = -b as v_p does, and their
   difference lies in D, where it is absorbed into nu_dot.
@@ -23,7 +24,8 @@ lambda the constraint forces of the kept rows. Two independent solves:
   [M -A^T; A 0] [v_dot; lambda] = [tau - h; -b] solved as one least-squares
   system (numpy), with the constraint forces lambda.
 
-The rank of A is taken at each q with :data:`SINGULAR_RANK_TOLERANCE`: rows
+The rank of A is taken at each q with
+:data:`wip_pin.engine.kkt.SINGULAR_RANK_TOLERANCE`: rows
 kept for a model (independent at generic configurations) can become
 dependent at special ones, as Upkie's two lateral rows do when its wheels
 are coaxial; both solves then use the least-norm multipliers.
@@ -34,7 +36,11 @@ from __future__ import annotations
 import numpy as np
 import pinocchio as pin
 
-from wip_pin.engine.kkt import compute_constrained_accelerations
+from wip_pin.engine.kkt import (
+    SINGULAR_RANK_TOLERANCE,
+    compute_constrained_accelerations,
+    compute_projected_accelerations,
+)
 from wip_pin.engine.rolling.contacts import (
     compute_contact_frames,
     compute_contact_rows,
@@ -47,11 +53,6 @@ from wip_pin.exceptions import StateError
 #: Rows whose norm is below this fraction of the largest carry no force in
 #: :func:`contact_forces` (the rows a root satisfies identically) [-].
 ZERO_ROW_TOLERANCE = 1e-12
-
-#: Singular values of A below this fraction of the largest are rounding at
-#: a configuration where kept rows become dependent (they are ~1e-17 there,
-#: and above 1e-3 of the largest at the robots' working configurations) [-].
-SINGULAR_RANK_TOLERANCE = 1e-10
 
 #: Largest |A v_dot + b|, relative to the scale of its terms, for the Cholesky
 #: solve to be accepted [-]: it is rounding (~1e-15) when A has full rank, and
@@ -130,16 +131,6 @@ def _mass_and_bias_forces(
     return M, h
 
 
-def projected_accelerations(A: np.ndarray, b: np.ndarray, M: np.ndarray, h: np.ndarray, tau: np.ndarray) -> np.ndarray:
-    """v_dot = v_p + S nu_dot with S^T M S nu_dot = S^T (tau - h - M v_p) (module docstring), A of any rank."""
-    U, singular, vt = np.linalg.svd(A)
-    k = int(np.sum(singular > SINGULAR_RANK_TOLERANCE * singular[0]))
-    S = vt[k:].T
-    v_particular = -vt[:k].T @ ((U[:, :k].T @ b) / singular[:k])
-    nu_dot = np.linalg.solve(S.T @ M @ S, S.T @ (tau - h - M @ v_particular))
-    return v_particular + S @ nu_dot
-
-
 def forward_dynamics(rm: RollingModel, data: RollingData, q: np.ndarray, v: np.ndarray, tau: np.ndarray) -> np.ndarray:
     """Joint acceleration v_dot (nv,) of the rolling model (see the module docstring).
 
@@ -150,7 +141,7 @@ def forward_dynamics(rm: RollingModel, data: RollingData, q: np.ndarray, v: np.n
     :data:`CONSTRAINT_RESIDUAL_TOLERANCE` (then they are the unique
     constrained accelerations, whatever lambda); otherwise (A of lower rank
     at this q, as Upkie's at its symmetric stance) the projection on D of
-    :func:`projected_accelerations`.
+    :func:`wip_pin.engine.kkt.compute_projected_accelerations`.
 
     Args:
         rm: The rolling model.
@@ -172,7 +163,7 @@ def forward_dynamics(rm: RollingModel, data: RollingData, q: np.ndarray, v: np.n
     scale = 1.0 + float(A_v_dot @ A_v_dot) + float(b @ b)
     if float(residual @ residual) <= CONSTRAINT_RESIDUAL_TOLERANCE**2 * scale:  # False for NaN too
         return v_dot
-    return projected_accelerations(A, b, pdata.M, pdata.nle, tau)
+    return compute_projected_accelerations(model, pdata, tau, A, b)
 
 
 def kkt_forward_dynamics(
@@ -232,5 +223,4 @@ __all__ = [
     "distribution_basis",
     "forward_dynamics",
     "kkt_forward_dynamics",
-    "projected_accelerations",
 ]
