@@ -38,6 +38,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
+from dataclasses import dataclass
 
 import numpy as np
 import pinocchio as pin
@@ -61,10 +62,6 @@ def _cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     a0, a1, a2 = a
     b0, b1, b2 = b
     return np.array([a1 * b2 - a2 * b1, a2 * b0 - a0 * b2, a0 * b1 - a1 * b0])
-
-
-def _skew(w: np.ndarray) -> np.ndarray:
-    return np.array([[0.0, -w[2], w[1]], [w[2], 0.0, -w[0]], [-w[1], w[0], 0.0]])
 
 
 def _contact_directions(axle: np.ndarray, link: str) -> tuple[np.ndarray, np.ndarray, np.ndarray, float]:
@@ -99,74 +96,195 @@ def compute_contact_frames(model: pin.Model, data: pin.Data, wheels: Sequence[Wh
     return np.array(frames).reshape(len(wheels), 3, 3)
 
 
-def _directions(wheel: Wheel, rotation: np.ndarray) -> tuple[list[float], list[float], float]:
-    """(a, n_hat, s) as Python floats: per-element numpy access costs more than the arithmetic."""
-    (r00, r01, r02), (r10, r11, r12), (r20, r21, r22) = rotation.tolist()
-    x, y, z = wheel.axis_in_link.tolist()
-    a = [r00 * x + r01 * y + r02 * z, r10 * x + r11 * y + r12 * z, r20 * x + r21 * y + r22 * z]
-    s = math.sqrt(max(0.0, 1.0 - a[2] * a[2]))
+@dataclass(frozen=True)
+class ContactLayout:
+    """The constant structure of a set of contact rows: which wheel, which kind, which joint columns.
+
+    Built once per model (:func:`build_contact_layout`); evaluating the rows
+    then reads only Pinocchio's world Jacobians and one frame placement per
+    wheel.
+
+    Attributes:
+        wheels: The wheels.
+        rows: (wheel index, kind index into :data:`ROW_KINDS`) of each row, in order.
+        axes: Each wheel's unit axle in its frame, as Python floats.
+        wheel_masks: (n x nv) 1 where a joint velocity moves the wheel (the
+            columns of its frame's supporting joints), else 0.
+        row_masks: (m x nv) the wheel mask of each row.
+        runs: (wheel index, kinds) of each run of consecutive rows of one wheel.
+    """
+
+    wheels: tuple[Wheel, ...]
+    rows: tuple[tuple[int, int], ...]
+    axes: tuple[tuple[float, float, float], ...]
+    wheel_masks: np.ndarray
+    row_masks: np.ndarray
+    runs: tuple[tuple[int, tuple[int, ...]], ...]
+
+
+def build_contact_layout(model: pin.Model, wheels: Sequence[Wheel], rows: Sequence[int] | None = None) -> ContactLayout:
+    """The layout of the contact rows ``rows`` (indices 3 i + kind; default all, in order) of ``wheels``."""
+    wheels = tuple(wheels)
+    selected = tuple(range(3 * len(wheels))) if rows is None else tuple(rows)
+    masks = np.zeros((len(wheels), model.nv))
+    for i, wheel in enumerate(wheels):
+        for joint_id in model.supports[model.frames[wheel.frame_id].parentJoint]:
+            joint = model.joints[joint_id]
+            masks[i, joint.idx_v : joint.idx_v + joint.nv] = 1.0
+    axes = tuple((float(w.axis_in_link[0]), float(w.axis_in_link[1]), float(w.axis_in_link[2])) for w in wheels)
+    row_masks = masks[[i // 3 for i in selected]].reshape(len(selected), model.nv)
+    runs: list[tuple[int, list[int]]] = []
+    for i in selected:
+        if runs and runs[-1][0] == i // 3:
+            runs[-1][1].append(i % 3)
+        else:
+            runs.append((i // 3, [i % 3]))
+    return ContactLayout(
+        wheels,
+        tuple((i // 3, i % 3) for i in selected),
+        axes,
+        masks,
+        row_masks,
+        tuple((wheel_index, tuple(kinds)) for wheel_index, kinds in runs),
+    )
+
+
+def _wheel_geometry(wheel: Wheel, axis: tuple[float, float, float], placement: pin.SE3) -> tuple[float, ...]:
+    """(a, c, s) of one wheel, world axle and centre and s = |a x z|, as Python floats.
+
+    Per-element numpy access costs more than the arithmetic on floats.
+    """
+    (r00, r01, r02, c0), (r10, r11, r12, c1), (r20, r21, r22, c2), _ = placement.homogeneous.tolist()
+    x, y, z = axis
+    a0, a1, a2 = r00 * x + r01 * y + r02 * z, r10 * x + r11 * y + r12 * z, r20 * x + r21 * y + r22 * z
+    s = math.sqrt(max(0.0, 1.0 - a2 * a2))
     if s < FLAT_WHEEL_LIMIT:
         raise ConstraintError(
-            f"wheel '{wheel.link}' lies flat (axle {[round(c, 9) for c in a]} vertical): no contact point"
+            f"wheel '{wheel.link}' lies flat (axle {[round(c, 9) for c in (a0, a1, a2)]} vertical): no contact point"
         )
-    n_hat = [-a[2] * a[0] / s, -a[2] * a[1] / s, (1.0 - a[2] * a[2]) / s]
-    return a, n_hat, s
+    return a0, a1, a2, c0, c1, c2, s
 
 
-_Directions = tuple[list[float], list[float], float]
+def _coefficients_and_drift(
+    kinds: tuple[int, ...],
+    radius: float,
+    geometry: tuple[float, ...],
+    twist: Sequence[float] | None,
+    acceleration: Sequence[float] | None,
+    coefficients: list[float],
+    drift: list[float],
+) -> None:
+    r"""Append one wheel's row coefficients (6 per row) and, with a twist, its drift terms.
 
+    A row e . v_m(p) of the material point at p is, in Pinocchio's world
+    spatial velocity (v_O, omega) of the wheel (v_O the velocity of the body
+    point at the world origin), e . v_O + (p x e) . omega: its coefficients
+    are (e, p x e). Its drift is d/dt of those coefficients times the twist,
+    plus the coefficients times the world spatial acceleration at zero v_dot
+    (J_dot v):
 
-def _row_block(wheel: Wheel, directions: _Directions, J: np.ndarray) -> np.ndarray:
-    """The wheel's three rows: e . J_v + r (e x n_hat) . J_omega for e = z, t, l (e . (n_hat x w) = (e x n_hat) . w)."""
-    a, (n0, n1, n2), s = directions
-    t0, t1 = a[1] / s, -a[0] / s  # t = a x z / s, horizontal
-    l0, l1 = -t1, t0  # l = z x t
-    r = wheel.radius
-    block = np.array(
-        [
-            [0.0, 0.0, 1.0, -r * n1, r * n0, 0.0],  # z x n = (-n1, n0, 0)
-            [t0, t1, 0.0, r * t1 * n2, -r * t0 * n2, r * (t0 * n1 - t1 * n0)],
-            [l0, l1, 0.0, r * l1 * n2, -r * l0 * n2, r * (l0 * n1 - l1 * n0)],
-        ]
-    )
-    return block @ J
+        e_dot . v_O + (p_dot x e + p x e_dot) . omega + e . a_O + (p x e) . alpha,
 
-
-def rows_after_kinematics(model: pin.Model, data: pin.Data, wheels: Sequence[Wheel]) -> np.ndarray:
-    """Rows (3 n x nv) from data holding joint placements and Jacobians.
-
-    Each wheel's placement comes from ``updateFramePlacement`` (one frame):
-    reading ``data.oMf`` converts the whole vector of frames.
+    with p_dot = c_dot - r n_hat_dot the contact point's motion, which
+    includes its motion over the wheel.
     """
-    blocks = [
-        _row_block(
-            w,
-            _directions(w, pin.updateFramePlacement(model, data, w.frame_id).rotation),
-            pin.getFrameJacobian(model, data, w.frame_id, pin.LOCAL_WORLD_ALIGNED),
+    a0, a1, a2, c0, c1, c2, s = geometry
+    r = radius
+    n0, n1, n2 = -a2 * a0 / s, -a2 * a1 / s, s  # n_hat = (z - a_z a) / s
+    p0, p1, p2 = c0 - r * n0, c1 - r * n1, c2 - r * n2
+    t0, t1 = a1 / s, -a0 / s  # t = a x z / s, horizontal
+    l0, l1 = a0 / s, a1 / s  # l = z x t
+    if twist is None or acceleration is None:
+        for kind in kinds:
+            if kind == 0:
+                coefficients += (0.0, 0.0, 1.0, p1, -p0, 0.0)
+            else:
+                e0, e1 = (t0, t1) if kind == 1 else (l0, l1)
+                coefficients += (e0, e1, 0.0, -p2 * e1, p2 * e0, p0 * e1 - p1 * e0)
+        return
+    v0, v1, v2, w0, w1, w2 = twist
+    b0, b1, b2, al0, al1, al2 = acceleration
+    d0, d1, d2 = w1 * a2 - w2 * a1, w2 * a0 - w0 * a2, w0 * a1 - w1 * a0  # a_dot = omega x a
+    s_rate = -a2 * d2 / s
+    # n_hat_dot = (-a_z_dot a - a_z a_dot - s_dot n_hat) / s
+    m0 = (-d2 * a0 - a2 * d0 - s_rate * n0) / s
+    m1 = (-d2 * a1 - a2 * d1 - s_rate * n1) / s
+    m2 = (-d2 * a2 - a2 * d2 - s_rate * n2) / s
+    # p_dot = c_dot - r n_hat_dot, c_dot = v_O + omega x c
+    q0 = v0 + w1 * c2 - w2 * c1 - r * m0
+    q1 = v1 + w2 * c0 - w0 * c2 - r * m1
+    q2 = v2 + w0 * c1 - w1 * c0 - r * m2
+    u0, u1 = (d1 - s_rate * t0) / s, (-d0 - s_rate * t1) / s  # t_dot = (a_dot x z - s_dot t) / s
+    for kind in kinds:
+        if kind == 0:
+            coefficients += (0.0, 0.0, 1.0, p1, -p0, 0.0)
+            drift.append(b2 + p1 * al0 - p0 * al1 + q1 * w0 - q0 * w1)
+            continue
+        if kind == 1:
+            e0, e1, f0, f1 = t0, t1, u0, u1
+        else:
+            e0, e1, f0, f1 = l0, l1, -u1, u0  # l_dot = z x t_dot
+        x0, x1, x2 = -p2 * e1, p2 * e0, p0 * e1 - p1 * e0  # p x e
+        coefficients += (e0, e1, 0.0, x0, x1, x2)
+        drift.append(
+            f0 * v0
+            + f1 * v1
+            + e0 * b0
+            + e1 * b1
+            + x0 * al0
+            + x1 * al1
+            + x2 * al2
+            - (q2 * e1 + p2 * f1) * w0
+            + (q2 * e0 + p2 * f0) * w1
+            + (q0 * e1 - q1 * e0 + p0 * f1 - p1 * f0) * w2
         )
-        for w in wheels
-    ]
-    return np.vstack(blocks)
+
+
+def rows_after_kinematics(model: pin.Model, data: pin.Data, layout: ContactLayout) -> np.ndarray:
+    """The layout's rows (m x nv) from data holding joint placements and world Jacobians (``computeJointJacobians``)."""
+    coefficients: list[float] = []
+    for wheel_index, kinds in layout.runs:
+        wheel = layout.wheels[wheel_index]
+        placement = pin.updateFramePlacement(model, data, wheel.frame_id)
+        geometry = _wheel_geometry(wheel, layout.axes[wheel_index], placement)
+        _coefficients_and_drift(kinds, wheel.radius, geometry, None, None, coefficients, [])
+    rows = np.array(coefficients).reshape(len(layout.rows), 6).dot(data.J)  # ndarray.dot: less overhead than @
+    rows *= layout.row_masks
+    return rows
 
 
 def rows_and_drift_after_kinematics(
-    model: pin.Model, data: pin.Data, wheels: Sequence[Wheel]
+    model: pin.Model, data: pin.Data, layout: ContactLayout, v: np.ndarray
 ) -> tuple[np.ndarray, np.ndarray]:
-    """Rows (3 n x nv) and drift (3 n,) in one pass over the wheels.
+    """The layout's rows (m x nv) and drift (m,) [m/s^2].
 
-    data holds joint placements, velocities, zero-v_dot accelerations and
-    Jacobians (``computeAllTerms`` computes all of them).
+    data holds joint placements, world Jacobians and their time derivative
+    at (q, v) (``computeJointJacobiansTimeVariation``): every wheel's world
+    twist J v and spatial acceleration at zero v_dot J_dot v come from one
+    product over all wheels.
     """
-    blocks = []
+    J = data.J
+    motion = (layout.wheel_masks * v).dot(np.concatenate((J, data.dJ)).T)  # (n x 12): twist, acceleration
+    motions = motion.tolist()
+    coefficients: list[float] = []
     drift: list[float] = []
-    for w in wheels:
-        directions = _directions(w, pin.updateFramePlacement(model, data, w.frame_id).rotation)
-        J = pin.getFrameJacobian(model, data, w.frame_id, pin.LOCAL_WORLD_ALIGNED)
-        blocks.append(_row_block(w, directions, J))
-        velocity = pin.getFrameVelocity(model, data, w.frame_id, pin.LOCAL_WORLD_ALIGNED)
-        acceleration = pin.getFrameClassicalAcceleration(model, data, w.frame_id, pin.LOCAL_WORLD_ALIGNED)
-        drift += _wheel_drift(w, directions, velocity, acceleration)
-    return np.vstack(blocks), np.array(drift)
+    for wheel_index, kinds in layout.runs:
+        wheel = layout.wheels[wheel_index]
+        placement = pin.updateFramePlacement(model, data, wheel.frame_id)
+        geometry = _wheel_geometry(wheel, layout.axes[wheel_index], placement)
+        twist_and_acceleration = motions[wheel_index]
+        _coefficients_and_drift(
+            kinds,
+            wheel.radius,
+            geometry,
+            twist_and_acceleration[:6],
+            twist_and_acceleration[6:],
+            coefficients,
+            drift,
+        )
+    rows = np.array(coefficients).reshape(len(layout.rows), 6).dot(J)
+    rows *= layout.row_masks
+    return rows, np.array(drift)
 
 
 def compute_contact_rows(model: pin.Model, data: pin.Data, wheels: Sequence[Wheel], q: np.ndarray) -> np.ndarray:
@@ -176,45 +294,7 @@ def compute_contact_rows(model: pin.Model, data: pin.Data, wheels: Sequence[Whee
         ConstraintError: When a wheel lies flat.
     """
     pin.computeJointJacobians(model, data, q)
-    pin.updateFramePlacements(model, data)
-    return rows_after_kinematics(model, data, wheels)
-
-
-def _wheel_drift(wheel: Wheel, directions: _Directions, velocity: pin.Motion, acceleration: pin.Motion) -> list[float]:
-    """The three drift terms of one wheel (module docstring), in Python floats."""
-    a, n, s = directions
-    v0, v1, v2, w0, w1, w2 = velocity.vector.tolist()
-    c0, c1, c2, d0, d1, d2 = acceleration.vector.tolist()
-    r = wheel.radius
-    az = a[2]
-    # a_dot = omega x a
-    e0, e1, e2 = w1 * a[2] - w2 * a[1], w2 * a[0] - w0 * a[2], w0 * a[1] - w1 * a[0]
-    s_rate = -az * e2 / s
-    # n_hat_dot = (w_dot - s_dot n_hat) / s, w = z - a_z a
-    m0 = (-e2 * a[0] - az * e0 - s_rate * n[0]) / s
-    m1 = (-e2 * a[1] - az * e1 - s_rate * n[1]) / s
-    m2 = (-e2 * a[2] - az * e2 - s_rate * n[2]) / s
-    t0, t1 = a[1] / s, -a[0] / s
-    u0, u1 = (e1 - s_rate * t0) / s, (-e0 - s_rate * t1) / s  # t_dot = (a_dot x z - s_dot t) / s
-    l0, l1, k0, k1 = -t1, t0, -u1, u0  # l = z x t, l_dot = z x t_dot
-    # v_m = v - r omega x n_hat ; a_m = a_c - r alpha x n_hat - r omega x n_hat_dot
-    vm0 = v0 - r * (w1 * n[2] - w2 * n[1])
-    vm1 = v1 - r * (w2 * n[0] - w0 * n[2])
-    am0 = c0 - r * (d1 * n[2] - d2 * n[1]) - r * (w1 * m2 - w2 * m1)
-    am1 = c1 - r * (d2 * n[0] - d0 * n[2]) - r * (w2 * m0 - w0 * m2)
-    am2 = c2 - r * (d0 * n[1] - d1 * n[0]) - r * (w0 * m1 - w1 * m0)
-    return [am2, u0 * vm0 + u1 * vm1 + t0 * am0 + t1 * am1, k0 * vm0 + k1 * vm1 + l0 * am0 + l1 * am1]
-
-
-def drift_after_kinematics(model: pin.Model, data: pin.Data, wheels: Sequence[Wheel]) -> np.ndarray:
-    """Drift (3 n,) from data holding placements, velocities and zero-v_dot accelerations."""
-    out: list[float] = []
-    for w in wheels:
-        velocity = pin.getFrameVelocity(model, data, w.frame_id, pin.LOCAL_WORLD_ALIGNED)
-        acceleration = pin.getFrameClassicalAcceleration(model, data, w.frame_id, pin.LOCAL_WORLD_ALIGNED)
-        directions = _directions(w, pin.updateFramePlacement(model, data, w.frame_id).rotation)
-        out += _wheel_drift(w, directions, velocity, acceleration)
-    return np.array(out)
+    return rows_after_kinematics(model, data, build_contact_layout(model, wheels))
 
 
 def compute_contact_rows_and_drift(
@@ -225,10 +305,9 @@ def compute_contact_rows_and_drift(
     Raises:
         ConstraintError: When a wheel lies flat.
     """
-    pin.computeJointJacobians(model, data, q)
-    pin.forwardKinematics(model, data, q, v, np.zeros(model.nv))
-    pin.updateFramePlacements(model, data)
-    return rows_after_kinematics(model, data, wheels), drift_after_kinematics(model, data, wheels)
+    v = np.asarray(v, dtype=float)
+    pin.computeJointJacobiansTimeVariation(model, data, q, v)
+    return rows_and_drift_after_kinematics(model, data, build_contact_layout(model, wheels), v)
 
 
 def compute_contact_heights(
@@ -241,12 +320,13 @@ def compute_contact_heights(
 __all__ = [
     "FLAT_WHEEL_LIMIT",
     "ROW_KINDS",
+    "ContactLayout",
+    "build_contact_layout",
     "compute_contact_frames",
     "compute_contact_heights",
     "compute_contact_points",
     "compute_contact_rows",
     "compute_contact_rows_and_drift",
-    "drift_after_kinematics",
     "rows_after_kinematics",
     "rows_and_drift_after_kinematics",
 ]

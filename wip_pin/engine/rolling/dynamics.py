@@ -33,6 +33,8 @@ are coaxial; both solves then use the least-norm multipliers.
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 import pinocchio as pin
 
@@ -44,7 +46,7 @@ from wip_pin.engine.kkt import (
 from wip_pin.engine.rolling.contacts import (
     compute_contact_frames,
     compute_contact_rows,
-    compute_contact_rows_and_drift,
+    rows_after_kinematics,
     rows_and_drift_after_kinematics,
 )
 from wip_pin.engine.rolling.model import RollingData, RollingModel
@@ -75,7 +77,11 @@ def check_state(rm: RollingModel, **vectors: np.ndarray) -> None:
 def _checked(
     rm: RollingModel, q: np.ndarray, v: np.ndarray, tau: np.ndarray
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """(q, v, tau) as float arrays, checked by :func:`check_state` unless they are plainly valid (the hot path)."""
+    """(q, v, tau) as float arrays, checked by :func:`check_state` unless they are plainly valid (the hot path).
+
+    One sum of squares tests all three for NaN and inf; a sum that overflows
+    (entries above ~1e154) only sends them to the full check, which passes.
+    """
     nq, nv = rm.model.nq, rm.model.nv
     if (
         type(q) is np.ndarray
@@ -84,11 +90,10 @@ def _checked(
         and q.shape == (nq,)
         and v.shape == tau.shape == (nv,)
         and q.dtype == v.dtype == tau.dtype == np.float64
-        and np.isfinite(q).all()
-        and np.isfinite(v).all()
-        and np.isfinite(tau).all()
     ):
-        return q, v, tau
+        stacked = np.concatenate((q, v, tau))
+        if math.isfinite(stacked.dot(stacked)):  # ndarray.dot: a third of the overhead of @ on vectors
+            return q, v, tau
     check_state(rm, q=q, v=v, tau=tau)  # raises, naming the vector at fault, or they were only not float arrays
     return np.asarray(q, dtype=float), np.asarray(v, dtype=float), np.asarray(tau, dtype=float)
 
@@ -96,7 +101,9 @@ def _checked(
 def constraint_matrix(rm: RollingModel, data: RollingData, q: np.ndarray) -> np.ndarray:
     """A(q) (m x nv): the kept rolling rows, A v = 0 (full row rank on the contact manifold)."""
     check_state(rm, q=q)
-    return compute_contact_rows(rm.model, data.data, rm.wheels, q)[list(rm.rows.kept)]
+    q = np.asarray(q, dtype=float)
+    pin.computeJointJacobians(rm.model, data.data, q)
+    return rows_after_kinematics(rm.model, data.data, rm.layout)
 
 
 def constraint_matrix_and_bias(
@@ -104,9 +111,9 @@ def constraint_matrix_and_bias(
 ) -> tuple[np.ndarray, np.ndarray]:
     """(A(q), b(q, v)) with A v_dot + b = d/dt (A v) along any motion."""
     check_state(rm, q=q, v=v)
-    R, drift = compute_contact_rows_and_drift(rm.model, data.data, rm.wheels, q, v)
-    kept = list(rm.rows.kept)
-    return R[kept], drift[kept]
+    q, v = np.asarray(q, dtype=float), np.asarray(v, dtype=float)
+    pin.computeJointJacobiansTimeVariation(rm.model, data.data, q, v)
+    return rows_and_drift_after_kinematics(rm.model, data.data, rm.layout, v)
 
 
 def constraint_bias(rm: RollingModel, data: RollingData, q: np.ndarray, v: np.ndarray) -> np.ndarray:
@@ -134,8 +141,9 @@ def _mass_and_bias_forces(
 def forward_dynamics(rm: RollingModel, data: RollingData, q: np.ndarray, v: np.ndarray, tau: np.ndarray) -> np.ndarray:
     """Joint acceleration v_dot (nv,) of the rolling model (see the module docstring).
 
-    One ``computeAllTerms`` pass gives the kinematics at zero v_dot, the
-    Jacobians, M and h. The accelerations come from Pinocchio's Cholesky
+    Four Pinocchio passes: the world Jacobians and their time derivative
+    (every wheel's twist and acceleration at zero v_dot), M (``crba``) and
+    h (``nonLinearEffects``), then the constraint solve. The accelerations come from Pinocchio's Cholesky
     solve of the constraint forces, (A M^-1 A^T) lambda = -(b + A M^-1 (tau - h)),
     accepted when they are finite and satisfy A v_dot + b = 0 to
     :data:`CONSTRAINT_RESIDUAL_TOLERANCE` (then they are the unique
@@ -153,16 +161,15 @@ def forward_dynamics(rm: RollingModel, data: RollingData, q: np.ndarray, v: np.n
     """
     model, pdata = rm.model, data.data
     q, v, tau = _checked(rm, q, v, tau)
-    pin.computeAllTerms(model, pdata, q, v)
-    R, drift = rows_and_drift_after_kinematics(model, pdata, rm.wheels)
-    kept = list(rm.rows.kept)
-    A, b = R[kept], drift[kept]
-    v_dot = compute_constrained_accelerations(model, pdata, tau, A, b)  # M, h from computeAllTerms
-    A_v_dot = A @ v_dot
+    pin.computeJointJacobiansTimeVariation(model, pdata, q, v)
+    A, b = rows_and_drift_after_kinematics(model, pdata, rm.layout, v)
+    pin.crba(model, pdata, q)
+    pin.nonLinearEffects(model, pdata, q, v)
+    v_dot = compute_constrained_accelerations(model, pdata, tau, A, b)  # M and h from data
+    A_v_dot = A.dot(v_dot)
     residual = A_v_dot + b
-    scale = 1.0 + float(A_v_dot @ A_v_dot) + float(b @ b)
-    if float(residual @ residual) <= CONSTRAINT_RESIDUAL_TOLERANCE**2 * scale:  # False for NaN too
-        return v_dot
+    if residual.dot(residual) <= CONSTRAINT_RESIDUAL_TOLERANCE**2 * (1.0 + A_v_dot.dot(A_v_dot) + b.dot(b)):
+        return v_dot  # False for NaN too
     return compute_projected_accelerations(model, pdata, tau, A, b)
 
 

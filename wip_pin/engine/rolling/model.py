@@ -15,13 +15,19 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
 import pinocchio as pin
 
-from wip_pin.engine.rolling.contacts import ROW_KINDS, compute_contact_heights, compute_contact_rows
+from wip_pin.engine.rolling.contacts import (
+    ROW_KINDS,
+    ContactLayout,
+    build_contact_layout,
+    compute_contact_heights,
+    compute_contact_rows,
+)
 from wip_pin.engine.rolling.wheels import (
     Wheel,
     WheelReport,
@@ -106,6 +112,8 @@ class RollingModel:
         root: "free-flyer", "planar", "fixed" or "model" (a given pin.Model's own root).
         rows: The contact rows kept in A and those dropped.
         report: What wheel detection found and rejected.
+        layout: The kept rows' structure (wheel, kind, joint columns), built
+            from the fields above.
     """
 
     model: pin.Model
@@ -115,6 +123,10 @@ class RollingModel:
     root: str
     rows: RowSelection
     report: WheelReport
+    layout: ContactLayout = field(init=False, repr=False, compare=False)
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "layout", build_contact_layout(self.model, self.wheels, self.rows.kept))
 
     @property
     def rank(self) -> int:
