@@ -10,7 +10,11 @@ change (v - M^{-1} A^T (A M^{-1} A^T)^{-1} A v).
 T(q) v (Pinocchio's tangent map, so quaternions and cos/sin pairs are
 integrated as such), and projects both after every output interval: the
 integrator's error never accumulates off the manifold. A negative normal
-force ends the run as a lift-off event (:class:`SimulationError`).
+force ends the run as a lift-off event (:class:`SimulationError` naming the
+wheel and the time): the smallest normal force of the wheels whose height
+row is kept is an event of the integrator, watched at every step and
+located in time by its root finding, so a lift-off between two output times
+is caught where it happens.
 """
 
 from __future__ import annotations
@@ -95,7 +99,8 @@ def simulate(
         rtol: DOP853 relative tolerance.
         atol: DOP853 absolute tolerance.
         check_lift_off: Raise when a wheel's normal force (of a kept height row)
-            turns negative at an output time: the run stops there.
+            turns negative, at any integrator step (located in time) or
+            output time: the run stops there.
 
     Raises:
         StateError: Non-finite or wrongly sized inputs, non-positive times.
@@ -129,6 +134,14 @@ def simulate(
             )
         return forces
 
+    def smallest_normal_force(t: float, y: np.ndarray) -> float:
+        q, v = y[:nq], y[nq:]
+        return float(np.min(contact_forces(rm, data, q, v, tau_of(t, q, v))[grounded, 0]))
+
+    smallest_normal_force.terminal = True  # type: ignore[attr-defined]  # scipy reads these attributes
+    smallest_normal_force.direction = -1.0  # type: ignore[attr-defined]
+    events = [smallest_normal_force] if check_lift_off and grounded else None
+
     q = project_to_manifold(rm, data, q0)
     v = project_velocity(rm, data, q, np.asarray(v0, dtype=float))
     steps = max(1, int(round(duration / dt)))
@@ -136,7 +149,17 @@ def simulate(
     qs, vs, normal = [q], [v], [normal_forces(0.0, q, v)]
     for k in range(steps):
         span = (times[k], times[k + 1])
-        solution = solve_ivp(derivative, span, np.concatenate([q, v]), "DOP853", rtol=rtol, atol=atol)
+        solution = solve_ivp(derivative, span, np.concatenate([q, v]), "DOP853", rtol=rtol, atol=atol, events=events)
+        if solution.status == 1:  # the smallest normal force crossed zero inside this interval
+            t_lift, y_lift = float(solution.t_events[0][0]), solution.y_events[0][0]
+            q_lift, v_lift = y_lift[:nq], y_lift[nq:]
+            forces = contact_forces(rm, data, q_lift, v_lift, tau_of(t_lift, q_lift, v_lift))[:, 0]
+            wheel = min(grounded, key=lambda w: forces[w])
+            raise SimulationError(
+                f"wheel '{rm.wheels[wheel].link}' lifts off at t = {t_lift:.6g} s (its normal force "
+                f"crosses zero between the output times {span[0]:.6g} s and {span[1]:.6g} s): "
+                "the rolling model ends there"
+            )
         if not solution.success or not np.all(np.isfinite(solution.y[:, -1])):
             raise SimulationError(f"the integrator failed at t = {times[k]:.6g} s: {solution.message}")
         q = project_to_manifold(rm, data, solution.y[:nq, -1])
