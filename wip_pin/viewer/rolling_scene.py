@@ -114,6 +114,8 @@ def build_rolling_models(run: RollingRunFile) -> tuple[pin.Model, pin.GeometryMo
     try:
         model = pin.buildModelFromXML(run.urdf, joint()) if joint is not None else pin.buildModelFromXML(run.urdf)
         visuals = pin.buildGeomFromUrdfString(model, run.urdf, pin.GeometryType.VISUAL)
+        if visuals.ngeoms == 0:  # a URDF with collision shapes only (a bare rolling disc): draw those
+            visuals = pin.buildGeomFromUrdfString(model, run.urdf, pin.GeometryType.COLLISION)
     except (RuntimeError, ValueError) as exc:
         raise UrdfError(run.path, f"the run's URDF does not load in Pinocchio ({str(exc).splitlines()[0]})") from None
     if model.nq != run.q.shape[1]:

@@ -86,6 +86,7 @@ def simulate(
     rtol: float = DEFAULT_RTOL,
     atol: float = DEFAULT_ATOL,
     check_lift_off: bool = True,
+    progress: Callable[[float], None] | None = None,
 ) -> RollingRun:
     """Integrate the rolling model from (q0, v0) for ``duration`` seconds.
 
@@ -101,6 +102,7 @@ def simulate(
         check_lift_off: Raise when a wheel's normal force (of a kept height row)
             turns negative, at any integrator step (located in time) or
             output time: the run stops there.
+        progress: Called with the simulated time [s] after each output interval.
 
     Raises:
         StateError: Non-finite or wrongly sized inputs, non-positive times.
@@ -167,6 +169,8 @@ def simulate(
         normal.append(normal_forces(float(times[k + 1]), q, v))  # a lift-off stops the run here
         qs.append(q)
         vs.append(v)
+        if progress is not None:
+            progress(float(times[k + 1]))
     Q, V = np.array(qs), np.array(vs)
     energy = np.array([compute_energy(rm, data, q, v) for q, v in zip(Q, V, strict=True)])
     return RollingRun(times, Q, V, energy, np.array(normal))
