@@ -175,3 +175,25 @@ def test_upkie_coaxial_wheels_make_the_lateral_rows_dependent():
     projected = forward_dynamics(rm, data, q, v, tau)
     kkt, _ = kkt_forward_dynamics(rm, data, q, v, tau)
     assert np.max(np.abs(projected - kkt)) <= TWO_PATHS_AGREEMENT * np.max(np.abs(kkt))
+
+
+def test_the_models_layout_gives_the_rows_and_drift_of_pinocchios_frame_jacobians(rolling):
+    """A's rows through the layout's support masks equal those through Pinocchio's frame Jacobians (WORLD).
+
+    The masks are computed once per model from its supports; the free
+    function asks Pinocchio for each wheel's Jacobian and its time
+    derivative at every call.
+    """
+    from wip_pin.engine.rolling import compute_contact_rows_and_drift
+
+    data = rolling.create_data()
+    rng = np.random.default_rng(21)
+    kept = list(rolling.rows.kept)
+    for _ in range(10):
+        q = _random_configuration(rolling, rng)
+        v = rng.normal(size=rolling.model.nv)
+        A, b = constraint_matrix_and_bias(rolling, data, q, v)
+        R, drift = compute_contact_rows_and_drift(rolling.model, data.data, rolling.wheels, q, v)
+        assert np.max(np.abs(A - R[kept])) <= ROUNDING * max(1.0, np.max(np.abs(R)))
+        assert np.max(np.abs(b - drift[kept])) <= ROUNDING * max(1.0, np.max(np.abs(drift)))
+        assert np.max(np.abs(constraint_matrix(rolling, data, q) - A)) <= ROUNDING * max(1.0, np.max(np.abs(R)))

@@ -53,6 +53,7 @@ FLAT_WHEEL_LIMIT = 1e-6
 
 #: Row kinds of each wheel, in row order.
 ROW_KINDS = ("height", "longitudinal", "lateral")
+_ALL_KINDS = (0, 1, 2)
 
 _Z = np.array([0.0, 0.0, 1.0])
 
@@ -131,7 +132,7 @@ def build_contact_layout(model: pin.Model, wheels: Sequence[Wheel], rows: Sequen
         for joint_id in model.supports[model.frames[wheel.frame_id].parentJoint]:
             joint = model.joints[joint_id]
             masks[i, joint.idx_v : joint.idx_v + joint.nv] = 1.0
-    axes = tuple((float(w.axis_in_link[0]), float(w.axis_in_link[1]), float(w.axis_in_link[2])) for w in wheels)
+    axes = tuple(_axis(w) for w in wheels)
     row_masks = masks[[i // 3 for i in selected]].reshape(len(selected), model.nv)
     runs: list[tuple[int, list[int]]] = []
     for i in selected:
@@ -287,14 +288,31 @@ def rows_and_drift_after_kinematics(
     return rows, np.array(drift)
 
 
+def _axis(wheel: Wheel) -> tuple[float, float, float]:
+    x, y, z = wheel.axis_in_link.tolist()
+    return x, y, z
+
+
 def compute_contact_rows(model: pin.Model, data: pin.Data, wheels: Sequence[Wheel], q: np.ndarray) -> np.ndarray:
     """All contact rows R(q) (3 n x nv), per wheel (height, longitudinal, lateral): R v = contact-frame v_m.
+
+    The wheels need no :class:`ContactLayout` (building one costs more than
+    a call): each wheel's world Jacobian comes from Pinocchio's frame
+    Jacobian (WORLD), which is ``data.J`` on the wheel's supporting joints,
+    what a layout's masks select.
 
     Raises:
         ConstraintError: When a wheel lies flat.
     """
     pin.computeJointJacobians(model, data, q)
-    return rows_after_kinematics(model, data, build_contact_layout(model, wheels))
+    blocks = []
+    for wheel in wheels:
+        coefficients: list[float] = []
+        geometry = _wheel_geometry(wheel, _axis(wheel), pin.updateFramePlacement(model, data, wheel.frame_id))
+        _coefficients_and_drift(_ALL_KINDS, wheel.radius, geometry, None, None, coefficients, [])
+        jacobian = pin.getFrameJacobian(model, data, wheel.frame_id, pin.WORLD)
+        blocks.append(np.array(coefficients).reshape(3, 6).dot(jacobian))
+    return np.vstack(blocks) if blocks else np.zeros((0, model.nv))
 
 
 def compute_contact_rows_and_drift(
@@ -302,12 +320,26 @@ def compute_contact_rows_and_drift(
 ) -> tuple[np.ndarray, np.ndarray]:
     """R(q) (3 n x nv) and its drift b (3 n,) with d/dt (R v) = R v_dot + b [m/s^2].
 
+    Per wheel as :func:`compute_contact_rows`, with the frame Jacobian's time
+    derivative (WORLD) for the wheel's acceleration at zero v_dot.
+
     Raises:
         ConstraintError: When a wheel lies flat.
     """
     v = np.asarray(v, dtype=float)
     pin.computeJointJacobiansTimeVariation(model, data, q, v)
-    return rows_and_drift_after_kinematics(model, data, build_contact_layout(model, wheels), v)
+    blocks = []
+    drift: list[float] = []
+    for wheel in wheels:
+        coefficients: list[float] = []
+        geometry = _wheel_geometry(wheel, _axis(wheel), pin.updateFramePlacement(model, data, wheel.frame_id))
+        jacobian = pin.getFrameJacobian(model, data, wheel.frame_id, pin.WORLD)
+        rate = pin.getFrameJacobianTimeVariation(model, data, wheel.frame_id, pin.WORLD)
+        twist, acceleration = jacobian.dot(v).tolist(), rate.dot(v).tolist()
+        _coefficients_and_drift(_ALL_KINDS, wheel.radius, geometry, twist, acceleration, coefficients, drift)
+        blocks.append(np.array(coefficients).reshape(3, 6).dot(jacobian))
+    rows = np.vstack(blocks) if blocks else np.zeros((0, model.nv))
+    return rows, np.array(drift)
 
 
 def compute_contact_heights(

@@ -56,9 +56,10 @@ from wip_pin.exceptions import StateError
 #: :func:`contact_forces` (the rows a root satisfies identically) [-].
 ZERO_ROW_TOLERANCE = 1e-12
 
-#: Largest |A v_dot + b|, relative to the scale of its terms, for the Cholesky
-#: solve to be accepted [-]: it is rounding (~1e-15) when A has full rank, and
-#: of order one when the Cholesky factor of a singular A M^-1 A^T fails.
+#: Largest |A v_dot + b| / (1 + |b|) for the Cholesky solve to be accepted
+#: [-]: it is rounding (~1e-15) when A has full rank (then A v_dot = -b, so
+#: |b| is the scale of both terms), and of order one when the Cholesky
+#: factor of a singular A M^-1 A^T fails.
 CONSTRAINT_RESIDUAL_TOLERANCE = 1e-10
 
 
@@ -166,10 +167,10 @@ def forward_dynamics(rm: RollingModel, data: RollingData, q: np.ndarray, v: np.n
     pin.crba(model, pdata, q)
     pin.nonLinearEffects(model, pdata, q, v)
     v_dot = compute_constrained_accelerations(model, pdata, tau, A, b)  # M and h from data
-    A_v_dot = A.dot(v_dot)
-    residual = A_v_dot + b
-    if residual.dot(residual) <= CONSTRAINT_RESIDUAL_TOLERANCE**2 * (1.0 + A_v_dot.dot(A_v_dot) + b.dot(b)):
-        return v_dot  # False for NaN too
+    residual = A.dot(v_dot)
+    residual += b
+    if residual.dot(residual) <= CONSTRAINT_RESIDUAL_TOLERANCE**2 * (1.0 + b.dot(b)):
+        return v_dot  # False for NaN and inf too
     return compute_projected_accelerations(model, pdata, tau, A, b)
 
 
