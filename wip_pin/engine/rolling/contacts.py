@@ -101,24 +101,22 @@ def compute_contact_frames(model: pin.Model, data: pin.Data, wheels: Sequence[Wh
 class ContactLayout:
     """The constant structure of a set of contact rows: which wheel, which kind, which joint columns.
 
-    Built once per model (:func:`build_contact_layout`); evaluating the rows
-    then reads only Pinocchio's world Jacobians and one frame placement per
-    wheel.
+    Built once per model (:func:`build_contact_layout`: reading the model's
+    supports costs more than an evaluation); evaluating the rows then takes
+    one product with Pinocchio's world Jacobians, masked per row.
 
     Attributes:
         wheels: The wheels.
         rows: (wheel index, kind index into :data:`ROW_KINDS`) of each row, in order.
         axes: Each wheel's unit axle in its frame, as Python floats.
-        wheel_masks: (n x nv) 1 where a joint velocity moves the wheel (the
-            columns of its frame's supporting joints), else 0.
-        row_masks: (m x nv) the wheel mask of each row.
+        row_masks: (m x nv) for each row, 1 where a joint velocity moves its
+            wheel (the columns of the wheel frame's supporting joints), else 0.
         runs: (wheel index, kinds) of each run of consecutive rows of one wheel.
     """
 
     wheels: tuple[Wheel, ...]
     rows: tuple[tuple[int, int], ...]
     axes: tuple[tuple[float, float, float], ...]
-    wheel_masks: np.ndarray
     row_masks: np.ndarray
     runs: tuple[tuple[int, tuple[int, ...]], ...]
 
@@ -144,7 +142,6 @@ def build_contact_layout(model: pin.Model, wheels: Sequence[Wheel], rows: Sequen
         wheels,
         tuple((i // 3, i % 3) for i in selected),
         axes,
-        masks,
         row_masks,
         tuple((wheel_index, tuple(kinds)) for wheel_index, kinds in runs),
     )
@@ -255,35 +252,28 @@ def rows_after_kinematics(model: pin.Model, data: pin.Data, layout: ContactLayou
 
 
 def rows_and_drift_after_kinematics(
-    model: pin.Model, data: pin.Data, layout: ContactLayout, v: np.ndarray
+    model: pin.Model, data: pin.Data, layout: ContactLayout
 ) -> tuple[np.ndarray, np.ndarray]:
     """The layout's rows (m x nv) and drift (m,) [m/s^2].
 
-    data holds joint placements, world Jacobians and their time derivative
-    at (q, v) (``computeJointJacobiansTimeVariation``): every wheel's world
-    twist J v and spatial acceleration at zero v_dot J_dot v come from one
-    product over all wheels.
+    data holds joint placements, world Jacobians, and joint velocities and
+    accelerations at zero v_dot (``computeAllTerms``, or
+    ``computeJointJacobians`` and ``forwardKinematics(q, v, 0)``): each
+    wheel's world twist and spatial acceleration are Pinocchio's frame
+    velocity and acceleration (WORLD); the latter, Ad(oMi) a, is the time
+    derivative of the world twist, J_dot v at zero v_dot.
     """
-    J = data.J
-    motion = (layout.wheel_masks * v).dot(np.concatenate((J, data.dJ)).T)  # (n x 12): twist, acceleration
-    motions = motion.tolist()
     coefficients: list[float] = []
     drift: list[float] = []
+    world = pin.WORLD
     for wheel_index, kinds in layout.runs:
         wheel = layout.wheels[wheel_index]
-        placement = pin.updateFramePlacement(model, data, wheel.frame_id)
-        geometry = _wheel_geometry(wheel, layout.axes[wheel_index], placement)
-        twist_and_acceleration = motions[wheel_index]
-        _coefficients_and_drift(
-            kinds,
-            wheel.radius,
-            geometry,
-            twist_and_acceleration[:6],
-            twist_and_acceleration[6:],
-            coefficients,
-            drift,
-        )
-    rows = np.array(coefficients).reshape(len(layout.rows), 6).dot(J)
+        frame = wheel.frame_id
+        geometry = _wheel_geometry(wheel, layout.axes[wheel_index], pin.updateFramePlacement(model, data, frame))
+        twist = pin.getFrameVelocity(model, data, frame, world).vector.tolist()
+        acceleration = pin.getFrameAcceleration(model, data, frame, world).vector.tolist()
+        _coefficients_and_drift(kinds, wheel.radius, geometry, twist, acceleration, coefficients, drift)
+    rows = np.array(coefficients).reshape(len(layout.rows), 6).dot(data.J)
     rows *= layout.row_masks
     return rows, np.array(drift)
 

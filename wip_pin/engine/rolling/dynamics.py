@@ -113,8 +113,9 @@ def constraint_matrix_and_bias(
     """(A(q), b(q, v)) with A v_dot + b = d/dt (A v) along any motion."""
     check_state(rm, q=q, v=v)
     q, v = np.asarray(q, dtype=float), np.asarray(v, dtype=float)
-    pin.computeJointJacobiansTimeVariation(rm.model, data.data, q, v)
-    return rows_and_drift_after_kinematics(rm.model, data.data, rm.layout, v)
+    pin.computeJointJacobians(rm.model, data.data, q)
+    pin.forwardKinematics(rm.model, data.data, q, v, np.zeros(rm.model.nv))
+    return rows_and_drift_after_kinematics(rm.model, data.data, rm.layout)
 
 
 def constraint_bias(rm: RollingModel, data: RollingData, q: np.ndarray, v: np.ndarray) -> np.ndarray:
@@ -142,9 +143,9 @@ def _mass_and_bias_forces(
 def forward_dynamics(rm: RollingModel, data: RollingData, q: np.ndarray, v: np.ndarray, tau: np.ndarray) -> np.ndarray:
     """Joint acceleration v_dot (nv,) of the rolling model (see the module docstring).
 
-    Four Pinocchio passes: the world Jacobians and their time derivative
-    (every wheel's twist and acceleration at zero v_dot), M (``crba``) and
-    h (``nonLinearEffects``), then the constraint solve. The accelerations come from Pinocchio's Cholesky
+    One ``computeAllTerms`` pass (world Jacobians, joint velocities and
+    accelerations at zero v_dot, M and h), per wheel its placement, world
+    twist and acceleration, then the constraint solve. The accelerations come from Pinocchio's Cholesky
     solve of the constraint forces, (A M^-1 A^T) lambda = -(b + A M^-1 (tau - h)),
     accepted when they are finite and satisfy A v_dot + b = 0 to
     :data:`CONSTRAINT_RESIDUAL_TOLERANCE` (then they are the unique
@@ -162,11 +163,9 @@ def forward_dynamics(rm: RollingModel, data: RollingData, q: np.ndarray, v: np.n
     """
     model, pdata = rm.model, data.data
     q, v, tau = _checked(rm, q, v, tau)
-    pin.computeJointJacobiansTimeVariation(model, pdata, q, v)
-    A, b = rows_and_drift_after_kinematics(model, pdata, rm.layout, v)
-    pin.crba(model, pdata, q)
-    pin.nonLinearEffects(model, pdata, q, v)
-    v_dot = compute_constrained_accelerations(model, pdata, tau, A, b)  # M and h from data
+    pin.computeAllTerms(model, pdata, q, v)
+    A, b = rows_and_drift_after_kinematics(model, pdata, rm.layout)
+    v_dot = compute_constrained_accelerations(model, pdata, tau, A, b)  # M and h from computeAllTerms
     residual = A.dot(v_dot)
     residual += b
     if residual.dot(residual) <= CONSTRAINT_RESIDUAL_TOLERANCE**2 * (1.0 + b.dot(b)):
