@@ -9,10 +9,13 @@ is (z, t, l): the upward vertical z, the rolling direction t = unit(a x z)
 = a x n_hat and the horizontal lateral direction l = z x t. The material
 point of the wheel at p moves with
 
-    v_m = v_c + omega x (p - c) = J_m(q) v,   J_m = J_v - [p - c]_x J_omega,
+    v_m = v_c + omega x (p - c) = v_O + omega x p = J_m(q) v,
 
-from the wheel frame's LOCAL_WORLD_ALIGNED Jacobian (J_v; J_omega). Each
-wheel gives three rows, in this order:
+with (v_O, omega) = J_w v the wheel's world spatial velocity (v_O the
+velocity of the body point at the world origin; J_w is Pinocchio's world
+Jacobian ``data.J`` on the wheel's supporting joints). A row e . v_m thus
+has the six coefficients (e, p x e) on J_w. Each wheel gives three rows, in
+this order:
 
 * height:       z . J_m, the velocity form of the holonomic row
   c_z - r sqrt(1 - a_z^2) = ground height (p moves over the wheel along the
@@ -26,9 +29,10 @@ row direction e, is
     e_dot . v_m + e . (a_c0 + alpha_0 x (p - c) + omega x (p_dot - c_dot)),
 
 with a_c0, alpha_0 the classical acceleration of the centre and the angular
-acceleration at v_dot = 0 (Pinocchio's forward kinematics with zero
-acceleration), and p_dot - c_dot = -r n_hat_dot, the rate of the geometric
-contact point relative to the centre. That last term is where a point
+acceleration at v_dot = 0, and p_dot - c_dot = -r n_hat_dot, the rate of the
+geometric contact point relative to the centre. It is evaluated in the world
+spatial form of :func:`_coefficients_and_drift` (equal term by term), from
+Pinocchio's world twist and world spatial acceleration at zero v_dot. That last term is where a point
 contact on a material point goes wrong: the material point would give
 omega x (omega x (p - c)), its centripetal acceleration r omega^2 toward
 the centre, which the moving contact point does not have.
