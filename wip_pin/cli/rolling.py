@@ -61,8 +61,8 @@ def add_parser(subparsers) -> None:
             "completed), 1 when they do not, 2 for bad input or a run that ended early."
         ),
         epilog=(
-            "examples: wip-pin rolling --urdf disc.urdf --simulate --velocity disc=0 --root-velocity "
-            "1,0,0,0,2,0 --duration 5 --out run.npz && wip-pin replay run.npz --html run.html | "
+            "examples: wip-pin rolling --urdf disc.urdf --simulate --root-velocity 0,0,0,0,0,10 "
+            "--duration 5 --out run.npz && wip-pin replay run.npz --html run.html | "
             "wip-pin rolling --urdf robot.urdf --root planar --simulate --torque hold --velocity "
             "wheel_left_joint=3 --velocity wheel_right_joint=3 --out run.npz"
         ),
