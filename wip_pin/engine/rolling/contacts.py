@@ -30,9 +30,9 @@ row direction e, is
 
 with a_c0, alpha_0 the classical acceleration of the centre and the angular
 acceleration at v_dot = 0, and p_dot - c_dot = -r n_hat_dot, the rate of the
-geometric contact point relative to the centre. It is evaluated in the world
-spatial form of :func:`_coefficients_and_drift` (equal term by term), from
-Pinocchio's world twist and world spatial acceleration at zero v_dot. That last term is where a point
+geometric contact point relative to the centre. It is evaluated from the
+centre's velocity and classical acceleration (LOCAL_WORLD_ALIGNED), which keep
+their digits far from the world origin. That last term is where a point
 contact on a material point goes wrong: the material point would give
 omega x (omega x (p - c)), its centripetal acceleration r omega^2 toward
 the centre, which the moving contact point does not have.
@@ -176,19 +176,29 @@ def _coefficients_and_drift(
     coefficients: list[float],
     drift: list[float],
 ) -> None:
-    r"""Append one wheel's row coefficients (6 per row) and, with a twist, its drift terms.
+    r"""Append one wheel's row coefficients (6 per row) and, with its motion, its drift terms.
 
     A row e . v_m(p) of the material point at p is, in Pinocchio's world
     spatial velocity (v_O, omega) of the wheel (v_O the velocity of the body
     point at the world origin), e . v_O + (p x e) . omega: its coefficients
-    are (e, p x e). Its drift is d/dt of those coefficients times the twist,
-    plus the coefficients times the world spatial acceleration at zero v_dot
-    (J_dot v):
+    on the world Jacobian are (e, p x e). Its drift (module docstring) is
 
-        e_dot . v_O + (p_dot x e + p x e_dot) . omega + e . a_O + (p x e) . alpha,
+        e_dot . v_m + e . a_m,   a_m = a_c + alpha x (p - c) - r omega x n_hat_dot,
 
-    with p_dot = c_dot - r n_hat_dot the contact point's motion, which
-    includes its motion over the wheel.
+    from the wheel centre's velocity v_c and classical acceleration a_c at
+    zero v_dot and the angular velocity and acceleration (the frame's
+    LOCAL_WORLD_ALIGNED velocity and classical acceleration): quantities at
+    the centre, not at the world origin, so that the drift keeps its digits
+    far from the origin (world-origin quantities grow with |c| and cancel).
+
+    Args:
+        kinds: Row kinds to append (indices into :data:`ROW_KINDS`).
+        radius: r [m].
+        geometry: (a, c, s) from :func:`_wheel_geometry`.
+        twist: (v_c, omega) [m/s, rad/s], or None for the rows only.
+        acceleration: (a_c, alpha) at zero v_dot [m/s^2, rad/s^2], or None.
+        coefficients: Output, extended by 6 floats per row.
+        drift: Output, extended by one float per row.
     """
     a0, a1, a2, c0, c1, c2, s = geometry
     r = radius
@@ -204,7 +214,7 @@ def _coefficients_and_drift(
                 e0, e1 = (t0, t1) if kind == 1 else (l0, l1)
                 coefficients += (e0, e1, 0.0, -p2 * e1, p2 * e0, p0 * e1 - p1 * e0)
         return
-    v0, v1, v2, w0, w1, w2 = twist
+    v0, v1, _, w0, w1, w2 = twist
     b0, b1, b2, al0, al1, al2 = acceleration
     d0, d1, d2 = w1 * a2 - w2 * a1, w2 * a0 - w0 * a2, w0 * a1 - w1 * a0  # a_dot = omega x a
     s_rate = -a2 * d2 / s
@@ -212,34 +222,23 @@ def _coefficients_and_drift(
     m0 = (-d2 * a0 - a2 * d0 - s_rate * n0) / s
     m1 = (-d2 * a1 - a2 * d1 - s_rate * n1) / s
     m2 = (-d2 * a2 - a2 * d2 - s_rate * n2) / s
-    # p_dot = c_dot - r n_hat_dot, c_dot = v_O + omega x c
-    q0 = v0 + w1 * c2 - w2 * c1 - r * m0
-    q1 = v1 + w2 * c0 - w0 * c2 - r * m1
-    q2 = v2 + w0 * c1 - w1 * c0 - r * m2
     u0, u1 = (d1 - s_rate * t0) / s, (-d0 - s_rate * t1) / s  # t_dot = (a_dot x z - s_dot t) / s
+    # v_m = v_c - r omega x n_hat (horizontal part); a_m = a_c - r alpha x n_hat - r omega x n_hat_dot
+    vm0 = v0 - r * (w1 * n2 - w2 * n1)
+    vm1 = v1 - r * (w2 * n0 - w0 * n2)
+    am0 = b0 - r * (al1 * n2 - al2 * n1) - r * (w1 * m2 - w2 * m1)
+    am1 = b1 - r * (al2 * n0 - al0 * n2) - r * (w2 * m0 - w0 * m2)
+    am2 = b2 - r * (al0 * n1 - al1 * n0) - r * (w0 * m1 - w1 * m0)
     for kind in kinds:
         if kind == 0:
             coefficients += (0.0, 0.0, 1.0, p1, -p0, 0.0)
-            drift.append(b2 + p1 * al0 - p0 * al1 + q1 * w0 - q0 * w1)
-            continue
-        if kind == 1:
-            e0, e1, f0, f1 = t0, t1, u0, u1
+            drift.append(am2)
+        elif kind == 1:
+            coefficients += (t0, t1, 0.0, -p2 * t1, p2 * t0, p0 * t1 - p1 * t0)
+            drift.append(u0 * vm0 + u1 * vm1 + t0 * am0 + t1 * am1)
         else:
-            e0, e1, f0, f1 = l0, l1, -u1, u0  # l_dot = z x t_dot
-        x0, x1, x2 = -p2 * e1, p2 * e0, p0 * e1 - p1 * e0  # p x e
-        coefficients += (e0, e1, 0.0, x0, x1, x2)
-        drift.append(
-            f0 * v0
-            + f1 * v1
-            + e0 * b0
-            + e1 * b1
-            + x0 * al0
-            + x1 * al1
-            + x2 * al2
-            - (q2 * e1 + p2 * f1) * w0
-            + (q2 * e0 + p2 * f0) * w1
-            + (q0 * e1 - q1 * e0 + p0 * f1 - p1 * f0) * w2
-        )
+            coefficients += (l0, l1, 0.0, -p2 * l1, p2 * l0, p0 * l1 - p1 * l0)
+            drift.append(-u1 * vm0 + u0 * vm1 + l0 * am0 + l1 * am1)  # l_dot = z x t_dot
 
 
 def rows_after_kinematics(model: pin.Model, data: pin.Data, layout: ContactLayout) -> np.ndarray:
@@ -263,19 +262,18 @@ def rows_and_drift_after_kinematics(
     data holds joint placements, world Jacobians, and joint velocities and
     accelerations at zero v_dot (``computeAllTerms``, or
     ``computeJointJacobians`` and ``forwardKinematics(q, v, 0)``): each
-    wheel's world twist and spatial acceleration are Pinocchio's frame
-    velocity and acceleration (WORLD); the latter, Ad(oMi) a, is the time
-    derivative of the world twist, J_dot v at zero v_dot.
+    wheel's centre velocity and classical acceleration are Pinocchio's
+    frame velocity and classical acceleration (LOCAL_WORLD_ALIGNED).
     """
     coefficients: list[float] = []
     drift: list[float] = []
-    world = pin.WORLD
+    centred = pin.LOCAL_WORLD_ALIGNED
     for wheel_index, kinds in layout.runs:
         wheel = layout.wheels[wheel_index]
         frame = wheel.frame_id
         geometry = _wheel_geometry(wheel, layout.axes[wheel_index], pin.updateFramePlacement(model, data, frame))
-        twist = pin.getFrameVelocity(model, data, frame, world).vector.tolist()
-        acceleration = pin.getFrameAcceleration(model, data, frame, world).vector.tolist()
+        twist = pin.getFrameVelocity(model, data, frame, centred).vector.tolist()
+        acceleration = pin.getFrameClassicalAcceleration(model, data, frame, centred).vector.tolist()
         _coefficients_and_drift(kinds, wheel.radius, geometry, twist, acceleration, coefficients, drift)
     rows = np.array(coefficients).reshape(len(layout.rows), 6).dot(data.J)
     rows *= layout.row_masks
@@ -314,22 +312,25 @@ def compute_contact_rows_and_drift(
 ) -> tuple[np.ndarray, np.ndarray]:
     """R(q) (3 n x nv) and its drift b (3 n,) with d/dt (R v) = R v_dot + b [m/s^2].
 
-    Per wheel as :func:`compute_contact_rows`, with the frame Jacobian's time
-    derivative (WORLD) for the wheel's acceleration at zero v_dot.
+    Per wheel as :func:`compute_contact_rows`, with the wheel frame's
+    velocity and classical acceleration at zero v_dot (LOCAL_WORLD_ALIGNED).
 
     Raises:
         ConstraintError: When a wheel lies flat.
     """
     v = np.asarray(v, dtype=float)
-    pin.computeJointJacobiansTimeVariation(model, data, q, v)
+    pin.computeJointJacobians(model, data, q)
+    pin.forwardKinematics(model, data, q, v, np.zeros(model.nv))
     blocks = []
     drift: list[float] = []
+    centred = pin.LOCAL_WORLD_ALIGNED
     for wheel in wheels:
         coefficients: list[float] = []
-        geometry = _wheel_geometry(wheel, _axis(wheel), pin.updateFramePlacement(model, data, wheel.frame_id))
-        jacobian = pin.getFrameJacobian(model, data, wheel.frame_id, pin.WORLD)
-        rate = pin.getFrameJacobianTimeVariation(model, data, wheel.frame_id, pin.WORLD)
-        twist, acceleration = jacobian.dot(v).tolist(), rate.dot(v).tolist()
+        frame = wheel.frame_id
+        geometry = _wheel_geometry(wheel, _axis(wheel), pin.updateFramePlacement(model, data, frame))
+        jacobian = pin.getFrameJacobian(model, data, frame, pin.WORLD)
+        twist = pin.getFrameVelocity(model, data, frame, centred).vector.tolist()
+        acceleration = pin.getFrameClassicalAcceleration(model, data, frame, centred).vector.tolist()
         _coefficients_and_drift(_ALL_KINDS, wheel.radius, geometry, twist, acceleration, coefficients, drift)
         blocks.append(np.array(coefficients).reshape(3, 6).dot(jacobian))
     rows = np.vstack(blocks) if blocks else np.zeros((0, model.nv))
