@@ -1,9 +1,12 @@
 """Benchmark rows of the general rolling engine: its reduced dynamics against ``pin.aba`` of the same model.
 
 One row per robot (the rolling disc, TIAGo's base on a planar root, Upkie
-on a free-flyer, the Whipple bicycle of :mod:`wip_pin.bicycle`): :func:`wip_pin.engine.rolling.forward_dynamics` (the
-projection on D, drift included) and the KKT solve, as ratios against
-``pin.aba`` timed in the same interleaved rounds.
+on a free-flyer, the Whipple bicycle of :mod:`wip_pin.bicycle`):
+:func:`wip_pin.engine.rolling.forward_dynamics` (A(q) and the exact drift at
+every call, Pinocchio's KKT solve from data, the projection on D where A
+loses rank; timed as "projection") and the numpy KKT solve with multipliers
+(:func:`wip_pin.engine.rolling.kkt_forward_dynamics`, the second path), as
+ratios against ``pin.aba`` timed in the same interleaved rounds.
 """
 
 from __future__ import annotations
