@@ -115,14 +115,15 @@ class ContactLayout:
         axes: Each wheel's unit axle in its frame, as Python floats.
         row_masks: (m x nv) for each row, 1 where a joint velocity moves its
             wheel (the columns of the wheel frame's supporting joints), else 0.
-        runs: (wheel index, kinds) of each run of consecutive rows of one wheel.
+        runs: (wheel, frame id, radius [m], axis, kinds) of each run of
+            consecutive rows of one wheel, the fields the evaluation reads.
     """
 
     wheels: tuple[Wheel, ...]
     rows: tuple[tuple[int, int], ...]
     axes: tuple[tuple[float, float, float], ...]
     row_masks: np.ndarray
-    runs: tuple[tuple[int, tuple[int, ...]], ...]
+    runs: tuple[tuple[Wheel, int, float, tuple[float, float, float], tuple[int, ...]], ...]
 
 
 def build_contact_layout(model: pin.Model, wheels: Sequence[Wheel], rows: Sequence[int] | None = None) -> ContactLayout:
@@ -147,7 +148,7 @@ def build_contact_layout(model: pin.Model, wheels: Sequence[Wheel], rows: Sequen
         tuple((i // 3, i % 3) for i in selected),
         axes,
         row_masks,
-        tuple((wheel_index, tuple(kinds)) for wheel_index, kinds in runs),
+        tuple((wheels[i], wheels[i].frame_id, wheels[i].radius, axes[i], tuple(kinds)) for i, kinds in runs),
     )
 
 
@@ -244,11 +245,9 @@ def _coefficients_and_drift(
 def rows_after_kinematics(model: pin.Model, data: pin.Data, layout: ContactLayout) -> np.ndarray:
     """The layout's rows (m x nv) from data holding joint placements and world Jacobians (``computeJointJacobians``)."""
     coefficients: list[float] = []
-    for wheel_index, kinds in layout.runs:
-        wheel = layout.wheels[wheel_index]
-        placement = pin.updateFramePlacement(model, data, wheel.frame_id)
-        geometry = _wheel_geometry(wheel, layout.axes[wheel_index], placement)
-        _coefficients_and_drift(kinds, wheel.radius, geometry, None, None, coefficients, [])
+    for wheel, frame, radius, axis, kinds in layout.runs:
+        geometry = _wheel_geometry(wheel, axis, pin.updateFramePlacement(model, data, frame))
+        _coefficients_and_drift(kinds, radius, geometry, None, None, coefficients, [])
     rows = np.array(coefficients).reshape(len(layout.rows), 6).dot(data.J)  # ndarray.dot: less overhead than @
     rows *= layout.row_masks
     return rows
@@ -268,13 +267,11 @@ def rows_and_drift_after_kinematics(
     coefficients: list[float] = []
     drift: list[float] = []
     centred = pin.LOCAL_WORLD_ALIGNED
-    for wheel_index, kinds in layout.runs:
-        wheel = layout.wheels[wheel_index]
-        frame = wheel.frame_id
-        geometry = _wheel_geometry(wheel, layout.axes[wheel_index], pin.updateFramePlacement(model, data, frame))
+    for wheel, frame, radius, axis, kinds in layout.runs:
+        geometry = _wheel_geometry(wheel, axis, pin.updateFramePlacement(model, data, frame))
         twist = pin.getFrameVelocity(model, data, frame, centred).vector.tolist()
         acceleration = pin.getFrameClassicalAcceleration(model, data, frame, centred).vector.tolist()
-        _coefficients_and_drift(kinds, wheel.radius, geometry, twist, acceleration, coefficients, drift)
+        _coefficients_and_drift(kinds, radius, geometry, twist, acceleration, coefficients, drift)
     rows = np.array(coefficients).reshape(len(layout.rows), 6).dot(data.J)
     rows *= layout.row_masks
     return rows, np.array(drift)

@@ -63,6 +63,9 @@ ZERO_ROW_TOLERANCE = 1e-12
 CONSTRAINT_RESIDUAL_TOLERANCE = 1e-10
 
 
+_FLOAT64 = np.dtype(np.float64)
+
+
 def check_state(rm: RollingModel, **vectors: np.ndarray) -> None:
     """Raise :class:`StateError` unless each of q (nq), v and tau (nv) is finite and of its size."""
     model = rm.model
@@ -83,14 +86,15 @@ def _checked(
     One sum of squares tests all three for NaN and inf; a sum that overflows
     (entries above ~1e154) only sends them to the full check, which passes.
     """
-    nq, nv = rm.model.nq, rm.model.nv
     if (
         type(q) is np.ndarray
         and type(v) is np.ndarray
         and type(tau) is np.ndarray
-        and q.shape == (nq,)
-        and v.shape == tau.shape == (nv,)
-        and q.dtype == v.dtype == tau.dtype == np.float64
+        and q.shape == rm.q_shape
+        and v.shape == tau.shape == rm.v_shape
+        and q.dtype is _FLOAT64  # numpy's builtin dtypes are singletons; another float dtype takes the full check
+        and v.dtype is _FLOAT64
+        and tau.dtype is _FLOAT64
     ):
         stacked = np.concatenate((q, v, tau))
         if math.isfinite(stacked.dot(stacked)):  # ndarray.dot: a third of the overhead of @ on vectors

@@ -114,6 +114,8 @@ class RollingModel:
         report: What wheel detection found and rejected.
         layout: The kept rows' structure (wheel, kind, joint columns), built
             from the fields above.
+        q_shape: (nq,), the shape of a configuration (read on the hot path).
+        v_shape: (nv,), the shape of a velocity or a generalized force.
     """
 
     model: pin.Model
@@ -124,9 +126,13 @@ class RollingModel:
     rows: RowSelection
     report: WheelReport
     layout: ContactLayout = field(init=False, repr=False, compare=False)
+    q_shape: tuple[int] = field(init=False, repr=False, compare=False)
+    v_shape: tuple[int] = field(init=False, repr=False, compare=False)
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "layout", build_contact_layout(self.model, self.wheels, self.rows.kept))
+        object.__setattr__(self, "q_shape", (self.model.nq,))
+        object.__setattr__(self, "v_shape", (self.model.nv,))
 
     @property
     def rank(self) -> int:
