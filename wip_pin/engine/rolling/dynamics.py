@@ -11,11 +11,12 @@ lambda the constraint forces of the kept rows. Two independent solves:
 
 * :func:`forward_dynamics`: Pinocchio's Cholesky solve of the constraint
   forces (the Schur complement A M^-1 A^T), certified by the residual of
-  A v_dot + b, else (A of lower rank at this q) :func:`projected_accelerations`,
-  the projection on D: with A = U Sigma V^T (SVD)
-  of numerical rank k, S = V[:, k:] is an orthonormal basis of D = ker A and
-  v_p = -V_k Sigma_k^{-1} U_k^T b the least-norm solution of A v_p = -b; then
-  v_dot = v_p + S nu_dot with S^T M S nu_dot = S^T (tau - h - M v_p).
+  A v_dot + b, else (A of lower rank at this q) the projection on D of
+  :func:`wip_pin.engine.kkt.compute_projected_accelerations`, the engine's
+  one projection: with A = U Sigma V^T (SVD) of numerical rank k, S = V[:, k:]
+  is an orthonormal basis of D = ker A and v_p = -V_k Sigma_k^{-1} U_k^T b the
+  least-norm solution of A v_p = -b; then v_dot = v_p + S nu_dot with
+  S^T M S nu_dot = S^T (tau - h - M v_p).
   This is S^T M S nu_dot = S^T (tau - h) - S^T M (S_dot nu) written without
   differentiating S: S_dot nu solves A x = -b as v_p does, and their
   difference lies in D, where it is absorbed into nu_dot.
@@ -23,7 +24,8 @@ lambda the constraint forces of the kept rows. Two independent solves:
   [M -A^T; A 0] [v_dot; lambda] = [tau - h; -b] solved as one least-squares
   system (numpy), with the constraint forces lambda.
 
-The rank of A is taken at each q with :data:`SINGULAR_RANK_TOLERANCE`: rows
+The rank of A is taken at each q with
+:data:`wip_pin.engine.kkt.SINGULAR_RANK_TOLERANCE`: rows
 kept for a model (independent at generic configurations) can become
 dependent at special ones, as Upkie's two lateral rows do when its wheels
 are coaxial; both solves then use the least-norm multipliers.
@@ -31,14 +33,20 @@ are coaxial; both solves then use the least-norm multipliers.
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 import pinocchio as pin
 
-from wip_pin.engine.kkt import compute_constrained_accelerations
+from wip_pin.engine.kkt import (
+    SINGULAR_RANK_TOLERANCE,
+    compute_constrained_accelerations,
+    compute_projected_accelerations,
+)
 from wip_pin.engine.rolling.contacts import (
     compute_contact_frames,
     compute_contact_rows,
-    compute_contact_rows_and_drift,
+    rows_after_kinematics,
     rows_and_drift_after_kinematics,
 )
 from wip_pin.engine.rolling.model import RollingData, RollingModel
@@ -48,15 +56,14 @@ from wip_pin.exceptions import StateError
 #: :func:`contact_forces` (the rows a root satisfies identically) [-].
 ZERO_ROW_TOLERANCE = 1e-12
 
-#: Singular values of A below this fraction of the largest are rounding at
-#: a configuration where kept rows become dependent (they are ~1e-17 there,
-#: and above 1e-3 of the largest at the robots' working configurations) [-].
-SINGULAR_RANK_TOLERANCE = 1e-10
-
-#: Largest |A v_dot + b|, relative to the scale of its terms, for the Cholesky
-#: solve to be accepted [-]: it is rounding (~1e-15) when A has full rank, and
-#: of order one when the Cholesky factor of a singular A M^-1 A^T fails.
+#: Largest |A v_dot + b| / (1 + |b|) for the Cholesky solve to be accepted
+#: [-]: it is rounding (~1e-15) when A has full rank (then A v_dot = -b, so
+#: |b| is the scale of both terms), and of order one when the Cholesky
+#: factor of a singular A M^-1 A^T fails.
 CONSTRAINT_RESIDUAL_TOLERANCE = 1e-10
+
+
+_FLOAT64 = np.dtype(np.float64)
 
 
 def check_state(rm: RollingModel, **vectors: np.ndarray) -> None:
@@ -74,20 +81,24 @@ def check_state(rm: RollingModel, **vectors: np.ndarray) -> None:
 def _checked(
     rm: RollingModel, q: np.ndarray, v: np.ndarray, tau: np.ndarray
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """(q, v, tau) as float arrays, checked by :func:`check_state` unless they are plainly valid (the hot path)."""
-    nq, nv = rm.model.nq, rm.model.nv
+    """(q, v, tau) as float arrays, checked by :func:`check_state` unless they are plainly valid (the hot path).
+
+    One sum of squares tests all three for NaN and inf; a sum that overflows
+    (entries above ~1e154) only sends them to the full check, which passes.
+    """
     if (
         type(q) is np.ndarray
         and type(v) is np.ndarray
         and type(tau) is np.ndarray
-        and q.shape == (nq,)
-        and v.shape == tau.shape == (nv,)
-        and q.dtype == v.dtype == tau.dtype == np.float64
-        and np.isfinite(q).all()
-        and np.isfinite(v).all()
-        and np.isfinite(tau).all()
+        and q.shape == rm.q_shape
+        and v.shape == tau.shape == rm.v_shape
+        and q.dtype is _FLOAT64  # numpy's builtin dtypes are singletons; another float dtype takes the full check
+        and v.dtype is _FLOAT64
+        and tau.dtype is _FLOAT64
     ):
-        return q, v, tau
+        stacked = np.concatenate((q, v, tau))
+        if math.isfinite(stacked.dot(stacked)):  # ndarray.dot: a third of the overhead of @ on vectors
+            return q, v, tau
     check_state(rm, q=q, v=v, tau=tau)  # raises, naming the vector at fault, or they were only not float arrays
     return np.asarray(q, dtype=float), np.asarray(v, dtype=float), np.asarray(tau, dtype=float)
 
@@ -95,7 +106,9 @@ def _checked(
 def constraint_matrix(rm: RollingModel, data: RollingData, q: np.ndarray) -> np.ndarray:
     """A(q) (m x nv): the kept rolling rows, A v = 0 (full row rank on the contact manifold)."""
     check_state(rm, q=q)
-    return compute_contact_rows(rm.model, data.data, rm.wheels, q)[list(rm.rows.kept)]
+    q = np.asarray(q, dtype=float)
+    pin.computeJointJacobians(rm.model, data.data, q)
+    return rows_after_kinematics(rm.model, data.data, rm.layout)
 
 
 def constraint_matrix_and_bias(
@@ -103,9 +116,10 @@ def constraint_matrix_and_bias(
 ) -> tuple[np.ndarray, np.ndarray]:
     """(A(q), b(q, v)) with A v_dot + b = d/dt (A v) along any motion."""
     check_state(rm, q=q, v=v)
-    R, drift = compute_contact_rows_and_drift(rm.model, data.data, rm.wheels, q, v)
-    kept = list(rm.rows.kept)
-    return R[kept], drift[kept]
+    q, v = np.asarray(q, dtype=float), np.asarray(v, dtype=float)
+    pin.computeJointJacobians(rm.model, data.data, q)
+    pin.forwardKinematics(rm.model, data.data, q, v, np.zeros(rm.model.nv))
+    return rows_and_drift_after_kinematics(rm.model, data.data, rm.layout)
 
 
 def constraint_bias(rm: RollingModel, data: RollingData, q: np.ndarray, v: np.ndarray) -> np.ndarray:
@@ -130,27 +144,18 @@ def _mass_and_bias_forces(
     return M, h
 
 
-def projected_accelerations(A: np.ndarray, b: np.ndarray, M: np.ndarray, h: np.ndarray, tau: np.ndarray) -> np.ndarray:
-    """v_dot = v_p + S nu_dot with S^T M S nu_dot = S^T (tau - h - M v_p) (module docstring), A of any rank."""
-    U, singular, vt = np.linalg.svd(A)
-    k = int(np.sum(singular > SINGULAR_RANK_TOLERANCE * singular[0]))
-    S = vt[k:].T
-    v_particular = -vt[:k].T @ ((U[:, :k].T @ b) / singular[:k])
-    nu_dot = np.linalg.solve(S.T @ M @ S, S.T @ (tau - h - M @ v_particular))
-    return v_particular + S @ nu_dot
-
-
 def forward_dynamics(rm: RollingModel, data: RollingData, q: np.ndarray, v: np.ndarray, tau: np.ndarray) -> np.ndarray:
     """Joint acceleration v_dot (nv,) of the rolling model (see the module docstring).
 
-    One ``computeAllTerms`` pass gives the kinematics at zero v_dot, the
-    Jacobians, M and h. The accelerations come from Pinocchio's Cholesky
+    One ``computeAllTerms`` pass (world Jacobians, joint velocities and
+    accelerations at zero v_dot, M and h), per wheel its placement, world
+    twist and acceleration, then the constraint solve. The accelerations come from Pinocchio's Cholesky
     solve of the constraint forces, (A M^-1 A^T) lambda = -(b + A M^-1 (tau - h)),
     accepted when they are finite and satisfy A v_dot + b = 0 to
     :data:`CONSTRAINT_RESIDUAL_TOLERANCE` (then they are the unique
     constrained accelerations, whatever lambda); otherwise (A of lower rank
     at this q, as Upkie's at its symmetric stance) the projection on D of
-    :func:`projected_accelerations`.
+    :func:`wip_pin.engine.kkt.compute_projected_accelerations`.
 
     Args:
         rm: The rolling model.
@@ -163,16 +168,13 @@ def forward_dynamics(rm: RollingModel, data: RollingData, q: np.ndarray, v: np.n
     model, pdata = rm.model, data.data
     q, v, tau = _checked(rm, q, v, tau)
     pin.computeAllTerms(model, pdata, q, v)
-    R, drift = rows_and_drift_after_kinematics(model, pdata, rm.wheels)
-    kept = list(rm.rows.kept)
-    A, b = R[kept], drift[kept]
-    v_dot = compute_constrained_accelerations(model, pdata, tau, A, b)  # M, h from computeAllTerms
-    A_v_dot = A @ v_dot
-    residual = A_v_dot + b
-    scale = 1.0 + float(A_v_dot @ A_v_dot) + float(b @ b)
-    if float(residual @ residual) <= CONSTRAINT_RESIDUAL_TOLERANCE**2 * scale:  # False for NaN too
-        return v_dot
-    return projected_accelerations(A, b, pdata.M, pdata.nle, tau)
+    A, b = rows_and_drift_after_kinematics(model, pdata, rm.layout)
+    v_dot = compute_constrained_accelerations(model, pdata, tau, A, b)  # M and h from computeAllTerms
+    residual = A.dot(v_dot)
+    residual += b
+    if residual.dot(residual) <= CONSTRAINT_RESIDUAL_TOLERANCE**2 * (1.0 + b.dot(b)):
+        return v_dot  # False for NaN and inf too
+    return compute_projected_accelerations(model, pdata, tau, A, b)
 
 
 def kkt_forward_dynamics(
@@ -232,5 +234,4 @@ __all__ = [
     "distribution_basis",
     "forward_dynamics",
     "kkt_forward_dynamics",
-    "projected_accelerations",
 ]
