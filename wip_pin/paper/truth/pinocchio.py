@@ -57,7 +57,9 @@ class Truth:
     def __init__(self, wip: WipModel, sample: StateSample, constant_constraints: bool = False):
         self.wip = wip
         self.sample = sample
-        model, data = wip.model, wip.data
+        model = wip.model
+        #: Pinocchio's workspace of this truth (the model's own is shared by its free functions).
+        self.data = data = model.createData()
         n = len(sample)
         if constant_constraints:  # the basis ReducedDynamics would take, without its test of A(q)
             self.S_body = compute_distribution_basis(wip, wip.configuration(), "body")
@@ -123,7 +125,7 @@ class Truth:
             configurations: Pinocchio configurations (N, nq).
             velocities: Pinocchio velocities (N, 6).
         """
-        model, data = self.wip.model, self.wip.data
+        model, data = self.wip.model, self.data
         n = len(configurations)
         kinetic, potential = np.empty(n), np.empty(n)
         python_energies_loop(model, data, configurations, velocities, (kinetic, potential))
