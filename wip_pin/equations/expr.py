@@ -14,7 +14,7 @@ real or complex, as the linear check takes the complex step).
 from __future__ import annotations
 
 import math
-from collections.abc import Callable
+from collections.abc import Callable, Iterator
 from fractions import Fraction
 
 import numpy as np
@@ -299,14 +299,13 @@ def function(name: str, arg) -> Expr:
     return Func(name, as_expr(arg))
 
 
-def free_symbols(expr: Expr) -> set[str]:
-    """Canonical names of the symbols in ``expr``."""
-    out: set[str] = set()
+def symbol_nodes(expr: Expr) -> Iterator[Sym]:
+    """The symbol nodes of ``expr``, depth first (last operand first)."""
     stack = [expr]
     while stack:
         e = stack.pop()
         if isinstance(e, Sym):
-            out.add(e.canonical)
+            yield e
         elif isinstance(e, (Add, Mul)):
             stack.extend(e.args)
         elif isinstance(e, Pow):
@@ -315,7 +314,11 @@ def free_symbols(expr: Expr) -> set[str]:
             stack.append(e.arg)
         elif isinstance(e, Named):
             stack.append(e.expr)
-    return out
+
+
+def free_symbols(expr: Expr) -> set[str]:
+    """Canonical names of the symbols in ``expr``."""
+    return {node.canonical for node in symbol_nodes(expr)}
 
 
 def split_coefficient(term: Expr) -> tuple[float, list[Expr]]:
@@ -567,20 +570,7 @@ def _dt(e: Expr) -> Expr:
 
 def _rate_symbol(e: Expr, name: str, rate: str) -> Sym:
     """The rate symbol of ``name``, named after the user's alias of ``name`` when ``e`` has one."""
-    display = None
-    stack = [e]
-    while stack and display is None:
-        node = stack.pop()
-        if isinstance(node, Sym) and node.canonical == name:
-            display = node.display
-        elif isinstance(node, (Add, Mul)):
-            stack.extend(node.args)
-        elif isinstance(node, Pow):
-            stack += [node.base, node.exponent]
-        elif isinstance(node, Func):
-            stack.append(node.arg)
-        elif isinstance(node, Named):
-            stack.append(node.expr)
+    display = next((node.display for node in symbol_nodes(e) if node.canonical == name), None)
     if display is None or display == name:
         return Sym(rate)
     if display.endswith("_dot"):
