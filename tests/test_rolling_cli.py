@@ -10,6 +10,7 @@ from pathlib import Path
 import numpy as np
 import pinocchio as pin
 import pytest
+from helpers.cli_errors import assert_one_line_error
 
 from wip_pin.cli import main
 from wip_pin.engine.rolling import (
@@ -25,13 +26,7 @@ ROBOTS = Path(__file__).parent / "robots"
 
 
 def _one_line_error(capsys, *needles: str) -> None:
-    captured = capsys.readouterr()
-    lines = captured.err.strip().splitlines()
-    assert len(lines) == 1, captured.err
-    assert lines[0].startswith("wip-pin rolling: error:")
-    for needle in needles:
-        assert needle in lines[0]
-    assert "Traceback" not in captured.err
+    assert_one_line_error(capsys.readouterr().err, "rolling", *needles)
 
 
 def test_tiago_report_and_json(tmp_path, capsys):

@@ -14,6 +14,7 @@ import numpy as np
 import pinocchio as pin
 import pytest
 from helpers.browser import launch_chromium, open_page
+from helpers.cli_errors import assert_one_line_error
 
 from wip_pin.cli import main
 
@@ -44,13 +45,7 @@ MAST = """
 
 
 def _one_line_error(capsys, *needles: str) -> None:
-    captured = capsys.readouterr()
-    lines = captured.err.strip().splitlines()
-    assert len(lines) == 1, captured.err
-    assert lines[0].startswith("wip-pin rolling: error:")
-    for needle in needles:
-        assert needle in lines[0]
-    assert "Traceback" not in captured.err
+    assert_one_line_error(capsys.readouterr().err, "rolling", *needles)
 
 
 @pytest.fixture(scope="module")
