@@ -1,8 +1,13 @@
-"""Fixtures shared by the test modules, and the hypothesis profiles.
+"""Fixtures shared by the test modules, the hypothesis profiles, and how tests share xdist workers.
 
 Helpers that are not fixtures live in the ``helpers`` package next to this
 file (pytest puts this directory on the import path); no test module
 imports another.
+
+The suite runs on every core (pytest-xdist, ``-n auto --dist loadgroup`` in
+pyproject.toml; ``-n 0`` runs it in one process). Tests that share an
+expensive setup run on one worker so that it is built once
+(:func:`pytest_collection_modifyitems`); everything else is spread test by test.
 """
 
 import os
@@ -19,12 +24,55 @@ import wip_pin
 #: tolerance was set ("thorough").
 PROPERTY_EXAMPLES = 400
 _PROPERTY_SETTINGS = {"deadline": None, "suppress_health_check": [HealthCheck.too_slow]}
-# "ci" (the default): the same examples in every run, so a failure reproduces;
-# "dev": fresh random examples each run; "thorough": the tolerance-setting count.
-settings.register_profile("ci", max_examples=PROPERTY_EXAMPLES, derandomize=True, print_blob=True, **_PROPERTY_SETTINGS)
+# "ci" (the default): the same examples in every run and on every worker, so a failure reproduces, and no
+# example database (derandomize implies none: nothing is written into the work tree, nothing is shared between
+# parallel workers); "dev": fresh random examples each run; "thorough": the tolerance-setting count.
+settings.register_profile(
+    "ci", max_examples=PROPERTY_EXAMPLES, derandomize=True, database=None, print_blob=True, **_PROPERTY_SETTINGS
+)
 settings.register_profile("dev", max_examples=PROPERTY_EXAMPLES, **_PROPERTY_SETTINGS)
 settings.register_profile("thorough", max_examples=3000, **_PROPERTY_SETTINGS)
 settings.load_profile(os.environ.get("HYPOTHESIS_PROFILE", "ci"))
+
+
+#: xdist group of the browser tests: one worker runs them all (no two chromiums rendering at once on two cores).
+BROWSER_GROUP = "browser"
+
+
+def pytest_collection_modifyitems(config: pytest.Config, items: list[pytest.Item]) -> None:
+    """Put the tests that share an expensive setup on one xdist worker (``--dist loadgroup``).
+
+    A module with a browser test joins the browser group; the tests of a module that use one of its
+    module-scoped fixtures (a simulation, a check run, a file) form one group
+    named after the module, so that the fixture is built once and not once on
+    each worker. Other tests are spread one by one. Marks set by hand win.
+    """
+    browser_modules = {item.module.__name__ for item in items if item.get_closest_marker("browser")}
+    for item in items:
+        if item.get_closest_marker("xdist_group") is not None:
+            continue
+        module = item.module.__name__
+        if module in browser_modules:
+            item.add_marker(pytest.mark.xdist_group(BROWSER_GROUP))
+        elif any(
+            definition.scope == "module"
+            for definitions in item._fixtureinfo.name2fixturedefs.values()
+            for definition in definitions
+        ):
+            item.add_marker(pytest.mark.xdist_group(module))
+
+
+@pytest.fixture(scope="module")
+def browser():
+    """Debian's headless chromium (playwright ``Browser``), one per module; tests open their own pages.
+
+    Not one per session: between its calls playwright's sync API leaves its
+    asyncio loop marked as running, which later tests on the worker must not see.
+    """
+    from helpers.browser import launch_chromium
+
+    with launch_chromium() as chromium:
+        yield chromium
 
 
 @pytest.fixture(params=sorted(ROBOTS))

@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pinocchio as pin
 import pytest
-from helpers.browser import launch_chromium, open_page, screenshot
+from helpers.browser import open_page, screenshot
 
 from wip_pin.bicycle import WhippleParameters, load_whipple
 from wip_pin.bicycle.simulate import simulate_whipple
@@ -58,38 +58,37 @@ def test_scene_poses_are_pinocchios_placements(bike_run):
 
 
 @pytest.mark.browser
-def test_html_replay_loads_from_file_and_shows_the_bicycle(bike_run, tmp_path, capsys):
+def test_html_replay_loads_from_file_and_shows_the_bicycle(bike_run, browser, tmp_path, capsys):
     run, path = bike_run
     html = tmp_path / "bike.html"
     assert main(["replay", str(path), "--html", str(html)]) == 0
     assert "wrote" in capsys.readouterr().err
-    with launch_chromium() as browser:
-        requests: list[str] = []
-        page = open_page(browser, html.as_uri(), requests)
-        errors: list[str] = []
-        page.on("pageerror", lambda error: errors.append(str(error)))
-        assert page.evaluate("viewer.animator.duration") == pytest.approx(DURATION)
-        page.evaluate("viewer.animator.play(); viewer.animator.pause(); viewer.animator.seek(0.5)")
-        shown = screenshot(page).astype(int)
-        page.evaluate("viewer.set_property(['meshcat', 'pinocchio'], 'visible', false); viewer.set_dirty()")
-        hidden = screenshot(page).astype(int)
-        mask = np.max(np.abs(shown - hidden), axis=2) > PIXEL_THRESHOLD
-        assert mask.sum() >= MIN_BICYCLE_PIXELS
-        # The rear wheel's node at t = 0.5 s is where Pinocchio puts it for the run's q at 0.5 s.
-        model = pin.buildModelFromXML(run.urdf, pin.JointModelFreeFlyer())
-        data = model.createData()
-        pin.forwardKinematics(model, data, run.q[50])
-        node = page.evaluate(
-            """() => { const o = viewer.scene_tree.find(['meshcat', 'pinocchio', 'visuals', 'rear_wheel_0']).object;
-            return Array.from(o.matrix.elements); }"""
-        )
-        matrix = np.array(node).reshape(4, 4).T
-        np.testing.assert_allclose(
-            matrix[:3, 3], data.oMi[model.getJointId("rear_wheel_joint")].translation, atol=PAGE_POSE_TOLERANCE
-        )
-        assert requests == [html.as_uri()]
-        assert errors == []
-        page.context.close()
+    requests: list[str] = []
+    page = open_page(browser, html.as_uri(), requests)
+    errors: list[str] = []
+    page.on("pageerror", lambda error: errors.append(str(error)))
+    assert page.evaluate("viewer.animator.duration") == pytest.approx(DURATION)
+    page.evaluate("viewer.animator.play(); viewer.animator.pause(); viewer.animator.seek(0.5)")
+    shown = screenshot(page).astype(int)
+    page.evaluate("viewer.set_property(['meshcat', 'pinocchio'], 'visible', false); viewer.set_dirty()")
+    hidden = screenshot(page).astype(int)
+    mask = np.max(np.abs(shown - hidden), axis=2) > PIXEL_THRESHOLD
+    assert mask.sum() >= MIN_BICYCLE_PIXELS
+    # The rear wheel's node at t = 0.5 s is where Pinocchio puts it for the run's q at 0.5 s.
+    model = pin.buildModelFromXML(run.urdf, pin.JointModelFreeFlyer())
+    data = model.createData()
+    pin.forwardKinematics(model, data, run.q[50])
+    node = page.evaluate(
+        """() => { const o = viewer.scene_tree.find(['meshcat', 'pinocchio', 'visuals', 'rear_wheel_0']).object;
+        return Array.from(o.matrix.elements); }"""
+    )
+    matrix = np.array(node).reshape(4, 4).T
+    np.testing.assert_allclose(
+        matrix[:3, 3], data.oMi[model.getJointId("rear_wheel_joint")].translation, atol=PAGE_POSE_TOLERANCE
+    )
+    assert requests == [html.as_uri()]
+    assert errors == []
+    page.context.close()
 
 
 def test_replay_refuses_a_robot_option_for_a_rolling_run(bike_run, capsys):
@@ -99,25 +98,24 @@ def test_replay_refuses_a_robot_option_for_a_rolling_run(bike_run, capsys):
 
 
 @pytest.mark.browser
-def test_live_replay_serves_the_bicycle_on_loopback_and_stops(bike_run):
-    from helpers.viewer_processes import EXIT_TIMEOUT, ReplayCommand, check_loopback_only, is_gone, url_port, wait_until
+def test_live_replay_serves_the_bicycle_on_loopback_and_stops(bike_run, browser, replay_command):
+    from helpers.viewer_processes import EXIT_TIMEOUT, check_loopback_only, is_gone, url_port, wait_until
 
     _, path = bike_run
-    command = ReplayCommand(str(path), "--no-open", "--wait", "30")
+    command = replay_command(str(path), "--no-open", "--wait", "30")
     url = command.wait_for_line("meshcat viewer: ").split(": ", 1)[1]
     pid = command.server_pid()
     check_loopback_only(pid, url_port(url))
-    with launch_chromium() as browser:
-        page = open_page(browser, url)
-        page.wait_for_function(
-            "viewer.scene_tree.find(['meshcat', 'pinocchio', 'visuals', 'rear_wheel_0']).object.children.length > 0",
-            timeout=30_000,
-        )
-        shown = screenshot(page).astype(int)
-        page.evaluate("viewer.set_property(['meshcat', 'pinocchio'], 'visible', false); viewer.set_dirty()")
-        hidden = screenshot(page).astype(int)
-        assert (np.max(np.abs(shown - hidden), axis=2) > PIXEL_THRESHOLD).sum() >= MIN_BICYCLE_PIXELS
-        page.context.close()
+    page = open_page(browser, url)
+    page.wait_for_function(
+        "viewer.scene_tree.find(['meshcat', 'pinocchio', 'visuals', 'rear_wheel_0']).object.children.length > 0",
+        timeout=30_000,
+    )
+    shown = screenshot(page).astype(int)
+    page.evaluate("viewer.set_property(['meshcat', 'pinocchio'], 'visible', false); viewer.set_dirty()")
+    hidden = screenshot(page).astype(int)
+    assert (np.max(np.abs(shown - hidden), axis=2) > PIXEL_THRESHOLD).sum() >= MIN_BICYCLE_PIXELS
+    page.context.close()
     code, stderr = command.finish()
     assert code == 0, stderr
     assert wait_until(lambda: is_gone(pid), EXIT_TIMEOUT)

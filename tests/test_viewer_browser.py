@@ -25,7 +25,7 @@ import signal
 import numpy as np
 import pinocchio as pin
 import pytest
-from helpers.browser import PAGE_TIMEOUT, launch_chromium, open_page, screenshot
+from helpers.browser import PAGE_TIMEOUT, open_page, screenshot
 from helpers.viewer_motions import rolling_pose, rolling_trajectory
 from helpers.viewer_processes import EXIT_TIMEOUT, ReplayCommand, check_loopback_only, is_gone, url_port, wait_until
 
@@ -63,12 +63,6 @@ MIN_SAME_ROBOT_OVERLAP = 0.9
 #: camera render alike (measured: 0); a missing marker or another camera
 #: gives several levels.
 SAME_PAGE_PIXEL_TOLERANCE = 1.0
-
-
-@pytest.fixture(scope="module")
-def browser():
-    with launch_chromium() as chromium:
-        yield chromium
 
 
 @pytest.fixture(scope="module")

@@ -3,7 +3,8 @@
 The live server's sockets are read from /proc (``/proc/<pid>/fd`` gives the
 socket inodes of the server process, ``/proc/net/tcp{,6}`` their addresses
 and states), which needs no ``ss`` or ``netstat`` on the machine. These
-tests start real servers, one at a time.
+tests start real servers; each follows its own server's sockets by inode,
+not by port, so that they may run beside other servers.
 """
 
 from __future__ import annotations
@@ -18,8 +19,9 @@ from helpers.viewer_processes import (
     EXIT_TIMEOUT,
     check_loopback_only,
     is_gone,
-    listening_sockets,
+    listening_inodes,
     server_processes,
+    still_listening,
     url_port,
     wait_until,
 )
@@ -41,12 +43,13 @@ def test_live_replay_listens_on_loopback_only_and_stops_after_playing(run_file, 
     command = replay_command(str(run_file), "--no-open", "--wait", "0", "--speed", "0.5")
     port = url_port(command.wait_for_line("meshcat viewer: "))
     pid = command.server_pid()
-    sockets = check_loopback_only(pid, port)
+    check_loopback_only(pid, port)
+    sockets = listening_inodes(pid)
     code, stderr = command.finish()
     assert code == 0, stderr
     assert wait_until(lambda: is_gone(pid), EXIT_TIMEOUT)
     # the kernel may list a dead process's sockets a moment longer: wait for them to go, within the timeout
-    assert wait_until(lambda: not set(sockets) & set(listening_sockets()), EXIT_TIMEOUT)
+    assert wait_until(lambda: not still_listening(sockets), EXIT_TIMEOUT)
 
 
 @pytest.mark.parametrize("how", ["SIGINT", "SIGTERM", "SIGKILL"])
@@ -56,7 +59,8 @@ def test_no_server_survives_the_command(run_file, how, replay_command):
     port = url_port(command.wait_for_line("meshcat viewer: "))
     command.wait_for_line("serving ")
     pid = command.server_pid()
-    sockets = check_loopback_only(pid, port)
+    check_loopback_only(pid, port)
+    sockets = listening_inodes(pid)
     command.process.send_signal(getattr(signal, how))
     code, stderr = command.finish()
     if how == "SIGINT":
@@ -67,7 +71,7 @@ def test_no_server_survives_the_command(run_file, how, replay_command):
         assert code == -signal.SIGKILL  # no finally block ran: the server's watchdog must stop it
     assert wait_until(lambda: is_gone(pid), EXIT_TIMEOUT)
     # the kernel may list a dead process's sockets a moment longer: wait for them to go, within the timeout
-    assert wait_until(lambda: not set(sockets) & set(listening_sockets()), EXIT_TIMEOUT)
+    assert wait_until(lambda: not still_listening(sockets), EXIT_TIMEOUT)
 
 
 def test_ctrl_c_works_when_the_test_run_ignores_sigint(run_file, replay_command):

@@ -41,18 +41,20 @@ def _decode_address(hex_address: str) -> str:
     return socket.inet_ntop(socket.AF_INET6, words)
 
 
-def listening_sockets(pid: int | None = None) -> list[tuple[str, int]]:
-    """(address, port) of the listening TCP sockets of process ``pid`` (all processes if None)."""
-    inodes = None
-    if pid is not None:
-        inodes = set()
-        for fd in os.listdir(f"/proc/{pid}/fd"):
-            try:
-                link = os.readlink(f"/proc/{pid}/fd/{fd}")
-            except OSError:
-                continue
-            if link.startswith("socket:["):
-                inodes.add(link[len("socket:[") : -1])
+def _socket_inodes(pid: int) -> set[str]:
+    inodes = set()
+    for fd in os.listdir(f"/proc/{pid}/fd"):
+        try:
+            link = os.readlink(f"/proc/{pid}/fd/{fd}")
+        except OSError:
+            continue
+        if link.startswith("socket:["):
+            inodes.add(link[len("socket:[") : -1])
+    return inodes
+
+
+def _listening() -> list[tuple[str, int, str]]:
+    """(address, port, socket inode) of every listening TCP socket of the machine."""
     found = []
     for table in ("/proc/net/tcp", "/proc/net/tcp6"):
         if not os.path.exists(table):
@@ -61,9 +63,30 @@ def listening_sockets(pid: int | None = None) -> list[tuple[str, int]]:
             for line in stream.readlines()[1:]:
                 fields = line.split()
                 address, port = fields[1].split(":")
-                if fields[3] == TCP_LISTEN and (inodes is None or fields[9] in inodes):
-                    found.append((_decode_address(address), int(port, 16)))
+                if fields[3] == TCP_LISTEN:
+                    found.append((_decode_address(address), int(port, 16), fields[9]))
     return found
+
+
+def listening_sockets(pid: int | None = None) -> list[tuple[str, int]]:
+    """(address, port) of the listening TCP sockets of process ``pid`` (all processes if None)."""
+    inodes = None if pid is None else _socket_inodes(pid)
+    return [(address, port) for address, port, inode in _listening() if inodes is None or inode in inodes]
+
+
+def listening_inodes(pid: int) -> set[str]:
+    """Inodes of the listening TCP sockets of process ``pid``."""
+    inodes = _socket_inodes(pid)
+    return {inode for _, _, inode in _listening() if inode in inodes}
+
+
+def still_listening(inodes: set[str]) -> bool:
+    """Whether any of these sockets still listens.
+
+    By inode, not by port: once a server is gone another process (a parallel
+    test worker, another user of the machine) may listen on the same port.
+    """
+    return any(inode in inodes for _, _, inode in _listening())
 
 
 def server_processes(parent: int) -> list[int]:
