@@ -93,9 +93,9 @@ def test_tilt_limit_is_the_first_contact_even_when_the_clearance_is_not_monotoni
     assert wip.ground_clearance(math.pi / 2) >= 0.0  # clear again far out: a bisection on [0, pi] is misled
     first_contact = []
     for sign in (1.0, -1.0):
+        # the scan stops at the first pitch where the body touches: what lies beyond cannot move the first contact
         alphas = np.arange(0.0, math.pi, SCAN_STEP)
-        clear = np.array([wip.ground_clearance(sign * a) >= 0.0 for a in alphas])
-        first_contact.append(alphas[np.argmin(clear)])
+        first_contact.append(next(a for a in alphas if wip.ground_clearance(sign * a) < 0.0))
     assert wip.tilt_limit() == pytest.approx(min(first_contact), abs=SCAN_STEP)
     assert wip.tilt_limit() == pytest.approx(0.2213, abs=1e-4)
     # a state past it is refused with the range where the body clears the ground

@@ -84,8 +84,11 @@ def test_a_motion_that_is_not_steady_is_refused(disc):
         linearize(disc, *disc_state(disc, 0.0, 2.0), method="euler")
 
 
-def sympy_rolling_disc_matrix(spin: float) -> np.ndarray:
-    """sympy's rolling disc (the construction of test_linearize_rolling_disc_kane), A at m = r = g = 1."""
+def sympy_rolling_disc_matrices(spins: tuple[float, ...]) -> list[np.ndarray]:
+    """sympy's rolling disc (the construction of test_linearize_rolling_disc_kane), A at m = r = g = 1.
+
+    One symbolic linearization (the spin rate q3' stays a symbol), evaluated at each spin rate.
+    """
     from sympy import Matrix, cos, sin, solve, symbols
     from sympy.physics.mechanics import (
         KanesMethod,
@@ -155,17 +158,18 @@ def sympy_rolling_disc_matrix(spin: float) -> np.ndarray:
         u6d: -r * (sin(q2) * cos(q3) * q1d * q3d + cos(q3) * q3d**2),
     }
     A_matrix, _ = linearizer.linearize(op_point=[q_op, u_op, qd_op, ud_op], A_and_B=True)
-    values = {q1d: 0, q2: 0, m: 1, r: 1, g: 1, q3d: spin, q1: 0, q3: 0}
-    return np.array(A_matrix.subs(values).evalf(), dtype=float)
+    spin_rate = symbols("spin_rate")  # q3' as a plain symbol: substituting q3 = 0 must leave it alone
+    upright = A_matrix.subs(q3d, spin_rate).subs({q1d: 0, q2: 0, m: 1, r: 1, g: 1, q1: 0, q3: 0})
+    return [np.array(upright.subs(spin_rate, spin).evalf(), dtype=float) for spin in spins]
 
 
 @pytest.mark.slow
 def test_the_unit_disc_matches_sympy_kane_linearization():
     unit = load_rolling_model(ROBOTS / "unit_disc.urdf", gravity=1.0)
-    for spin in (0.3, 1.2):  # below and above the critical spin 1/sqrt(3)
+    spins = (0.3, 1.2)  # below and above the critical spin 1/sqrt(3)
+    for spin, theirs in zip(spins, sympy_rolling_disc_matrices(spins), strict=True):
         q0, v0 = disc_state(unit, 0.0, spin)
         ours = linearize(unit, q0, v0).reduced_A
-        theirs = sympy_rolling_disc_matrix(spin)
         assert ours.shape == theirs.shape == (8, 8)
         for k in range(1, 9):
             a, b = np.trace(np.linalg.matrix_power(ours, k)), np.trace(np.linalg.matrix_power(theirs, k))
