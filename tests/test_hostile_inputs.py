@@ -141,19 +141,25 @@ def test_a_name_of_240_bytes_is_written(tmp_path):
     assert sorted(os.listdir(tmp_path)) == [out.name]
 
 
-def test_plot_and_out_are_written_in_the_format_their_names_say(tmp_path):
-    outputs = {"run.jpg": b"\xff\xd8\xff", "run.pdf": b"%PDF", "run.svg": b"<?xml"}
-    for name, magic in outputs.items():
-        csv = tmp_path / f"{name}.csv"
-        argv = ["simulate", "--duration", "0.05", "--no-crosscheck", "--plot", str(tmp_path / name), "--out", str(csv)]
-        result = run_wip_pin(argv, subprocess.PIPE, tmp_path)
-        assert result.returncode == 0, result.stderr
-        assert (tmp_path / name).read_bytes().startswith(magic), name
-        header, *rows = csv.read_text().splitlines()
-        assert header.split(",")[:5] == ["time", "x", "y", "theta", "alpha"]
-        assert len(rows) == round(0.05 / DEFAULT_DT) + 1  # one row a sample
-        assert all(len(row.split(",")) == len(header.split(",")) for row in rows)
-        assert float(rows[0].split(",")[4]) == 0.1  # alpha0 of a free run, exactly (17 digits)
+@pytest.mark.parametrize(
+    ("name", "magic"),
+    [("run.jpg", b"\xff\xd8\xff"), ("run.pdf", b"%PDF"), ("run.svg", b"<?xml")],
+    ids=["jpg", "pdf", "svg"],
+)
+def test_plot_and_out_are_written_in_the_format_their_names_say(name, magic, tmp_path, capsys):
+    """In this process: the formats are the point here, not the process boundary."""
+    from wip_pin.cli import main
+
+    csv = tmp_path / f"{name}.csv"
+    argv = ["simulate", "--duration", "0.05", "--no-crosscheck", "--plot", str(tmp_path / name), "--out", str(csv)]
+    code = main(argv)
+    assert code == 0, capsys.readouterr().err
+    assert (tmp_path / name).read_bytes().startswith(magic), name
+    header, *rows = csv.read_text().splitlines()
+    assert header.split(",")[:5] == ["time", "x", "y", "theta", "alpha"]
+    assert len(rows) == round(0.05 / DEFAULT_DT) + 1  # one row a sample
+    assert all(len(row.split(",")) == len(header.split(",")) for row in rows)
+    assert float(rows[0].split(",")[4]) == 0.1  # alpha0 of a free run, exactly (17 digits)
 
 
 def test_a_trajectory_stored_by_simulate_still_replays_within_the_limits(tmp_path):
