@@ -19,9 +19,8 @@ from hypothesis import HealthCheck, settings
 
 import wip_pin
 
-#: Examples per property (tests/test_properties.py): the properties take
-#: about 10 s at this count here; each passed 3000 examples when its
-#: tolerance was set ("thorough").
+#: Examples per property (tests/test_properties.py); each passed 3000
+#: examples when its tolerance was set ("thorough").
 PROPERTY_EXAMPLES = 400
 _PROPERTY_SETTINGS = {"deadline": None, "suppress_health_check": [HealthCheck.too_slow]}
 # "ci" (the default): the same examples in every run and on every worker, so a failure reproduces, and no
@@ -33,6 +32,30 @@ settings.register_profile(
 settings.register_profile("dev", max_examples=PROPERTY_EXAMPLES, **_PROPERTY_SETTINGS)
 settings.register_profile("thorough", max_examples=3000, **_PROPERTY_SETTINGS)
 settings.load_profile(os.environ.get("HYPOTHESIS_PROFILE", "ci"))
+
+
+def _draw_no_constants_from_the_package() -> None:
+    """Make "ci" draw the same examples whatever ran before it on the worker.
+
+    Hypothesis mixes into its draws constants read from the source of the
+    project's modules imported so far (wip_pin imports lazily), so the
+    examples of a derandomized test depended on which tests ran earlier in the
+    same process: on the schedule of the xdist workers, or on ``-k``
+    (measured: 400 parameter draws differed after importing wip_pin.viewer).
+    No public setting turns this off; without this private hook (a later
+    hypothesis) the profile fails loudly rather than silently varying.
+    """
+    from hypothesis.internal.conjecture import providers
+    from hypothesis.internal.constants_ast import Constants
+
+    if not hasattr(providers, "_get_local_constants"):
+        raise RuntimeError("hypothesis no longer has providers._get_local_constants: update tests/conftest.py")
+    no_constants = Constants()
+    providers._get_local_constants = lambda: no_constants
+
+
+if settings.get_current_profile_name() == "ci":
+    _draw_no_constants_from_the_package()
 
 
 #: xdist group of the browser tests: one worker runs them all (no two chromiums rendering at once on two cores).
