@@ -65,10 +65,11 @@ BROWSER_GROUP = "browser"
 def pytest_collection_modifyitems(config: pytest.Config, items: list[pytest.Item]) -> None:
     """Put the tests that share an expensive setup on one xdist worker (``--dist loadgroup``).
 
-    A module with a browser test joins the browser group; the tests of a module that use one of its
-    module-scoped fixtures (a simulation, a check run, a file) form one group
-    named after the module, so that the fixture is built once and not once on
-    each worker. Other tests are spread one by one. Marks set by hand win.
+    A module with a browser test joins the browser group; the tests of a
+    module that use one of its module-scoped fixtures (a simulation, a check
+    run, a file) form one group named after the module, so that the fixture is
+    built once and not once on each worker. Other tests are spread one by one.
+    Marks set by hand win.
     """
     browser_modules = {item.module.__name__ for item in items if item.get_closest_marker("browser")}
     for item in items:
