@@ -5,7 +5,7 @@ file (pytest puts this directory on the import path); no test module
 imports another.
 
 The suite runs on every core (pytest-xdist, ``-n auto --dist loadgroup`` in
-pyproject.toml; ``-n 0`` runs it in one process). Tests that share an
+pyproject.toml, a worker per core and one more; ``-n 0`` runs it in one process). Tests that share an
 expensive setup run on one worker so that it is built once
 (:func:`pytest_collection_modifyitems`); everything else is spread test by test.
 """
@@ -56,6 +56,18 @@ def _draw_no_constants_from_the_package() -> None:
 
 if settings.get_current_profile_name() == "ci":
     _draw_no_constants_from_the_package()
+
+
+def pytest_xdist_auto_num_workers(config: pytest.Config) -> int | None:
+    """``-n auto``: a worker per core and one more, unless PYTEST_XDIST_AUTO_NUM_WORKERS says otherwise.
+
+    Part of the suite waits rather than computes (real ``wip-pin`` processes,
+    meshcat servers, chromium rendering a page): the spare worker computes
+    meanwhile.
+    """
+    if os.environ.get("PYTEST_XDIST_AUTO_NUM_WORKERS"):
+        return None  # xdist's own hook reads it
+    return len(os.sched_getaffinity(0)) + 1
 
 
 #: xdist group of the browser tests: one worker runs them all (no two chromiums rendering at once on two cores).
