@@ -22,11 +22,8 @@ from wip_pin.robot.parameters import box_inertia
 #: General against WIP-specific accelerations, relative to the largest [-]:
 #: two projections of one well-conditioned 6-DoF system (~1e-15).
 WIP_AGREEMENT = 1e-12
-#: Random states per robot: 1,000 cover the whole state box (any heading and wheel angles, pitch to 1.2 rad,
-#: rates and torques of order one) on the one path a full-rank WIP takes (the KKT solve accepted). The test
-#: bounds the worst error, which is rounding: on the default robot 6.6e-14 over these 1,000 states and
-#: 6.9e-14 over 10,000, both far under WIP_AGREEMENT.
-STATES = 1_000
+#: Random states per robot (the number the rolling engine's acceptance names).
+STATES = 10_000
 
 
 def small_light_parameters() -> wip_pin.WipParameters:
