@@ -30,16 +30,13 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 from pathlib import Path
-from typing import TYPE_CHECKING
 
 import numpy as np
 
 from wip_pin.exceptions import NotExpressibleError, ParameterError, UrdfError
 from wip_pin.robot.parameters import MAGNITUDE_LIMIT, WipParameters, check_parameter_values
-from wip_pin.robot.urdf_xml import describe_source, load_yourdfpy, parse_urdf_xml
-
-if TYPE_CHECKING:
-    import yourdfpy
+from wip_pin.robot.urdf_elements import Link, Robot, read_robot_elements
+from wip_pin.robot.urdf_xml import describe_source, parse_urdf_xml
 
 #: Geometric slack when comparing positions and axes read from a URDF [m] or
 #: [-]: a micrometre, well above the rounding of numbers written with six
@@ -154,7 +151,7 @@ def _origin(matrix: np.ndarray | None) -> np.ndarray:
     return np.eye(4) if matrix is None else np.asarray(matrix, dtype=float)
 
 
-def _link_inertia(label: str, link: yourdfpy.urdf.Link, to_ref: np.ndarray) -> RigidInertia | None:
+def _link_inertia(label: str, link: Link, to_ref: np.ndarray) -> RigidInertia | None:
     inertial = link.inertial
     if inertial is None or inertial.mass is None:
         return None
@@ -242,9 +239,7 @@ def _resolve_mesh(filename: str, base_dir: Path | None, package_dirs: list[Path]
     return [(base_dir or Path.cwd()) / candidate, *(d / candidate for d in package_dirs)]
 
 
-def _check_meshes(
-    label: str, robot: yourdfpy.urdf.Robot, base_dir: Path | None, package_dirs: list[Path]
-) -> tuple[str, ...]:
+def _check_meshes(label: str, robot: Robot, base_dir: Path | None, package_dirs: list[Path]) -> tuple[str, ...]:
     found = []
     for link in robot.links:
         for element in list(link.visuals) + list(link.collisions):
@@ -360,8 +355,7 @@ def inspect_urdf(
     described, data, file_dir = describe_source(source)
     label = label or described
     base_dir = base_dir or file_dir
-    urdf = load_yourdfpy(label, parse_urdf_xml(label, data))
-    robot = urdf.robot
+    robot = read_robot_elements(label, parse_urdf_xml(label, data))
     links = {link.name: link for link in robot.links}
     if not links:
         raise UrdfError(label, "the URDF has no links")
@@ -394,13 +388,15 @@ def inspect_urdf(
                 "a WIP's wheel joints must be 'continuous' or 'revolute'",
             )
         limit = joint.limit
-        if joint.type == "revolute" and (limit is None or limit.effort is None or limit.velocity is None):
+        if joint.type != "revolute":
+            continue
+        if limit is None or limit.effort is None or limit.velocity is None:
             raise UrdfError(
                 label,
                 f"revolute joint '{joint.name}' has no <limit> with effort and velocity, which URDF requires: "
                 "add <limit lower=... upper=... effort=... velocity=.../> or make it 'continuous'",
             )
-        if joint.type == "revolute" and not (
+        if not (
             limit.lower is not None
             and limit.upper is not None
             and limit.lower <= -UNBOUNDED_WHEEL_ANGLE

@@ -1,30 +1,23 @@
 """The one strict parse of a URDF's bytes, shared by every reader of the file.
 
-wip_pin reads a URDF with two parsers: yourdfpy (over lxml) for the
-structure, and Pinocchio's urdfdom (tinyxml2) for the dynamics. Where they
+wip_pin reads a URDF with two parsers: lxml for the structure
+(:mod:`wip_pin.robot.urdf_elements` reads the links and joints from the tree
+parsed here), and Pinocchio's urdfdom (tinyxml2) for the dynamics. Where they
 could read a file differently, the file is refused here, before either sees
-it: what lxml's strict mode refuses (yourdfpy would otherwise re-parse with
-``recover=True`` and drop the rest of the file), any DTD or entity,
-encodings other than UTF-8, names the two normalise differently. yourdfpy is
-then given the tree parsed here, and Pinocchio the same bytes
+it: what lxml's strict mode refuses (a recovering parser would drop the rest
+of the file), any DTD or entity, encodings other than UTF-8, names the two
+normalise differently. Pinocchio is given the same bytes
 (:func:`wip_pin.engine.model.check_models_agree` compares what each built).
 """
 
 from __future__ import annotations
 
-import contextlib
-import logging
 from pathlib import Path
-from typing import TYPE_CHECKING
 
-import numpy as np
 from lxml import etree
 
 from wip_pin.exceptions import UrdfError
 from wip_pin.input_files import URDF_SIZE_LIMIT, read_regular_file
-
-if TYPE_CHECKING:
-    import yourdfpy
 
 #: The one XML parser of URDF files: strict (no recovery: a document lxml
 #: refuses is refused, never read in part), no entity substitution, no DTD
@@ -185,28 +178,4 @@ def describe_source(source: str | Path | bytes) -> tuple[str, bytes, Path | None
     return "<URDF text>", source.encode("utf-8"), None
 
 
-@contextlib.contextmanager
-def _quiet_yourdfpy():
-    """Keep yourdfpy's log lines off standard error: its findings become our one-line errors."""
-    logger = logging.getLogger("yourdfpy")
-    saved = logger.disabled
-    logger.disabled = True
-    try:
-        yield
-    finally:
-        logger.disabled = saved
-
-
-def load_yourdfpy(label: str, root: etree._Element) -> yourdfpy.URDF:
-    """The yourdfpy model of the already parsed ``<robot>`` element (it parses nothing itself)."""
-    import yourdfpy  # it imports trimesh, slow to load: only when a URDF is read
-
-    try:
-        with _quiet_yourdfpy(), np.errstate(all="ignore"):
-            robot = yourdfpy.URDF._parse_robot(xml_element=root)
-            return yourdfpy.URDF(robot=robot, build_scene_graph=False, load_meshes=False)
-    except Exception as exc:  # yourdfpy raises KeyError, ValueError, TypeError... on bad URDF
-        raise UrdfError(label, f"invalid URDF ({type(exc).__name__}: {exc})") from None
-
-
-__all__ = ["describe_source", "load_yourdfpy", "parse_urdf_xml", "read_urdf_bytes", "read_urdf_text"]
+__all__ = ["describe_source", "parse_urdf_xml", "read_urdf_bytes", "read_urdf_text"]
