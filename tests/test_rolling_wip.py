@@ -79,9 +79,10 @@ def test_general_reduced_dynamics_equal_the_wip_dynamics(name):
     data = rm.create_data()
     B = wip.actuation_matrix()
     rng = np.random.default_rng(2026)
+    body_basis = wip.reduced_dynamics.S  # constant on the WIP (ReducedDynamics checks it)
     worst = 0.0
     for _ in range(STATES):
-        q, v, tau = random_state(wip, rng)
+        q, v, tau = random_state(wip, rng, body_basis=body_basis)
         expected = compute_constrained_dynamics(wip, q, v, tau).a
         ours = forward_dynamics(rm, data, q, v, B @ tau)
         assert np.all(np.isfinite(ours))

@@ -127,12 +127,16 @@ def make_trajectory(name: str, **changes) -> Callable[[Path], None]:
 
 
 def make_zip_bomb(name: str) -> Callable[[Path], None]:
-    """A real run with one entry replaced by 768 MiB of zeros, deflated to under 1 MB."""
+    """A real run with one entry replaced by 768 MiB of zeros, deflated to 3.5 MB.
+
+    Deflate level 1: the file is a few MB either way, and level 1 builds it
+    four times faster than the default level.
+    """
 
     def prepare(directory: Path) -> None:
         contents = _run_contents()
         path = directory / name
-        with zipfile.ZipFile(path, "w", zipfile.ZIP_DEFLATED) as archive:
+        with zipfile.ZipFile(path, "w", zipfile.ZIP_DEFLATED, compresslevel=1) as archive:
             for key, value in contents.items():
                 if key == "energy":
                     continue

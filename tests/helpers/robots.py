@@ -53,11 +53,13 @@ ROBOTS = {
 }
 
 
-def random_state(wip: wip_pin.WipModel, rng: np.random.Generator, alpha_range: float = ALPHA_RANGE):
+def random_state(wip: wip_pin.WipModel, rng: np.random.Generator, alpha_range: float = ALPHA_RANGE, body_basis=None):
     """A random (q, v in D, tau): any position, heading and wheel angles.
 
     Velocities and torques are of order one in the body basis
     (alpha_dot [rad/s], v [m/s], theta_dot [rad/s]) and [N m].
+    ``body_basis``: the body basis S of D when the caller has it (it is the
+    same at every q, as ``ReducedDynamics`` checks), to skip computing it.
     """
     q = wip.configuration(
         x=rng.uniform(-5, 5),
@@ -67,7 +69,7 @@ def random_state(wip: wip_pin.WipModel, rng: np.random.Generator, alpha_range: f
         phi_left=rng.uniform(-np.pi, np.pi),
         phi_right=rng.uniform(-np.pi, np.pi),
     )
-    S = wip_pin.compute_distribution_basis(wip, q, "body")
+    S = wip_pin.compute_distribution_basis(wip, q, "body") if body_basis is None else body_basis
     v = S @ rng.normal(size=3)
     tau = rng.normal(size=2)
     return q, v, tau
