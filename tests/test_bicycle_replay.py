@@ -10,7 +10,8 @@ from helpers.browser import open_page, screenshot
 from wip_pin.bicycle import WhippleParameters, load_whipple
 from wip_pin.bicycle.simulate import simulate_whipple
 from wip_pin.cli import main
-from wip_pin.viewer.rolling_scene import RollingReplayScene, is_rolling_run, load_rolling_run
+from wip_pin.viewer.rolling_scene import RollingReplayScene, load_rolling_run
+from wip_pin.viewer.run_kind import is_rolling_run
 
 DURATION = 1.0  # [s]
 #: The scene's node poses against Pinocchio's placements of the run's own q at the run's times (no

@@ -293,7 +293,8 @@ def world_vertices(page, path: list[str]) -> np.ndarray:
 
 def test_velocity_arrow_starts_at_its_point_and_ends_at_its_tip(html_page, replay):
     """The axle's arrow: the shaft from the axle midpoint forward, the head on the shaft, the tip at v * T_arrow."""
-    from wip_pin.viewer.scene import ARROW_HEAD_LENGTH, AXLE_VELOCITY, SceneOptions
+    from wip_pin.viewer.options import SceneOptions
+    from wip_pin.viewer.scene import ARROW_HEAD_LENGTH, AXLE_VELOCITY
 
     page, _ = html_page
     wip = replay[0]

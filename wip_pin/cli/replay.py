@@ -17,7 +17,7 @@ from wip_pin.simulation.trajectory import load_trajectory
 from wip_pin.viewer.defaults import DEFAULT_EXPORT_FPS, DEFAULT_LIVE_FPS, LOOPBACK_HOST
 
 if TYPE_CHECKING:
-    from wip_pin.viewer.scene import SceneOptions
+    from wip_pin.viewer.options import SceneOptions
 
 #: Default time to wait for a browser before playing anyway [s].
 DEFAULT_WAIT = 30.0
@@ -94,9 +94,8 @@ def add_parser(subparsers) -> None:
 
 
 def _check_options(args: argparse.Namespace) -> SceneOptions:
-    from wip_pin.viewer.export import check_speed  # the viewer imports meshcat: only when replaying
+    from wip_pin.viewer.options import SceneOptions, check_speed
     from wip_pin.viewer.sampling import check_frame_rate
-    from wip_pin.viewer.scene import SceneOptions
 
     if args.html is not None:
         defaults = {"host": LOOPBACK_HOST, "port": None, "allow_remote": False, "keep": False, "wait": DEFAULT_WAIT}
@@ -112,10 +111,11 @@ def _check_options(args: argparse.Namespace) -> SceneOptions:
 
 
 def run(args: argparse.Namespace) -> int:
-    from wip_pin.viewer.export import export_html
     from wip_pin.viewer.robot_check import load_trajectory_robot
-    from wip_pin.viewer.rolling_scene import is_rolling_run
+    from wip_pin.viewer.run_kind import is_rolling_run
 
+    # options, the trajectory and its robot are checked before the viewer's modules (meshcat,
+    # Pinocchio's visualizers) are imported: a bad input is refused at once
     options = _check_options(args)
     if is_rolling_run(args.trajectory):
         return _run_rolling(args)
@@ -129,6 +129,8 @@ def run(args: argparse.Namespace) -> int:
         if args.html == "-":
             raise OutputError("-", "--html writes a file and cannot write to standard output; give a file name")
         out = check_output_path(args, args.html)
+        from wip_pin.viewer.export import export_html
+
         fps = args.fps if args.fps is not None else DEFAULT_EXPORT_FPS
         start = time.perf_counter()
         export_html(trajectory, out, fps=fps, speed=args.speed, options=options, wip=wip)
@@ -153,6 +155,7 @@ def _run_rolling(args: argparse.Namespace) -> int:
     run = load_rolling_run(args.trajectory)
     if args.html is not None:
         out = check_output_path(args, args.html)
+
         fps = args.fps if args.fps is not None else DEFAULT_EXPORT_FPS
         text = build_rolling_html(run, fps=fps, speed=args.speed, title=f"Rolling replay: {os.path.basename(out)}")
         with atomic_output(out) as stream:

@@ -44,7 +44,7 @@ _EXPORTS = {
     "PlaybackReport": "wip_pin.viewer.live",
     "load_trajectory_robot": "wip_pin.viewer.robot_check",
     "ReplayScene": "wip_pin.viewer.scene",
-    "SceneOptions": "wip_pin.viewer.scene",
+    "SceneOptions": "wip_pin.viewer.options",
     "build_visual_model": "wip_pin.viewer.scene",
     "LOOPBACK_HOST": "wip_pin.viewer.server",
     "MeshcatServer": "wip_pin.viewer.server",
@@ -56,8 +56,9 @@ if TYPE_CHECKING:
     from wip_pin.viewer.errors import HostError, ViewerError
     from wip_pin.viewer.export import DEFAULT_EXPORT_FPS, build_html, build_scene, export_html
     from wip_pin.viewer.live import DEFAULT_LIVE_FPS, LiveViewer, PlaybackReport
+    from wip_pin.viewer.options import SceneOptions
     from wip_pin.viewer.robot_check import load_trajectory_robot
-    from wip_pin.viewer.scene import ReplayScene, SceneOptions, build_visual_model
+    from wip_pin.viewer.scene import ReplayScene, build_visual_model
     from wip_pin.viewer.server import LOOPBACK_HOST, MeshcatServer, RemoteViewerWarning, check_host
 
 

@@ -8,43 +8,24 @@ The page holds meshcat's viewer and the whole animation; it plays from
 from __future__ import annotations
 
 import json
-import math
 from pathlib import Path
 
 import meshcat
-import numpy as np
 
 from wip_pin.atomic import atomic_output
 from wip_pin.engine.model import WipModel, load_wip
-from wip_pin.exceptions import StateError
 from wip_pin.simulation.trajectory import Trajectory
 from wip_pin.viewer.defaults import DEFAULT_EXPORT_FPS
 from wip_pin.viewer.hud import OVERLAY_SCRIPT
+from wip_pin.viewer.options import SceneOptions, check_speed
 from wip_pin.viewer.recording import RecordingWindow, build_static_html
-from wip_pin.viewer.scene import ReplayScene, SceneOptions
+from wip_pin.viewer.scene import ReplayScene
 from wip_pin.viewer.tracks import SetAnimationAfterScene
-
-#: Fastest and slowest playback speeds accepted [-].
-MAX_SPEED = 100.0
-MIN_SPEED = 0.01
 
 _PAGE_SCRIPT = """  viewer.animator.mixer.timeScale = {speed};
   try {{
     viewer.gui.__folders["Scene"].close();
   }} catch (error) {{ console.warn("wip_pin: could not fold the scene tree", error); }}"""
-
-
-def check_speed(speed: float) -> float:
-    """``speed`` as a float, or :class:`StateError` unless MIN_SPEED <= speed <= MAX_SPEED."""
-    if (
-        isinstance(speed, bool)
-        or not isinstance(speed, (int, float, np.floating, np.integer))
-        or not math.isfinite(speed)
-    ):
-        raise StateError("speed", speed, f"a playback speed factor in [{MIN_SPEED:g}, {MAX_SPEED:g}]")
-    if not MIN_SPEED <= float(speed) <= MAX_SPEED:
-        raise StateError("speed", speed, f"a playback speed factor in [{MIN_SPEED:g}, {MAX_SPEED:g}]")
-    return float(speed)
 
 
 def load_replay_robot(trajectory: Trajectory) -> WipModel:

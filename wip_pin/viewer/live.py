@@ -23,10 +23,11 @@ import numpy as np
 from wip_pin.engine.model import WipModel
 from wip_pin.simulation.trajectory import Trajectory
 from wip_pin.viewer.defaults import DEFAULT_LIVE_FPS
-from wip_pin.viewer.export import check_speed, load_replay_robot
+from wip_pin.viewer.export import load_replay_robot
 from wip_pin.viewer.hud import HUD_NODE
+from wip_pin.viewer.options import SceneOptions, check_speed
 from wip_pin.viewer.sampling import MAX_FPS, check_frame_rate
-from wip_pin.viewer.scene import ReplayScene, SceneOptions
+from wip_pin.viewer.scene import ReplayScene
 from wip_pin.viewer.server import LOOPBACK_HOST, MeshcatServer, ServerWindow
 from wip_pin.viewer.tracks import ANIMATION_NODE, SetAnimationAfterScene
 

@@ -25,14 +25,13 @@ from pinocchio.visualize import MeshcatVisualizer
 from wip_pin.exceptions import TrajectoryFileError, UrdfError
 from wip_pin.simulation.trajectory import read_npz_arrays
 from wip_pin.viewer.framing import Framing, camera_position_property, compute_framing
+from wip_pin.viewer.run_kind import ROLLING_RUN_KEYS, is_rolling_run
 from wip_pin.viewer.scene import BACKGROUND, COLOURS, GRID_CELLS, GRID_SIZE, GROUND, ROBOT_ROOT, robot_node_path
 from wip_pin.viewer.tracks import NodeTrack, TrackedScene, continuous_quaternions
 
 #: Root joints a rolling run may name, as Pinocchio joint models (None: the URDF's root is fixed).
 ROOT_JOINTS = {"free-flyer": pin.JointModelFreeFlyer, "planar": pin.JointModelPlanar, "fixed": None}
 
-#: Keys a rolling run file must hold.
-ROLLING_RUN_KEYS = ("t", "q", "urdf", "root")
 
 #: Margin of the ground around the motion, in robot sizes [-].
 GROUND_MARGIN = 1.0
@@ -60,19 +59,6 @@ class RollingRunFile:
     def duration(self) -> float:
         """Length of the run [s]."""
         return float(self.t[-1] - self.t[0])
-
-
-def is_rolling_run(path: str | Path) -> bool:
-    """Whether ``path`` is an ``.npz`` holding a rolling run's keys (False for anything else, unreadable included).
-
-    The file is read as every trajectory is (:func:`read_npz_arrays`: a regular file, sizes checked before
-    anything is decompressed), so that a device, a FIFO or a zip bomb is refused here too.
-    """
-    try:
-        arrays = read_npz_arrays(path)
-    except TrajectoryFileError:
-        return False
-    return all(key in arrays for key in ROLLING_RUN_KEYS)
 
 
 def load_rolling_run(path: str | Path) -> RollingRunFile:
@@ -239,7 +225,7 @@ def show_rolling_run(viewer, run: RollingRunFile, *, fps: float, speed: float = 
     Frames are ``speed / fps`` seconds of run time apart, so that they are
     1 / fps apart on the wall (as :meth:`LiveViewer.show` does for the WIP).
     """
-    from wip_pin.viewer.export import check_speed
+    from wip_pin.viewer.options import check_speed
     from wip_pin.viewer.sampling import MAX_FPS, check_frame_rate
     from wip_pin.viewer.tracks import ANIMATION_NODE
 
@@ -260,7 +246,8 @@ def build_rolling_html(
 
     import meshcat
 
-    from wip_pin.viewer.export import _PAGE_SCRIPT, check_speed
+    from wip_pin.viewer.export import _PAGE_SCRIPT
+    from wip_pin.viewer.options import check_speed
     from wip_pin.viewer.recording import RecordingWindow, build_static_html
     from wip_pin.viewer.sampling import check_frame_rate
     from wip_pin.viewer.tracks import SetAnimationAfterScene

@@ -31,7 +31,7 @@ would be that much later at constant velocity.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, replace
+from dataclasses import replace
 
 import meshcat.geometry as mg
 import numpy as np
@@ -40,10 +40,11 @@ from pinocchio.visualize import MeshcatVisualizer
 
 from wip_pin.engine.constraints import compute_distribution_basis
 from wip_pin.engine.model import WipModel
-from wip_pin.exceptions import StateError, UrdfError
+from wip_pin.exceptions import UrdfError
 from wip_pin.simulation.trajectory import Trajectory
 from wip_pin.viewer.framing import Framing, camera_position_property, compute_framing
 from wip_pin.viewer.hud import HUD_NODE, hud_texts
+from wip_pin.viewer.options import SceneOptions
 from wip_pin.viewer.sampling import compute_frame_times, sample_trajectory
 from wip_pin.viewer.tracks import NodeTrack, TrackedScene, continuous_quaternions
 
@@ -96,36 +97,6 @@ MIN_SCALE = 1e-4
 TRAIL_MIN_WIDTH = 0.004
 #: Trail points closer than this (in trail widths) to the previous kept point are dropped [-].
 TRAIL_SPACING = 0.2
-
-
-@dataclass(frozen=True)
-class SceneOptions:
-    """What to draw besides the robot.
-
-    Attributes:
-        ground: The ground slab.
-        trail: The axle midpoint's path.
-        contacts: The wheel contact points.
-        com: The centre of mass and its ground projection.
-        velocity: The velocity arrows (axle midpoint and centre of mass).
-        velocity_arrow_time: Length of an arrow in seconds of motion [s].
-        follow: Keep the robot in the middle of the view, framed at its own
-            size (the ground and the trail move under it); for long runs, where
-            a camera framing the whole path shows the robot a few pixels tall.
-    """
-
-    ground: bool = True
-    trail: bool = True
-    contacts: bool = True
-    com: bool = True
-    velocity: bool = True
-    velocity_arrow_time: float = 0.5
-    follow: bool = False
-
-    def __post_init__(self) -> None:
-        t = self.velocity_arrow_time
-        if isinstance(t, bool) or not isinstance(t, (int, float)) or not (np.isfinite(t) and t > 0):
-            raise StateError("velocity_arrow_time", t, "a positive number of seconds")
 
 
 class _ShiftedCylinder(mg.Cylinder):
@@ -489,7 +460,6 @@ __all__ = [
     "ROBOT_ROOT",
     "TRAIL",
     "ReplayScene",
-    "SceneOptions",
     "build_visual_model",
     "robot_node_path",
 ]
