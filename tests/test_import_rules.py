@@ -8,6 +8,7 @@ left out (they never run: an annotation may name a class of another layer).
 from __future__ import annotations
 
 import ast
+import functools
 import importlib.metadata
 from pathlib import Path
 
@@ -68,14 +69,20 @@ def _runtime_nodes(tree: ast.AST):
             stack.append(child)
 
 
+@functools.cache
+def _import_nodes(module: str) -> list[ast.Import | ast.ImportFrom]:
+    """The import statements of ``module`` that run (parsed once for both readings below)."""
+    tree = ast.parse(MODULES[module].read_text())
+    return [node for node in _runtime_nodes(tree) if isinstance(node, (ast.Import, ast.ImportFrom))]
+
+
 def _imports(module: str, third_party: bool = False) -> set[str]:
     """The package modules ``module`` imports at run time (a package's name for ``from pkg import name``).
 
     With ``third_party``, the top-level names of the other packages it imports instead.
     """
-    tree = ast.parse(MODULES[module].read_text())
     found = set()
-    for node in _runtime_nodes(tree):
+    for node in _import_nodes(module):
         if isinstance(node, ast.ImportFrom) and node.level == 0 and node.module and node.module.startswith("wip_pin"):
             for alias in node.names:
                 submodule = f"{node.module}.{alias.name}"
