@@ -122,13 +122,15 @@ def _largest_mast_angle(path: Path) -> float:
     return float(np.max(np.abs(q[:, model.joints[model.getJointId("mast_joint")].idx_q])))
 
 
-def test_torque_hold_keeps_the_non_wheel_joints_where_they_started(tmp_path):
+def test_torque_hold_keeps_the_non_wheel_joints_where_they_started(tmp_path, capsys):
     """An upright mast knocked at 0.5 rad/s falls over without torque and stays up when held."""
     urdf = _mast_cart(tmp_path)
     common = ["rolling", "--urdf", str(urdf), "--root", "planar", "--samples", "2", "--simulate", "--no-progress"]
     common += ["--velocity", "mast_joint=0.5", "--duration", "1.5", "--dt", "0.05"]
     free, held = tmp_path / "free.npz", tmp_path / "held.npz"
     assert main([*common, "--out", str(free)]) == 0
+    # a planar root keeps the wheels at their height: it carries the weight, no wheel has a normal force
+    assert "normal forces: none" in capsys.readouterr().out
     assert main([*common, "--torque", "hold", "--out", str(held)]) == 0
     assert _largest_mast_angle(free) > 1.0  # the inverted pendulum falls (its rate sqrt(g / l) is ~4.4/s)
     # held at 5 Hz, critically damped: the knock moves it by about 0.5 / (e * 2 pi * 5) = 0.006 rad

@@ -24,6 +24,7 @@ from wip_pin.engine.rolling import (
     project_to_manifold,
     simulate,
 )
+from wip_pin.engine.rolling.manifold import grounded_wheels
 from wip_pin.engine.rolling.mobility import compute_mobility
 from wip_pin.engine.rolling.model import ROOTS, starting_configuration
 from wip_pin.exceptions import ConstraintError, StateError
@@ -307,6 +308,14 @@ def write_rolling_run(path: str, rm: RollingModel, run: RollingRun, urdf: str) -
         )
 
 
+def _normal_force_line(rm: RollingModel, normal_forces: np.ndarray) -> str:
+    """The smallest normal force of the wheels whose height row is kept (the others' weight is the root's)."""
+    grounded = grounded_wheels(rm)
+    if not grounded:
+        return "normal forces: none (no contact-height row is kept: the root joint carries the weight)"
+    return f"smallest normal force {float(np.min(normal_forces[:, grounded])):.6g} N"
+
+
 def _simulate(
     args: argparse.Namespace, rm: RollingModel, q0: np.ndarray, v0: np.ndarray, misfit: float, torque
 ) -> None:
@@ -326,7 +335,7 @@ def _simulate(
         f"initial velocity in D: the given rates matched to {misfit:.3g} (the others follow from D)",
         f"simulated {run.t[-1]:g} s: energy drift {drift:.3e} J ({drift / scale:.3e} relative), "
         f"contact heights <= {heights:.3e} m, rolling-row speeds <= {speeds:.3e} m/s",
-        f"smallest normal force {float(np.min(run.normal_forces)):.6g} N",
+        _normal_force_line(rm, run.normal_forces),
     ]
     print("\n".join(lines), file=sys.stderr if args.json == "-" else sys.stdout)
     if args.out:

@@ -76,6 +76,15 @@ class RollingRun:
     normal_forces: np.ndarray
 
 
+def grounded_wheels(rm: RollingModel) -> list[int]:
+    """Indices of the wheels whose contact-height row is kept: those whose normal force is a multiplier.
+
+    A wheel whose height row the root satisfies identically (a planar root) has its weight carried by
+    the root joint: no normal force of its own, and no lift-off to watch.
+    """
+    return sorted({i // 3 for i in rm.rows.kept if i % 3 == 0})
+
+
 def simulate(
     rm: RollingModel,
     q0: np.ndarray,
@@ -124,7 +133,7 @@ def simulate(
         v_dot = forward_dynamics(rm, data, q, v, tau_of(t, q, v))
         return np.concatenate([pin.tangentMap(model, q) @ v, v_dot])
 
-    grounded = sorted({i // 3 for i in rm.rows.kept if i % 3 == 0})  # wheels whose normal force is a row's
+    grounded = grounded_wheels(rm)
 
     def normal_forces(t: float, q: np.ndarray, v: np.ndarray) -> np.ndarray:
         forces = contact_forces(rm, data, q, v, tau_of(t, q, v))[:, 0]
@@ -176,4 +185,12 @@ def simulate(
     return RollingRun(times, Q, V, energy, np.array(normal))
 
 
-__all__ = ["DEFAULT_ATOL", "DEFAULT_RTOL", "RollingRun", "project_to_manifold", "project_velocity", "simulate"]
+__all__ = [
+    "DEFAULT_ATOL",
+    "DEFAULT_RTOL",
+    "RollingRun",
+    "grounded_wheels",
+    "project_to_manifold",
+    "project_velocity",
+    "simulate",
+]
