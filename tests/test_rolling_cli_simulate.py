@@ -158,3 +158,37 @@ def test_bad_simulation_options_are_one_line_errors(extra, needles, tmp_path, ca
     _one_line_error(capsys, *needles)
     assert list(tmp_path.iterdir()) == []  # nothing written
     assert capsys.readouterr().out == ""  # refused before any report
+
+
+#: One triangle, in ASCII STL: a mesh that Pinocchio's loader (assimp) reads.
+TRIANGLE_STL = """solid triangle
+facet normal 0 0 1
+ outer loop
+  vertex 0 0 0
+  vertex 0.3 0 0
+  vertex 0 0.3 0
+ endloop
+endfacet
+endsolid triangle
+"""
+
+
+def test_replay_finds_package_meshes_in_the_package_dir_it_is_given(cart_run, tmp_path, capsys):
+    """A run stores its URDF's text, not its meshes: replay looks for package:// meshes where it is told."""
+    mesh_dir = tmp_path / "packages" / "cart_meshes" / "meshes"
+    mesh_dir.mkdir(parents=True)
+    (mesh_dir / "triangle.stl").write_text(TRIANGLE_STL)
+    with np.load(cart_run) as stored:
+        arrays = {key: stored[key] for key in stored.files}
+    box = '<geometry><box size="0.3 0.3 0.1"/></geometry>'
+    assert box in str(arrays["urdf"])
+    mesh = '<geometry><mesh filename="package://cart_meshes/meshes/triangle.stl"/></geometry>'
+    arrays["urdf"] = np.array(str(arrays["urdf"]).replace(box, mesh))
+    run = tmp_path / "meshed.npz"
+    np.savez(run, **arrays)
+    html = tmp_path / "meshed.html"
+    assert main(["replay", str(run), "--html", str(html)]) == 2
+    assert_one_line_error(capsys.readouterr().err, "replay", "triangle.stl", "--package-dir")
+    assert not html.exists()
+    assert main(["replay", str(run), "--html", str(html), "--package-dir", str(tmp_path / "packages")]) == 0
+    assert html.stat().st_size > 0

@@ -152,7 +152,10 @@ def _run_rolling(args: argparse.Namespace) -> int:
 
     if args.params or args.urdf:
         raise StateError("--params/--urdf", args.params or args.urdf, "nothing: a rolling run file holds its URDF")
-    run = load_rolling_run(args.trajectory)
+    for directory in args.package_dir or []:
+        if not os.path.isdir(directory):
+            raise StateError("--package-dir", directory, "an existing directory")
+    run = load_rolling_run(args.trajectory, package_dirs=args.package_dir or ())
     if args.html is not None:
         out = check_output_path(args, args.html)
 

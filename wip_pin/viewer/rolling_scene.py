@@ -47,6 +47,8 @@ class RollingRunFile:
         urdf: URDF text.
         root: "free-flyer", "planar" or "fixed".
         path: The file.
+        package_dirs: Directories holding the packages of the URDF's ``package://``
+            mesh paths (not stored in the file: they are where this machine keeps them).
     """
 
     t: np.ndarray
@@ -54,6 +56,7 @@ class RollingRunFile:
     urdf: str
     root: str
     path: str
+    package_dirs: tuple[str, ...] = ()
 
     @property
     def duration(self) -> float:
@@ -61,8 +64,12 @@ class RollingRunFile:
         return float(self.t[-1] - self.t[0])
 
 
-def load_rolling_run(path: str | Path) -> RollingRunFile:
+def load_rolling_run(path: str | Path, package_dirs: list[str] | tuple[str, ...] = ()) -> RollingRunFile:
     """Read a rolling run file (see the module docstring).
+
+    Args:
+        path: The ``.npz`` file.
+        package_dirs: Directories holding the packages of the URDF's ``package://`` mesh paths.
 
     Raises:
         TrajectoryFileError: An unreadable or oversized file, a missing key, inconsistent sizes, non-finite
@@ -87,7 +94,7 @@ def load_rolling_run(path: str | Path) -> RollingRunFile:
         raise TrajectoryFileError(name, f"t {t.shape} and q {q.shape}: expected (k,) and (k, nq) with k >= 1")
     if not (np.all(np.isfinite(t)) and np.all(np.isfinite(q)) and np.all(np.diff(t) > 0.0)):
         raise TrajectoryFileError(name, "t and q must be finite, t increasing")
-    return RollingRunFile(t - t[0], q, urdf, root, name)
+    return RollingRunFile(t - t[0], q, urdf, root, name, tuple(str(d) for d in package_dirs))
 
 
 def build_rolling_models(run: RollingRunFile) -> tuple[pin.Model, pin.GeometryModel]:
@@ -99,11 +106,15 @@ def build_rolling_models(run: RollingRunFile) -> tuple[pin.Model, pin.GeometryMo
     joint = ROOT_JOINTS[run.root]
     try:
         model = pin.buildModelFromXML(run.urdf, joint()) if joint is not None else pin.buildModelFromXML(run.urdf)
-        visuals = pin.buildGeomFromUrdfString(model, run.urdf, pin.GeometryType.VISUAL)
+        dirs = list(run.package_dirs)
+        visuals = pin.buildGeomFromUrdfString(model, run.urdf, pin.GeometryType.VISUAL, package_dirs=dirs)
         if visuals.ngeoms == 0:  # a URDF with collision shapes only (a bare rolling disc): draw those
-            visuals = pin.buildGeomFromUrdfString(model, run.urdf, pin.GeometryType.COLLISION)
+            visuals = pin.buildGeomFromUrdfString(model, run.urdf, pin.GeometryType.COLLISION, package_dirs=dirs)
     except (RuntimeError, ValueError) as exc:
-        raise UrdfError(run.path, f"the run's URDF does not load in Pinocchio ({str(exc).splitlines()[0]})") from None
+        reason = str(exc).splitlines()[0].rstrip(".")
+        if "package://" in reason:  # the run stores the URDF's text, not its meshes: they are on this machine
+            reason += "; give the directory holding the mesh packages with --package-dir DIR"
+        raise UrdfError(run.path, f"the run's URDF does not load in Pinocchio ({reason})") from None
     if model.nq != run.q.shape[1]:
         raise TrajectoryFileError(
             run.path, f"q has {run.q.shape[1]} columns, the URDF with root '{run.root}' nq {model.nq}"
