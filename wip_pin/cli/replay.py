@@ -117,13 +117,13 @@ def run(args: argparse.Namespace) -> int:
     # options, the trajectory and its robot are checked before the viewer's modules (meshcat,
     # Pinocchio's visualizers) are imported: a bad input is refused at once
     options = _check_options(args)
+    for directory in args.package_dir or []:
+        if not os.path.isdir(directory):
+            raise StateError("--package-dir", directory, "an existing directory")
     if is_rolling_run(args.trajectory):
         return _run_rolling(args)
     trajectory = load_trajectory(args.trajectory)
     given = load_robot(args) if (args.params or args.urdf) else None
-    for directory in args.package_dir or []:
-        if not os.path.isdir(directory):
-            raise StateError("--package-dir", directory, "an existing directory")
     wip = load_trajectory_robot(trajectory, args.trajectory, given, package_dirs=args.package_dir)
     if args.html is not None:
         if args.html == "-":
@@ -152,9 +152,6 @@ def _run_rolling(args: argparse.Namespace) -> int:
 
     if args.params or args.urdf:
         raise StateError("--params/--urdf", args.params or args.urdf, "nothing: a rolling run file holds its URDF")
-    for directory in args.package_dir or []:
-        if not os.path.isdir(directory):
-            raise StateError("--package-dir", directory, "an existing directory")
     run = load_rolling_run(args.trajectory, package_dirs=args.package_dir or ())
     if args.html is not None:
         out = check_output_path(args, args.html)
