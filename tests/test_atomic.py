@@ -25,6 +25,7 @@ import sys
 import textwrap
 import threading
 import time
+import uuid
 from pathlib import Path
 
 import pytest
@@ -33,6 +34,7 @@ import wip_pin
 from wip_pin import atomic
 from wip_pin.cli import main
 from wip_pin.exceptions import OutputError
+from wip_pin.workers import usable_cpus
 
 #: What the target holds before each write.
 OLD = b"the previous, complete content\n"
@@ -262,6 +264,20 @@ class StderrWatcher:
         return self.text
 
 
+def _processes_with(marker: str) -> list[int]:
+    """Pids of the live processes whose environment holds ``marker`` (NAME=VALUE)."""
+    found = []
+    for entry in os.listdir("/proc"):
+        if entry.isdigit():
+            try:
+                environment = (Path("/proc") / entry / "environ").read_bytes().split(b"\0")
+            except OSError:  # gone meanwhile, or not ours to read
+                continue
+            if marker.encode() in environment:
+                found.append(int(entry))
+    return found
+
+
 @pytest.mark.slow
 @pytest.mark.parametrize(
     ("argv", "marker", "outputs"),
@@ -279,13 +295,18 @@ def test_sigterm_during_a_long_command_writes_nothing(argv, marker, outputs, tmp
     existing = next(iter(outputs.values()))
     (tmp_path / existing).write_bytes(OLD)  # one output exists already, the others do not
     options = [x for option, name in outputs.items() for x in (option, str(tmp_path / name))]
+    tag = f"WIP_PIN_TEST_RUN={uuid.uuid4().hex}"  # inherited by any worker process the command forks
     process = subprocess.Popen(
         [sys.executable, "-m", "wip_pin", *argv, *options],
         stdout=subprocess.DEVNULL,
         stderr=subprocess.PIPE,
+        env={**os.environ, tag.split("=")[0]: tag.split("=")[1]},
     )
     watcher = StderrWatcher(process)
     watcher.wait_for(marker)  # the long run is under way
+    if argv[0] == "check":  # 200,000 states are 25 chunks: one worker per usable CPU, none with one CPU
+        workers = min(usable_cpus(), 25)
+        assert len(_processes_with(tag)) == 1 + (workers if workers > 1 else 0)
     process.send_signal(signal.SIGTERM)
     err = watcher.finish()
     assert process.returncode == TERMINATED, err
@@ -293,3 +314,40 @@ def test_sigterm_during_a_long_command_writes_nothing(argv, marker, outputs, tmp
     assert "Traceback" not in err
     assert os.listdir(tmp_path) == [existing]
     assert (tmp_path / existing).read_bytes() == OLD
+    assert _processes_with(tag) == [], "a worker process outlived the command"
+
+
+@pytest.mark.slow
+def test_ctrl_c_during_a_check_in_worker_processes_writes_nothing_and_leaves_no_worker(tmp_path):
+    """Ctrl-C reaches the whole process group, workers included: one line, exit 130, every worker gone."""
+    (tmp_path / "out.json").write_bytes(OLD)
+    tag = f"WIP_PIN_TEST_RUN={uuid.uuid4().hex}"
+    process = subprocess.Popen(
+        [
+            sys.executable,
+            "-m",
+            "wip_pin",
+            "check",
+            "--states",
+            "200000",
+            "--progress",
+            "--json",
+            str(tmp_path / "out.json"),
+            "--markdown",
+            str(tmp_path / "out.md"),
+        ],  # fmt: skip
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.PIPE,
+        env={**os.environ, tag.split("=")[0]: tag.split("=")[1]},
+        start_new_session=True,  # its own process group, as a terminal's foreground job
+        preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL),  # even under a suite that ignores it
+    )
+    watcher = StderrWatcher(process)
+    watcher.wait_for("check [")
+    os.killpg(process.pid, signal.SIGINT)  # what the terminal does on Ctrl-C
+    err = watcher.finish()
+    assert process.returncode == 130, err
+    assert err.strip().splitlines()[-1] == "wip-pin check: interrupted"
+    assert "Traceback" not in err
+    assert os.listdir(tmp_path) == ["out.json"] and (tmp_path / "out.json").read_bytes() == OLD
+    assert _processes_with(tag) == [], "a worker process outlived the command"

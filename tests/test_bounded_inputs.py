@@ -68,7 +68,8 @@ def test_the_check_holds_one_chunk_of_states_at_a_time_and_gives_the_same_residu
 
     monkeypatch.setattr(check_module, "CHUNK_STATES", 7)
     monkeypatch.setattr(check_module, "sample_states", spy)
-    chunked = run_check(wip_pin.WipParameters.default(), states=40, seed=3, entries=entries, units=False)
+    # in this process (jobs=1), where the spy sees every draw; workers hold one chunk each the same way
+    chunked = run_check(wip_pin.WipParameters.default(), states=40, seed=3, entries=entries, units=False, jobs=1)
     assert drawn == [7, 7, 7, 7, 7, 5]  # never more than a chunk in memory
     for a, b in zip(whole.results, chunked.results, strict=True):
         for ra, rb in zip(a.readings, b.readings, strict=True):

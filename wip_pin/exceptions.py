@@ -13,8 +13,22 @@ import difflib
 from collections.abc import Iterable
 
 
+def _rebuild_error(cls: type[WipError], args: tuple, state: dict) -> WipError:
+    """The error ``cls`` with these ``args`` and attributes, without running its ``__init__`` again."""
+    error = cls.__new__(cls)
+    error.args = args
+    error.__dict__.update(state)
+    return error
+
+
 class WipError(Exception):
     """Base class of every error the wip_pin library raises on purpose."""
+
+    def __reduce__(self):
+        # the subclasses build their message from several arguments, which the default pickling of an
+        # exception (calling the class with self.args, the message alone) cannot pass back: worker
+        # processes send errors to the parent this way (wip_pin.workers)
+        return (_rebuild_error, (type(self), self.args, self.__dict__))
 
 
 class ParameterError(WipError, ValueError):

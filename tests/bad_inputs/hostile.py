@@ -523,6 +523,18 @@ HOSTILE_CASES: list[HostileCase] = [
         lambda directory: None,
     ),
     HostileCase(
+        "check_jobs_zero",
+        ("check", "--jobs", "0", *CHECK_OUT),
+        ("'jobs' = 0", "from 1 to 256"),
+        lambda directory: None,
+    ),
+    HostileCase(
+        "check_jobs_1e9",
+        ("check", "--jobs", "1000000000", *CHECK_OUT),
+        ("'jobs' = 1000000000", "from 1 to 256"),
+        lambda directory: None,
+    ),
+    HostileCase(
         "simulate_torque_limit_1e308",
         ("simulate", "--torque-limit", "1e308", *SIM_OUT),
         ("'--torque-limit' = 1e+308", "at most"),

@@ -209,11 +209,11 @@ def bench_reduced_dynamics(wip: WipModel, quick: bool = False) -> list[BenchRow]
 # -- consistency check -------------------------------------------------------------
 
 
-def _time_check(wip: WipModel, states: int, seed: int = 0) -> float:
+def _time_check(wip: WipModel, states: int, seed: int = 0, jobs: int | None = None) -> float:
     from wip_pin.paper import run_check
 
     start = time.perf_counter()
-    report = run_check(wip, states=states, seed=seed)
+    report = run_check(wip, states=states, seed=seed, jobs=jobs)
     elapsed = time.perf_counter() - start
     if report.failures_of_corrections:
         names = ", ".join(r.entry.id for r in report.failures_of_corrections)
@@ -222,21 +222,31 @@ def _time_check(wip: WipModel, states: int, seed: int = 0) -> float:
 
 
 def bench_check_throughput(wip: WipModel, quick: bool = False) -> list[BenchRow]:
-    """States per second of ``run_check`` (all entries, all readings, dimensional analysis)."""
-    states = 1024 if quick else 16384
+    """States per second of ``run_check`` (all entries, all readings, dimensional analysis).
+
+    As a user runs it (one worker process per usable CPU, one chunk of states each at a time), and in
+    one process, interleaved.
+    """
+    from wip_pin.paper.check import CHUNK_STATES
+    from wip_pin.workers import usable_cpus
+
+    states = 1024 if quick else 2 * CHUNK_STATES
     repeats = 1 if quick else 3
     _time_check(wip, 64)  # imports, registry, first-call caches
     model, data = wip.model, wip.model.createData()
     q = wip.configuration(alpha=0.2)
     v = wip.reduced_dynamics.S @ np.array([0.1, 0.5, 0.3])
     tau = np.zeros(model.nv)
-    times, aba_times = [], []
+    times, single, aba_times = [], [], []
     for _ in range(repeats):
         aba_times.append(time_batch(lambda: pin.aba(model, data, q, v, tau), 2000))
         times.append(_time_check(wip, states))
+        single.append(_time_check(wip, states, jobs=1))
     elapsed = float(np.median(times))
+    one_process = float(np.median(single))
     aba = float(np.median(aba_times))
     throughput = states / elapsed
+    workers = min(usable_cpus(), -(-states // CHUNK_STATES))
     from wip_pin.paper import REGISTRY
     from wip_pin.paper.readings import ALL_READINGS
 
@@ -248,7 +258,9 @@ def bench_check_throughput(wip: WipModel, quick: bool = False) -> list[BenchRow]
             "states/s",
             f">= {CHECK_THROUGHPUT_TARGET:,.0f}",
             _verdict(throughput >= CHECK_THROUGHPUT_TARGET, quick),
-            f"{elapsed:.3f} s (median of {repeats}); one state costs {elapsed / states / aba:.0f} pin.aba ({_us(aba)})",
+            f"{elapsed:.3f} s (median of {repeats}) in {workers} worker process(es); in one process "
+            f"{states / one_process:,.0f} states/s ({one_process:.3f} s), one state costing "
+            f"{one_process / states / aba:.0f} pin.aba ({_us(aba)})",
         )
     ]
 
@@ -468,7 +480,8 @@ def bench_check_scaling(wip: WipModel, quick: bool = False) -> list[BenchRow]:
     # the least of two runs per size: a marginal cost is a difference of run times, and one pause in
     # the smaller run (a garbage collection, another process) can swamp it: a full test-suite run once
     # read a negative one
-    times = [min(_time_check(wip, n) for _ in range(SCALING_REPEATS)) for n in sizes]
+    # in one process: the algorithm's scaling, not the workers'
+    times = [min(_time_check(wip, n, jobs=1) for _ in range(SCALING_REPEATS)) for n in sizes]
     rows = []
     marginal = []
     for k in range(1, len(sizes)):

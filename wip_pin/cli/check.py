@@ -10,6 +10,7 @@ import textwrap
 from wip_pin.cli.common import add_robot_options, check_output_targets, load_robot, write_text_output
 from wip_pin.exceptions import ChoiceError
 from wip_pin.progress import ProgressBar
+from wip_pin.workers import check_jobs, usable_cpus
 
 
 def add_parser(subparsers) -> None:
@@ -52,6 +53,14 @@ def add_parser(subparsers) -> None:
     parser.add_argument(
         "--progress", action="store_true", default=None, help="show progress even when not on a terminal"
     )
+    parser.add_argument(
+        "--jobs",
+        type=int,
+        metavar="N",
+        help="worker processes for the paper's check (default: one per usable CPU). The states are split into "
+        "chunks of a few thousand, one per process at a time, so a check of a single chunk runs in this process. "
+        "The report is the same, to the bit, for any N",
+    )
     parser.set_defaults(func=run)
 
 
@@ -70,6 +79,7 @@ def run(args: argparse.Namespace) -> int:
         sys.stdout.write(entry_listing())
         return 0
     check_sizes(args.states, args.seed)
+    jobs = usable_cpus() if args.jobs is None else check_jobs(args.jobs)
     check_output_targets(args, {"--json": args.json, "--markdown": args.markdown})  # before the long run
     entries = None
     if args.only:
@@ -82,7 +92,12 @@ def run(args: argparse.Namespace) -> int:
     try:
         with ProgressBar("check", total=args.states, unit="states", enabled=args.progress) as bar:
             report = run_check(
-                wip, states=args.states, seed=args.seed, entries=entries, progress=lambda d, t: bar.update(d)
+                wip,
+                states=args.states,
+                seed=args.seed,
+                entries=entries,
+                progress=lambda d, t: bar.update(d),
+                jobs=jobs,
             )
     except CheckError as exc:  # a NaN or a broken entry: a bug of ours, never a verdict
         print(f"wip-pin check: internal error (a bug of wip_pin, please report it): {exc}", file=sys.stderr)

@@ -15,7 +15,10 @@ from wip_pin.progress import ProgressBar
 MAX_EQUATION_STATES = 50_000
 
 #: Options of ``wip-pin check`` that belong to the paper's check only.
-PAPER_ONLY_OPTIONS = ("only",)
+PAPER_ONLY_OPTIONS = {
+    "only": "no --only with --equations (it names paper entries)",
+    "jobs": "no --jobs with --equations (an equation file is checked in one process, all states at once)",
+}
 
 
 def run_equations(args: argparse.Namespace) -> int:
@@ -25,11 +28,9 @@ def run_equations(args: argparse.Namespace) -> int:
     from wip_pin.equations.report import report_to_json, report_to_markdown, report_to_table, summary_line
     from wip_pin.paper.check import check_sizes
 
-    for option in PAPER_ONLY_OPTIONS:
-        if getattr(args, option, None):
-            raise StateError(
-                f"--{option}", getattr(args, option), "no --only with --equations (it names paper entries)"
-            )
+    for option, why in PAPER_ONLY_OPTIONS.items():
+        if getattr(args, option, None) is not None:
+            raise StateError(f"--{option}", getattr(args, option), why)
     check_sizes(args.states, args.seed)
     if args.states > MAX_EQUATION_STATES:
         raise StateError("--states", args.states, f"at most {MAX_EQUATION_STATES} with --equations (held at once)")

@@ -11,6 +11,8 @@ contexts of every reading (:class:`~wip_pin.paper.truth.context.Context`).
 
 from __future__ import annotations
 
+import contextlib
+import functools
 import math
 import time
 from collections.abc import Callable
@@ -32,15 +34,18 @@ from wip_pin.paper.truth.sample import StateSample, rescale_parameters, rescale_
 from wip_pin.paper.units import RESCALE_FACTORS, characteristic_scale, format_units, measure_exponents_many, parse_units
 from wip_pin.robot.parameters import WipParameters
 from wip_pin.robot.urdf_writer import build_urdf
+from wip_pin.workers import check_jobs, map_in_workers, usable_cpus
 
-#: States per chunk: bounds memory ((N, 6, 6) arrays: about 0.3 GB of working
-#: set at 16384) while the per-call cost of numpy and of the entries' Python
-#: is spread over many states (docs/performance.md).
-CHUNK_STATES = 16384
+#: States per chunk, the unit of work of one process: bounds memory ((N, 6, 6)
+#: arrays: about 0.15 GB of working set per process) while the per-call cost
+#: of numpy and of the entries' Python is spread over many states; the arrays
+#: of a larger chunk outgrow the caches and cost more per state
+#: (docs/performance.md).
+CHUNK_STATES = 8192
 
-#: Most states one check evaluates: about six minutes at the check's speed
+#: Most states one check evaluates: minutes at the check's speed
 #: (docs/performance.md); memory does not grow with the count (one chunk of
-#: CHUNK_STATES at a time), time does.
+#: CHUNK_STATES at a time per process), time does.
 MAX_STATES = 10_000_000
 
 #: A printed term smaller than this fraction of its component's scale is
@@ -356,6 +361,41 @@ def check_sizes(states: int, seed: int) -> None:
         raise StateError("seed", seed, "a whole number >= 0")
 
 
+def _chunk_worst(
+    wip: WipModel,
+    states: int,
+    seed: int,
+    evaluable: list[Entry],
+    plans: dict[str, dict[Reading, list[Reading]]],
+    scales: tuple[float, float, float],
+    chunk_start: int,
+) -> tuple[dict[tuple[str, Reading], float], dict[str, float]]:
+    """The worst residual of each (entry, reading), and of each alternative form, over one chunk of states.
+
+    The chunk is states ``chunk_start`` to ``chunk_start + CHUNK_STATES`` of the
+    ``states`` drawn with ``seed`` (drawn on its own: memory is bounded by one chunk).
+    """
+    chunk = sample_states(states, seed, chunk_start, min(states, chunk_start + CHUNK_STATES))
+    truth = Truth(wip, chunk)
+    cache: dict = {}  # the truth quantities of this chunk, shared by every reading
+    contexts = {reading: build_context(truth, reading, cache) for reading in ALL_READINGS}
+    worst: dict[tuple[str, Reading], float] = {}
+    worst_alternative: dict[str, float] = {}
+    for e in evaluable:
+        for representative, readings in plans[e.id].items():
+            value = evaluate_entry(e, contexts[representative], False, scales)
+            for reading in readings:
+                worst[(e.id, reading)] = max(worst.get((e.id, reading), 0.0), value)
+        if e.has_alternative:
+            alternative_readings = {primary_reading(e.has_inputs)}
+            if e.alternative_with_inputs:
+                alternative_readings.add(UNIT_READING)
+            for reading in sorted(alternative_readings):
+                value = evaluate_entry(e, contexts[reading], True, scales)
+                worst_alternative[e.id] = max(worst_alternative.get(e.id, 0.0), value)
+    return worst, worst_alternative
+
+
 def run_check(
     source: WipModel | WipParameters,
     states: int = 200,
@@ -363,6 +403,7 @@ def run_check(
     entries: list[Entry] | None = None,
     progress: Callable[[int, int], None] | None = None,
     units: bool = True,
+    jobs: int | None = None,
 ) -> CheckReport:
     """Evaluate the paper's equations on ``states`` random states of a robot.
 
@@ -374,15 +415,21 @@ def run_check(
         entries: The entries to evaluate (default: all).
         progress: Called with (states done, states) after each chunk.
         units: Run the dimensional analysis.
+        jobs: Worker processes for the chunks of :data:`CHUNK_STATES` states
+            (default: one per usable CPU; at most one per chunk, so up to
+            CHUNK_STATES states run in this process). The report is the same,
+            to the bit, for any number.
 
     Returns:
         The :class:`CheckReport`.
 
     Raises:
-        StateError: For an invalid number of states or seed.
+        StateError: For an invalid number of states, seed or jobs.
+        WorkerError: When a worker process dies.
         CheckError: When an entry cannot be evaluated (a bug of ours).
     """
     check_sizes(states, seed)
+    jobs = usable_cpus() if jobs is None else check_jobs(jobs)
     start = time.perf_counter()
     wip = source if isinstance(source, WipModel) else load_wip(source)
     # in the paper's order: by section, then as registered (the entry modules follow the text)
@@ -405,28 +452,22 @@ def run_check(
     worst = {(e.id, reading): 0.0 for e in evaluable for reading in ALL_READINGS}
     worst_alternative = {e.id: 0.0 for e in evaluable if e.has_alternative}
     plans = {e.id: readings_for(e.depends_on) for e in evaluable}
+    chunk_job = functools.partial(_chunk_worst, wip, states, seed, evaluable, plans, scales)
+    chunk_starts = range(0, states, CHUNK_STATES) if evaluable else range(0)
     done = 0
-    for chunk_start in range(0, states, CHUNK_STATES):  # each chunk drawn on its own: memory bounded by one chunk
-        chunk = sample_states(states, seed, chunk_start, min(states, chunk_start + CHUNK_STATES))
-        if evaluable:
-            truth = Truth(wip, chunk)
-            cache: dict = {}  # the truth quantities of this chunk, shared by every reading
-            contexts = {reading: build_context(truth, reading, cache) for reading in ALL_READINGS}
-            for e in evaluable:
-                for representative, readings in plans[e.id].items():
-                    value = evaluate_entry(e, contexts[representative], False, scales)
-                    for reading in readings:
-                        worst[(e.id, reading)] = max(worst[(e.id, reading)], value)
-                if e.has_alternative:
-                    alternative_readings = {primary_reading(e.has_inputs)}
-                    if e.alternative_with_inputs:
-                        alternative_readings.add(UNIT_READING)
-                    for reading in sorted(alternative_readings):
-                        value = evaluate_entry(e, contexts[reading], True, scales)
-                        worst_alternative[e.id] = max(worst_alternative[e.id], value)
-        done += len(chunk)
-        if progress is not None:
-            progress(done, states)
+    # chunks in worker processes when there are several; the worst over chunks is a maximum, so the
+    # order in which they come back does not change a bit of the report
+    with contextlib.closing(map_in_workers(chunk_job, chunk_starts, jobs)) as chunk_results:
+        for index, (chunk_worst, chunk_alternative) in chunk_results:
+            for key, value in chunk_worst.items():
+                worst[key] = max(worst[key], value)
+            for entry_id, value in chunk_alternative.items():
+                worst_alternative[entry_id] = max(worst_alternative[entry_id], value)
+            done += min(states, chunk_starts[index] + CHUNK_STATES) - chunk_starts[index]
+            if progress is not None:
+                progress(done, states)
+    if not evaluable and progress is not None:
+        progress(states, states)
     for e in evaluable:
         result = results[e.id]
         result.readings = [ReadingResult(reading, worst[(e.id, reading)]) for reading in ALL_READINGS]
