@@ -231,12 +231,6 @@ def compute_nonholonomic_momenta(wip: WipModel, q: np.ndarray, v: np.ndarray) ->
 CONSTANT_CONSTRAINT_TOLERANCE = 1e-12
 
 
-#: Margin kept from the ends of :meth:`WipModel.clear_tilt_range` by the fast
-#: validation of :meth:`ReducedDynamics.body_accelerations` [rad]: closer to
-#: an end, the exact :meth:`WipModel.ground_clearance` decides (the range's
-#: ends and the clearance's zeros agree to rounding, ~1e-15 rad).
-CLEAR_TILT_MARGIN = 1e-9
-
 
 class ReducedDynamics:
     r"""Fast evaluator of nu_dot = f(q, nu, tau) in the body basis (alpha_dot, v, theta_dot).
@@ -295,8 +289,6 @@ class ReducedDynamics:
         # nu = E v with E a selection matrix: the indices it picks
         E = selection_matrix(wip, "body")
         self._nu_index = tuple(int(np.flatnonzero(row)[0]) for row in E)
-        lo, hi = wip.clear_tilt_range()
-        self._clear_tilt = (lo + CLEAR_TILT_MARGIN, hi - CLEAR_TILT_MARGIN)
         self.accelerations = self._bind_accelerations()
 
     def _bind_accelerations(self) -> Callable[[np.ndarray, np.ndarray, Sequence[float] | np.ndarray], np.ndarray]:
@@ -305,7 +297,10 @@ class ReducedDynamics:
         The buffers are private to this evaluator (Pinocchio copies its inputs' values); those
         written float by float are numpy views of ``array.array`` buffers.
         """
-        model, data, S_dot, A = self.model, self.data, self.S.dot, self.A
+        model, data, S_dot = self.model, self.data, self.S.dot
+        # in Eigen's column-major order, the binding's conversion of A is a plain copy (measurably cheaper
+        # than from numpy's row-major order; the same bits in the solve)
+        A = np.asfortranarray(self.A)
         pitch, forward, yaw = self._nu_index
         nu_index = np.array(self._nu_index)
         velocity = np.zeros(model.nv)
@@ -338,8 +333,8 @@ class ReducedDynamics:
             a = solve(generalized_torque, A, zero_drift).tolist()
             return [a[pitch], a[forward], a[yaw]]
 
-        lo, hi = self._clear_tilt
         check_state = self.wip.check_state
+        q_alpha = Q_ALPHA
         q_values = array.array("d", self.wip.configuration().tolist())
         q_body = np.frombuffer(q_values)  # the origin, heading 0, wheels 0: only the pitch is written
         nu_values = array.array("d", bytes(8 * 3))
@@ -363,9 +358,8 @@ class ReducedDynamics:
                 and type(tau_left) is float
                 and type(tau_right) is float
                 and isfinite(alpha + alpha_dot + forward_velocity + yaw_rate + tau_left + tau_right)
-                and lo < alpha < hi
             ):
-                check_state(  # finite values only: the equations hold at any pitch
+                check_state(  # real, finite values only: the equations of motion hold at any pitch
                     ground=False,
                     alpha=alpha,
                     alpha_dot=alpha_dot,
@@ -374,7 +368,7 @@ class ReducedDynamics:
                     tau_left=tau_left,
                     tau_right=tau_right,
                 )
-            q_values[Q_ALPHA] = alpha
+            q_values[q_alpha] = alpha
             nu_values[0] = alpha_dot
             nu_values[1] = forward_velocity
             nu_values[2] = yaw_rate
@@ -400,12 +394,12 @@ class ReducedDynamics:
     velocity_accelerations: Callable[[np.ndarray, np.ndarray, float, float], list[float]]
 
     #: body_accelerations(alpha, alpha_dot, v, theta_dot, tau_left, tau_right) -> (alpha_ddot,
-    #: v_dot, theta_ddot) at the origin, heading 0, wheels 0, validated: the checks of
-    #: :meth:`WipModel.check_state` (real, finite numbers; a tilt at which the body clears the
-    #: ground), with a fast path for the common case: six Python floats with a finite sum and a
-    #: pitch inside :meth:`WipModel.clear_tilt_range`; anything else goes through ``check_state``
-    #: itself. Raises :class:`StateError` on a non-finite or non-numeric input, a tilt that puts
-    #: the body through the ground, or inputs so large the dynamics overflow.
+    #: v_dot, theta_ddot) at the origin, heading 0, wheels 0, validated: real, finite numbers
+    #: (:meth:`WipModel.check_state` without its ground test: the equations of motion hold at any
+    #: pitch, the body's collision with the ground is the simulator's business), with a fast path
+    #: for the common case: six Python floats with a finite sum; anything else goes through
+    #: ``check_state`` itself. Raises :class:`StateError` on a non-finite or non-numeric input, or
+    #: on inputs so large the dynamics overflow.
     body_accelerations: Callable[[float, float, float, float, float, float], tuple[float, float, float]]
 
     def configuration_at_pitch(self, alpha: float) -> np.ndarray:

@@ -463,9 +463,13 @@ class WipModel:
         Returns:
             (alpha_ddot [rad/s^2], v_dot [m/s^2], theta_ddot [rad/s^2]).
 
+        Any finite pitch is accepted, one at which the body would be through
+        the ground included: the equations of motion hold there (the
+        simulator, not the dynamics, stops at the ground).
+
         Raises:
-            StateError: On a non-finite input or a tilt that puts the body
-                through the ground.
+            StateError: On a non-numeric or non-finite input, or inputs so
+                large that the dynamics overflow double precision.
         """
         evaluator = self.reduced_dynamics.body_accelerations
         # From now on this instance's reduced_accelerations is the evaluator itself (the instance

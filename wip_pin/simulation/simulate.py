@@ -24,7 +24,6 @@ from typing import Any
 
 import numpy as np
 
-from wip_pin.engine.dynamics import CLEAR_TILT_MARGIN
 from wip_pin.engine.model import WipModel
 from wip_pin.exceptions import ChoiceError, SimulationError, StateError
 from wip_pin.simulation.closed_loop import QUADRATURE_STATES, ClosedLoop
@@ -50,6 +49,12 @@ MAX_SAMPLES = 1_000_000
 #: Index of alpha in every system's state (the first six entries are the
 #: paper's coordinates; see :class:`ReducedSystem`).
 PITCH_INDEX = 3
+
+#: Margin kept from the ends of :meth:`WipModel.clear_tilt_range` by the
+#: integrators' quick ground test [rad]: closer to an end, the exact
+#: :meth:`WipModel.ground_clearance` decides (the range's ends and the
+#: clearance's zeros agree to rounding, ~1e-15 rad).
+CLEAR_TILT_MARGIN = 1e-9
 
 
 def _check_positive(name: str, value: Any, unit: str) -> float:
