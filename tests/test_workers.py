@@ -139,3 +139,34 @@ def test_every_error_of_wip_pin_survives_pickling_with_its_message_and_fields():
     for error in errors:
         copy = pickle.loads(pickle.dumps(error))
         assert type(copy) is type(error) and str(copy) == str(error) and vars(copy) == vars(error)
+
+
+def test_the_parent_does_its_own_work_once_while_the_workers_compute():
+    calls: list[tuple[int, int]] = []
+    results = map_in_workers(_square, [1, 2, 3], 2, while_waiting=lambda: calls.append((os.getpid(), len(calls))))
+    assert sorted(value for _, (value, _) in results) == [1, 4, 9]
+    assert calls == [(os.getpid(), 0)]
+    order: list[str] = []
+    for _ in map_in_workers(lambda x: order.append("item"), [1, 2], 1, while_waiting=lambda: order.append("parent")):
+        pass
+    assert order == ["parent", "item", "item"]  # no workers: the parent's work first, then the items in order
+
+
+def test_a_failure_of_the_parent_work_terminates_every_worker(tmp_path):
+    def fail_once_both_workers_run() -> None:
+        deadline = time.monotonic() + REAPED_WITHIN
+        while len(os.listdir(tmp_path)) < 2:  # each worker has written its pid: both are in their long item
+            assert time.monotonic() < deadline
+            time.sleep(0.02)
+        raise OSError("the parent's own work failed")
+
+    def pid_to_file(x: int) -> int:
+        (tmp_path / f"{os.getpid()}").touch()
+        time.sleep(60)
+        return x
+
+    start = time.monotonic()
+    with pytest.raises(OSError, match="parent's own work"):
+        list(map_in_workers(pid_to_file, [0, 1], 2, while_waiting=fail_once_both_workers_run))
+    _wait_until_gone({int(name) for name in os.listdir(tmp_path)})
+    assert time.monotonic() - start < 30.0  # nobody waited for the 60 s sleeps

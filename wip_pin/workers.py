@@ -26,6 +26,7 @@ guarantees a command line needs:
 
 from __future__ import annotations
 
+import gc
 import multiprocessing
 import os
 import signal
@@ -94,14 +95,19 @@ def _worker(function: Callable[[Any], Any], items: Sequence[tuple[int, Any]], co
 
 
 def map_in_workers(
-    function: Callable[[Item], Result], items: Sequence[Item], jobs: int
+    function: Callable[[Item], Result],
+    items: Sequence[Item],
+    jobs: int,
+    while_waiting: Callable[[], None] | None = None,
 ) -> Generator[tuple[int, Result], None, None]:
     """Yield ``(index, function(items[index]))`` for every item, computed in ``jobs`` forked workers.
 
     The order is that of completion. ``function`` and the items are
     inherited through the fork, not pickled; results and exceptions are
     pickled back. With ``jobs`` of 1 or a single item the work runs in this
-    process, in order.
+    process, in order. ``while_waiting`` is other work of the parent's, run
+    once in this process while the workers compute (first, when there are
+    none), so that the parent does not sit idle.
 
     Raises:
         WorkerError: A worker died without reporting, or its exception could
@@ -110,11 +116,14 @@ def map_in_workers(
     """
     jobs = min(check_jobs(jobs), len(items))
     if jobs <= 1:
+        if while_waiting is not None:
+            while_waiting()
         for index, item in enumerate(items):
             yield index, function(item)
         return
     context = multiprocessing.get_context("fork")
     workers: list[tuple[Any, Connection]] = []
+    gc.freeze()  # the inherited objects out of the workers' collections: no copy-on-write of their pages
     try:
         for k in range(jobs):
             receiver, sender = context.Pipe(duplex=False)
@@ -123,6 +132,9 @@ def map_in_workers(
             process.start()
             sender.close()  # the worker holds the only writing end: its death closes the pipe
             workers.append((process, receiver))
+        gc.unfreeze()
+        if while_waiting is not None:
+            while_waiting()
         running = {receiver: process for process, receiver in workers}
         while running:
             for ready in wait(list(running)):

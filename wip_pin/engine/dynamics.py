@@ -231,7 +231,6 @@ def compute_nonholonomic_momenta(wip: WipModel, q: np.ndarray, v: np.ndarray) ->
 CONSTANT_CONSTRAINT_TOLERANCE = 1e-12
 
 
-
 class ReducedDynamics:
     r"""Fast evaluator of nu_dot = f(q, nu, tau) in the body basis (alpha_dot, v, theta_dot).
 

@@ -457,7 +457,14 @@ def run_check(
     done = 0
     # chunks in worker processes when there are several; the worst over chunks is a maximum, so the
     # order in which they come back does not change a bit of the report
-    with contextlib.closing(map_in_workers(chunk_job, chunk_starts, jobs)) as chunk_results:
+    measured_units: dict[str, list[TermUnits]] = {}
+
+    def measure_units() -> None:  # the parent's part while the workers run: independent of the chunks
+        if units and evaluable and wip.params is not None:
+            unit_sample = sample_states(UNIT_STATES, seed + 1)
+            measured_units.update(_unit_analysis(wip, wip.params, unit_sample, evaluable, scales))
+
+    with contextlib.closing(map_in_workers(chunk_job, chunk_starts, jobs, measure_units)) as chunk_results:
         for index, (chunk_worst, chunk_alternative) in chunk_results:
             for key, value in chunk_worst.items():
                 worst[key] = max(worst[key], value)
@@ -473,11 +480,9 @@ def run_check(
         result.readings = [ReadingResult(reading, worst[(e.id, reading)]) for reading in ALL_READINGS]
         if e.has_alternative:
             result.alternative_max_rel_residual = worst_alternative[e.id]
-    if units and evaluable and wip.params is not None:
-        unit_sample = sample_states(UNIT_STATES, seed + 1)
-        measured = _unit_analysis(wip, wip.params, unit_sample, evaluable, scales)
-        for e in evaluable:
-            results[e.id].units = measured[e.id]
+    for e in evaluable:
+        if e.id in measured_units:
+            results[e.id].units = measured_units[e.id]
     return CheckReport(
         robot=wip.params,
         robot_source=wip.source,
