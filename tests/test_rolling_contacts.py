@@ -197,3 +197,58 @@ def test_the_models_layout_gives_the_rows_and_drift_of_pinocchios_frame_jacobian
         assert np.max(np.abs(A - R[kept])) <= ROUNDING * max(1.0, np.max(np.abs(R)))
         assert np.max(np.abs(b - drift[kept])) <= ROUNDING * max(1.0, np.max(np.abs(drift)))
         assert np.max(np.abs(constraint_matrix(rolling, data, q) - A)) <= ROUNDING * max(1.0, np.max(np.abs(R)))
+
+
+def _reference_contact_forces(rm, data, q, v, tau):
+    """The least-squares KKT multipliers spread over all contact rows by least norm (numpy only, no Cholesky)."""
+    from wip_pin.engine.rolling import compute_contact_rows
+
+    _, lam = kkt_forward_dynamics(rm, data, q, v, tau)
+    R = compute_contact_rows(rm.model, data.data, rm.wheels, q)
+    A = R[list(rm.rows.kept)]
+    norms = np.linalg.norm(R, axis=1)
+    active = np.flatnonzero(norms > 1e-12 * norms.max())
+    forces = np.zeros(R.shape[0])
+    forces[active] = np.linalg.lstsq(R[active].T, A.T @ lam, rcond=None)[0]
+    return forces.reshape(len(rm.wheels), 3)
+
+
+def _wip_as_rolling_model():
+    import wip_pin
+
+    wip = wip_pin.load_wip(wip_pin.WipParameters.default())
+    return load_rolling_model(
+        wip.model, wheels=[wip.structure.left.joint, wip.structure.right.joint], geometry=wip.urdf
+    )
+
+
+@pytest.mark.parametrize("name", ["disc", "tiago", "upkie", "bicycle", "wip"])
+def test_contact_forces_are_the_kkt_multipliers_spread_over_the_rows(name):
+    """Pinocchio's multipliers (every row kept: they are the forces) against the least-squares KKT's, spread.
+
+    Upkie also at its coaxial stance, where A loses a rank and the least-norm multipliers are used; the WIP's
+    height rows are zero on its planar root and its lateral rows coincide: the least-norm spread splits them.
+    """
+    if name == "bicycle":
+        from wip_pin.bicycle import WhippleParameters, load_whipple
+
+        rm = load_whipple(WhippleParameters.benchmark()).rolling
+    elif name == "wip":
+        rm = _wip_as_rolling_model()
+    elif name == "disc":
+        rm = load_rolling_model(ROBOTS / "rolling_disc.urdf")
+    else:
+        rm = load_tiago() if name == "tiago" else load_upkie()
+    data = rm.create_data()
+    rng = np.random.default_rng(31)
+    configurations = [project_to_manifold(rm, data, _random_configuration(rm, rng)) for _ in range(6)]
+    if name == "upkie":
+        configurations.append(project_to_manifold(rm, data, starting_configuration(rm.model, rm.wheels)))
+    for q in configurations:
+        S = distribution_basis(rm, data, q)
+        v = S @ rng.normal(size=S.shape[1])
+        tau = rng.normal(size=rm.model.nv)
+        expected = _reference_contact_forces(rm, data, q, v, tau)
+        forces = contact_forces(rm, data, q, v, tau)
+        assert forces.shape == (len(rm.wheels), 3) and np.all(np.isfinite(forces))
+        assert np.max(np.abs(forces - expected)) <= TWO_PATHS_AGREEMENT * max(1.0, np.max(np.abs(expected)))

@@ -39,6 +39,7 @@ import numpy as np
 import pinocchio as pin
 
 from wip_pin.engine.kkt import (
+    KKT_BACKEND,
     SINGULAR_RANK_TOLERANCE,
     compute_constrained_accelerations,
     compute_projected_accelerations,
@@ -144,6 +145,28 @@ def _mass_and_bias_forces(
     return M, h
 
 
+def _pinocchio_solve(
+    rm: RollingModel, data: RollingData, q: np.ndarray, v: np.ndarray, tau: np.ndarray
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, bool]:
+    """(v_dot, A, b, accepted): one ``computeAllTerms`` pass, the kept rows and their drift, the constraint solve.
+
+    ``accepted`` is True when v_dot is Pinocchio's Cholesky solve, finite and
+    with A v_dot + b = 0 to :data:`CONSTRAINT_RESIDUAL_TOLERANCE` (then
+    ``data.data.lambda_c`` holds its multipliers, the unique lambda of a
+    full-rank A); otherwise v_dot is the projection on D.
+    """
+    model, pdata = rm.model, data.data
+    q, v, tau = _checked(rm, q, v, tau)
+    pin.computeAllTerms(model, pdata, q, v)
+    A, b = rows_and_drift_after_kinematics(model, pdata, rm.layout)
+    v_dot = compute_constrained_accelerations(model, pdata, tau, A, b)  # M and h from computeAllTerms
+    residual = A.dot(v_dot)
+    residual += b
+    if KKT_BACKEND == "pinocchio" and residual.dot(residual) <= CONSTRAINT_RESIDUAL_TOLERANCE**2 * (1.0 + b.dot(b)):
+        return v_dot, A, b, True  # False for NaN and inf too
+    return compute_projected_accelerations(model, pdata, tau, A, b), A, b, False
+
+
 def forward_dynamics(rm: RollingModel, data: RollingData, q: np.ndarray, v: np.ndarray, tau: np.ndarray) -> np.ndarray:
     """Joint acceleration v_dot (nv,) of the rolling model (see the module docstring).
 
@@ -165,16 +188,7 @@ def forward_dynamics(rm: RollingModel, data: RollingData, q: np.ndarray, v: np.n
             A v = 0 when it starts in D.
         tau: Generalized force (nv,) [N or N m].
     """
-    model, pdata = rm.model, data.data
-    q, v, tau = _checked(rm, q, v, tau)
-    pin.computeAllTerms(model, pdata, q, v)
-    A, b = rows_and_drift_after_kinematics(model, pdata, rm.layout)
-    v_dot = compute_constrained_accelerations(model, pdata, tau, A, b)  # M and h from computeAllTerms
-    residual = A.dot(v_dot)
-    residual += b
-    if residual.dot(residual) <= CONSTRAINT_RESIDUAL_TOLERANCE**2 * (1.0 + b.dot(b)):
-        return v_dot  # False for NaN and inf too
-    return compute_projected_accelerations(model, pdata, tau, A, b)
+    return _pinocchio_solve(rm, data, q, v, tau)[0]
 
 
 def kkt_forward_dynamics(
@@ -196,12 +210,21 @@ def kkt_forward_dynamics(
 def contact_forces(rm: RollingModel, data: RollingData, q: np.ndarray, v: np.ndarray, tau: np.ndarray) -> np.ndarray:
     """Ground force on each wheel (n x 3) [N]: (normal, longitudinal, lateral), in its contact frame (z, t, l).
 
-    The kept rows' multipliers are spread over all contact rows by least
-    norm: coaxial wheels share their common lateral force equally. A row
-    the root satisfies identically (the WIP's height) carries no force here:
-    that reaction is the root joint's.
+    lambda, the kept rows' multipliers of M v_dot + h = tau + A^T lambda,
+    come from the solve of :func:`forward_dynamics` (Pinocchio's Cholesky
+    solve, unique when A has full rank), or, when that solve is not accepted
+    (A of lower rank at this q), from the least-squares KKT system of
+    :func:`kkt_forward_dynamics` (least-norm multipliers). They are spread
+    over all contact rows by least norm: coaxial wheels share their common
+    lateral force equally. A row the root satisfies identically (the WIP's
+    height) carries no force here: that reaction is the root joint's. When
+    every row is kept (a free-flyer root, as the bicycle's), the rows are A
+    and the forces are lambda itself.
     """
-    _, lam = kkt_forward_dynamics(rm, data, q, v, tau)
+    _, _, _, accepted = _pinocchio_solve(rm, data, q, v, tau)
+    lam = np.array(data.data.lambda_c) if accepted else kkt_forward_dynamics(rm, data, q, v, tau)[1]
+    if len(rm.rows.kept) == 3 * len(rm.wheels):
+        return lam.reshape(len(rm.wheels), 3)  # rows.kept lists the rows in order: A is R
     R = compute_contact_rows(rm.model, data.data, rm.wheels, q)
     A = R[list(rm.rows.kept)]
     norms = np.linalg.norm(R, axis=1)

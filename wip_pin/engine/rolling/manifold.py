@@ -19,6 +19,7 @@ is caught where it happens.
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable
 from dataclasses import dataclass
 
@@ -39,6 +40,9 @@ from wip_pin.exceptions import SimulationError, StateError
 #: precision, so that the energy of a 10 s run drifts by less than 1e-9.
 DEFAULT_RTOL = 1e-12
 DEFAULT_ATOL = 1e-12
+
+#: Brent's tolerances locating a lift-off in a step [s, -]: 4 eps, as scipy's solve_ivp locates its events.
+_EVENT_XTOL = 4 * float(np.finfo(float).eps)
 
 
 def project_to_manifold(rm: RollingModel, data: RollingData, q: np.ndarray) -> np.ndarray:
@@ -85,6 +89,66 @@ def grounded_wheels(rm: RollingModel) -> list[int]:
     return sorted({i // 3 for i in rm.rows.kept if i % 3 == 0})
 
 
+def _event_along(t: float, event: Callable[[float, np.ndarray], float], dense: Callable[[float], np.ndarray]) -> float:
+    """The event's value on the dense output of a step at time t."""
+    return event(t, dense(t))
+
+
+def _integrate_interval(
+    derivative: Callable[[float, np.ndarray], np.ndarray],
+    span: tuple[float, float],
+    y0: np.ndarray,
+    rtol: float,
+    atol: float,
+    first_step: float | None,
+    event: Callable[[float, np.ndarray], float] | None,
+    event_at_start: float,
+) -> tuple[np.ndarray, float, float | None]:
+    """One output interval of DOP853 from y0: (y at its end or at the event, the next first step [s], event time).
+
+    The event (a lift-off: ``event`` crossing zero downwards) is evaluated
+    after every step, as scipy's ``solve_ivp`` does, and located in the step
+    by Brent's method on the dense output to 4 eps; its value at the interval
+    start is the caller's (the normal forces at the output time, already
+    computed). The first step (``first_step``, at most the interval; None:
+    scipy's initial-step search, one more evaluation) is the largest step
+    the previous interval took, or the whole interval when that one took a
+    single step, so that the restart after each projection goes on with the
+    step size the motion allowed a moment before; a step too large for the
+    tolerances is rejected and shrunk by the integrator as any other.
+
+    Raises:
+        SimulationError: The integrator failed or left the finite numbers.
+    """
+    from scipy.integrate import DOP853  # scipy only when simulating: the CLI's --help loads this module
+    from scipy.optimize import brentq
+
+    t0, t1 = span
+    if first_step is not None:
+        first_step = min(first_step, t1 - t0)
+    solver = DOP853(derivative, t0, y0, t1, rtol=rtol, atol=atol, first_step=first_step)
+    g_old = event_at_start
+    largest_step, steps = 0.0, 0
+    while solver.status == "running":
+        t_old = solver.t
+        message = solver.step()
+        if solver.status == "failed" or not np.all(np.isfinite(solver.y)):
+            raise SimulationError(f"the integrator failed at t = {t0:.6g} s: {message or 'a non-finite state'}")
+        largest_step, steps = max(largest_step, solver.t - t_old), steps + 1
+        if event is not None:
+            g_new = event(solver.t, solver.y)
+            if g_old >= 0.0 >= g_new:  # downwards through zero (solve_ivp's direction -1)
+                dense = solver.dense_output()
+                along = (event, dense)
+                t_event = float(brentq(_event_along, t_old, solver.t, args=along, xtol=_EVENT_XTOL, rtol=_EVENT_XTOL))
+                return dense(t_event), largest_step, t_event
+            g_old = g_new
+    # One step over the whole interval: the next is tried whole (t1 - t0 itself: the difference of two output
+    # times is exact, so the step ends on t1; the previous interval's length may be an ulp shorter, which would
+    # leave a sliver of a step before t1).
+    return solver.y, math.inf if steps == 1 else largest_step, None
+
+
 def simulate(
     rm: RollingModel,
     q0: np.ndarray,
@@ -120,8 +184,6 @@ def simulate(
     for name, value in (("duration", duration), ("dt", dt)):
         if not (np.isfinite(value) and value > 0.0):
             raise StateError(name, value, "a positive finite time [s]")
-    from scipy.integrate import solve_ivp  # scipy only when simulating: the CLI's --help loads this module
-
     check_state(rm, q=q0, v=v0)
     model, nq, nv = rm.model, rm.model.nq, rm.model.nv
     data = rm.create_data()
@@ -149,21 +211,22 @@ def simulate(
         q, v = y[:nq], y[nq:]
         return float(np.min(contact_forces(rm, data, q, v, tau_of(t, q, v))[grounded, 0]))
 
-    smallest_normal_force.terminal = True  # type: ignore[attr-defined]  # scipy reads these attributes
-    smallest_normal_force.direction = -1.0  # type: ignore[attr-defined]
-    events = [smallest_normal_force] if check_lift_off and grounded else None
-
+    watch = check_lift_off and bool(grounded)
     q = project_to_manifold(rm, data, q0)
     v = project_velocity(rm, data, q, np.asarray(v0, dtype=float))
     steps = max(1, int(round(duration / dt)))
     times = np.linspace(0.0, duration, steps + 1)
     qs, vs, normal = [q], [v], [normal_forces(0.0, q, v)]
+    step: float | None = None  # the integrator's own first step, then the largest of the previous interval
     for k in range(steps):
-        span = (times[k], times[k + 1])
-        solution = solve_ivp(derivative, span, np.concatenate([q, v]), "DOP853", rtol=rtol, atol=atol, events=events)
-        if solution.status == 1:  # the smallest normal force crossed zero inside this interval
-            t_lift, y_lift = float(solution.t_events[0][0]), solution.y_events[0][0]
-            q_lift, v_lift = y_lift[:nq], y_lift[nq:]
+        span = (float(times[k]), float(times[k + 1]))
+        y0 = np.concatenate([q, v])
+        smallest = float(np.min(normal[-1][grounded])) if watch else 0.0  # the event's value at the interval start
+        y, step, t_lift = _integrate_interval(
+            derivative, span, y0, rtol, atol, step, smallest_normal_force if watch else None, smallest
+        )
+        if t_lift is not None:  # the smallest normal force crossed zero inside this interval
+            q_lift, v_lift = y[:nq], y[nq:]
             forces = contact_forces(rm, data, q_lift, v_lift, tau_of(t_lift, q_lift, v_lift))[:, 0]
             wheel = min(grounded, key=lambda w: forces[w])
             raise SimulationError(
@@ -171,10 +234,8 @@ def simulate(
                 f"crosses zero between the output times {span[0]:.6g} s and {span[1]:.6g} s): "
                 "the rolling model ends there"
             )
-        if not solution.success or not np.all(np.isfinite(solution.y[:, -1])):
-            raise SimulationError(f"the integrator failed at t = {times[k]:.6g} s: {solution.message}")
-        q = project_to_manifold(rm, data, solution.y[:nq, -1])
-        v = project_velocity(rm, data, q, solution.y[nq:, -1])
+        q = project_to_manifold(rm, data, y[:nq])
+        v = project_velocity(rm, data, q, y[nq:])
         normal.append(normal_forces(float(times[k + 1]), q, v))  # a lift-off stops the run here
         qs.append(q)
         vs.append(v)
