@@ -1,5 +1,9 @@
 """Hostile inputs and outputs (``bad_inputs/hostile.py``) through real ``wip-pin`` processes.
 
+The processes are forked from a server that has imported wip_pin once (``helpers/forked_cli.py``): each
+is its own process, with its own limits, descriptors, directory and exit status; the one with standard
+output closed at its start is started by the shell.
+
 Each case runs under an address-space limit (``ulimit -v``), with its files
 made inside ``tmp_path`` (device nodes by ``mknod``: these tests run as
 root, as CI does). It must exit 2 with one line on standard error holding
@@ -21,6 +25,7 @@ from pathlib import Path
 import pytest
 from bad_inputs.hostile import HOSTILE_CASES, MEMORY_LIMIT_KIB, HostileCase, make_reference_trajectory
 from bad_inputs.hostile_files import robot_text
+from helpers.forked_cli import ForkedWipPin
 
 from wip_pin.atomic import TEMP_PREFIX
 from wip_pin.simulation.simulate import DEFAULT_DT
@@ -52,17 +57,17 @@ def _snapshot(path: Path) -> tuple:
     return (stat.S_IFMT(info.st_mode), stat.S_IMODE(info.st_mode), info.st_rdev)
 
 
-def run_wip_pin(argv: list[str], stdout, cwd: Path) -> subprocess.CompletedProcess:
-    return subprocess.run(
-        [sys.executable, "-m", "wip_pin", *argv],
-        stdin=subprocess.DEVNULL,
-        stdout=stdout,
-        stderr=subprocess.PIPE,
-        text=True,
-        timeout=PROCESS_TIMEOUT,
-        preexec_fn=_limit_memory,
-        cwd=cwd,
-    )
+@pytest.fixture(scope="session")
+def wip_pin_processes():
+    """The fork server of this worker's ``wip-pin`` processes (session scope: no test shares a worker for it)."""
+    server = ForkedWipPin()
+    yield server
+    server.close()
+
+
+def run_wip_pin(processes: ForkedWipPin, argv: list[str], stdout, cwd: Path) -> subprocess.CompletedProcess:
+    """``wip-pin *argv`` in its own process under the memory limit, standard input /dev/null, stderr captured."""
+    return processes.run(argv, stdout, cwd, MEMORY_LIMIT_KIB * 1024, PROCESS_TIMEOUT)
 
 
 def test_the_hostile_corpus_is_large_and_named_uniquely():
@@ -71,7 +76,7 @@ def test_the_hostile_corpus_is_large_and_named_uniquely():
 
 
 @pytest.mark.parametrize("case", HOSTILE_CASES, ids=lambda case: case.id)
-def test_hostile_input_fails_closed(case: HostileCase, tmp_path):
+def test_hostile_input_fails_closed(case: HostileCase, tmp_path, wip_pin_processes):
     directory = tmp_path / "case"
     directory.mkdir()
     case.prepare(directory)
@@ -79,7 +84,7 @@ def test_hostile_input_fails_closed(case: HostileCase, tmp_path):
     entries_before = set(os.listdir(directory))
     argv = [_resolve(a, directory) for a in case.argv]
     if case.stdout == "pipe":
-        result = run_wip_pin(argv, subprocess.PIPE, tmp_path)
+        result = run_wip_pin(wip_pin_processes, argv, subprocess.PIPE, tmp_path)
     elif case.stdout == "closed":
         result = subprocess.run(  # the shell starts wip-pin with file descriptor 1 closed (``>&-``)
             ["sh", "-c", 'exec "$0" "$@" >&-', sys.executable, "-m", "wip_pin", *argv],
@@ -92,7 +97,7 @@ def test_hostile_input_fails_closed(case: HostileCase, tmp_path):
         )
     else:
         with open(_resolve(case.stdout, directory), "a") as stream:  # appending: the file keeps its bytes
-            result = run_wip_pin(argv, stream, tmp_path)
+            result = run_wip_pin(wip_pin_processes, argv, stream, tmp_path)
     err = result.stderr
     assert result.returncode == case.code, (case.id, result.returncode, err)
     lines = err.strip().splitlines()
@@ -110,32 +115,32 @@ def test_hostile_input_fails_closed(case: HostileCase, tmp_path):
 # -- what is written instead of refused -------------------------------------------------------------------------------
 
 
-def test_a_symlink_to_a_regular_file_is_written_through_and_kept(tmp_path):
+def test_a_symlink_to_a_regular_file_is_written_through_and_kept(tmp_path, wip_pin_processes):
     target = tmp_path / "real.toml"
     target.write_text("old\n")
     target.chmod(0o600)
     link = tmp_path / "link.toml"
     link.symlink_to(target)
-    result = run_wip_pin(["params", "--out", str(link)], subprocess.PIPE, tmp_path)
+    result = run_wip_pin(wip_pin_processes, ["params", "--out", str(link)], subprocess.PIPE, tmp_path)
     assert result.returncode == 0, result.stderr
     assert link.is_symlink() and os.readlink(link) == str(target)
     assert target.read_text().startswith("# wip_pin robot parameters")
     assert stat.S_IMODE(target.stat().st_mode) == 0o600  # permissions kept
 
 
-def test_a_replaced_file_keeps_its_permissions(tmp_path):
+def test_a_replaced_file_keeps_its_permissions(tmp_path, wip_pin_processes):
     out = tmp_path / "robot.urdf"
     out.write_text("old\n")
     out.chmod(0o640)
-    result = run_wip_pin(["urdf", "--out", str(out)], subprocess.PIPE, tmp_path)
+    result = run_wip_pin(wip_pin_processes, ["urdf", "--out", str(out)], subprocess.PIPE, tmp_path)
     assert result.returncode == 0, result.stderr
     assert stat.S_IMODE(out.stat().st_mode) == 0o640
     assert out.read_text() == robot_text()
 
 
-def test_a_name_of_240_bytes_is_written(tmp_path):
+def test_a_name_of_240_bytes_is_written(tmp_path, wip_pin_processes):
     out = tmp_path / ("n" * 235 + ".toml")  # 240 bytes: with the temporary prefix it would pass 255
-    result = run_wip_pin(["params", "--out", str(out)], subprocess.PIPE, tmp_path)
+    result = run_wip_pin(wip_pin_processes, ["params", "--out", str(out)], subprocess.PIPE, tmp_path)
     assert result.returncode == 0, result.stderr
     assert out.read_text().startswith("# wip_pin robot parameters")
     assert sorted(os.listdir(tmp_path)) == [out.name]
@@ -162,10 +167,10 @@ def test_plot_and_out_are_written_in_the_format_their_names_say(name, magic, tmp
     assert float(rows[0].split(",")[4]) == 0.1  # alpha0 of a free run, exactly (17 digits)
 
 
-def test_a_trajectory_stored_by_simulate_still_replays_within_the_limits(tmp_path):
+def test_a_trajectory_stored_by_simulate_still_replays_within_the_limits(tmp_path, wip_pin_processes):
     run = tmp_path / "run.npz"
     make_reference_trajectory(run)
     out = tmp_path / "replay.html"
-    result = run_wip_pin(["replay", str(run), "--html", str(out)], subprocess.PIPE, tmp_path)
+    result = run_wip_pin(wip_pin_processes, ["replay", str(run), "--html", str(out)], subprocess.PIPE, tmp_path)
     assert result.returncode == 0, result.stderr
     assert out.read_bytes().startswith(b"<!DOCTYPE html>") or b"<html" in out.read_bytes()[:200]
