@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from helpers.dtk_reference import dtk_bicycle
 
 from wip_pin.bicycle import (
     CanonicalMatrices,
@@ -14,8 +15,6 @@ from wip_pin.bicycle import (
     load_whipple,
 )
 from wip_pin.exceptions import StateError
-
-dtk_bicycle = pytest.importorskip("dtk.bicycle", reason="dynamicisttoolkit is a test dependency")
 
 #: Published critical speeds of the benchmark bicycle (Meijaard et al. 2007) [m/s].
 WEAVE_SPEED = 4.29238253634111
@@ -44,7 +43,7 @@ def _assert_entries_close(ours: np.ndarray, reference: np.ndarray, name: str) ->
 
 
 def test_canonical_matrices_equal_dynamicisttoolkit(benchmark_matrices):
-    reference = dtk_bicycle.benchmark_matrices()
+    reference = dtk_bicycle().benchmark_matrices()
     for name, ours, theirs in zip(
         ("M", "C1", "K0", "K2"),
         (benchmark_matrices.M, benchmark_matrices.C1, benchmark_matrices.K0, benchmark_matrices.K2),
@@ -67,7 +66,7 @@ def test_canonical_matrices_of_other_bicycles_equal_meijaards_formulas(seed):
         except ValueError:
             continue
     ours = compute_canonical_matrices(load_whipple(params))
-    reference = dtk_bicycle.benchmark_par_to_canonical({k.replace("_", ""): v for k, v in params.to_dict().items()})
+    reference = dtk_bicycle().benchmark_par_to_canonical({k.replace("_", ""): v for k, v in params.to_dict().items()})
     for name, mine, theirs in zip(("M", "C1", "K0", "K2"), (ours.M, ours.C1, ours.K0, ours.K2), reference, strict=True):
         _assert_entries_close(mine, theirs, name)
 
@@ -82,8 +81,8 @@ def test_critical_speeds(benchmark_matrices):
 
 @pytest.mark.parametrize("speed", range(11))
 def test_eigenvalues_equal_those_of_dynamicisttoolkits_matrices(benchmark_matrices, speed):
-    M, C1, K0, K2 = dtk_bicycle.benchmark_matrices()
-    A, _ = dtk_bicycle.benchmark_state_space(M, C1, K0, K2, float(speed), 9.81)
+    M, C1, K0, K2 = dtk_bicycle().benchmark_matrices()
+    A, _ = dtk_bicycle().benchmark_state_space(M, C1, K0, K2, float(speed), 9.81)
     reference = np.linalg.eigvals(A)
     reference = reference[np.lexsort((reference.imag, reference.real))]
     ours = eigenvalues(benchmark_matrices, float(speed))
@@ -110,8 +109,8 @@ def test_bad_speed_range(benchmark_matrices):
 @pytest.mark.parametrize("speed", [6.0, 6.02, CAPSIZE_SPEED, 6.03])
 def test_eigenvalues_near_the_capsize_speed_with_an_absolute_tolerance(benchmark_matrices, speed):
     """The capsize eigenvalue crosses zero here: relative errors are unbounded, so the bound is absolute (1e-9)."""
-    M, C1, K0, K2 = dtk_bicycle.benchmark_matrices()
-    A, _ = dtk_bicycle.benchmark_state_space(M, C1, K0, K2, float(speed), 9.81)
+    M, C1, K0, K2 = dtk_bicycle().benchmark_matrices()
+    A, _ = dtk_bicycle().benchmark_state_space(M, C1, K0, K2, float(speed), 9.81)
     reference = np.linalg.eigvals(A)
     reference = reference[np.lexsort((reference.imag, reference.real))]
     ours = eigenvalues(benchmark_matrices, float(speed))
@@ -186,6 +185,6 @@ def test_double_root_speed_and_weave_frequency(benchmark_matrices):
 def test_canonical_matrices_of_unusual_geometries_equal_meijaards_formulas(changes):
     params = WhippleParameters.benchmark().with_values(**changes)
     ours = compute_canonical_matrices(load_whipple(params))
-    reference = dtk_bicycle.benchmark_par_to_canonical({k.replace("_", ""): v for k, v in params.to_dict().items()})
+    reference = dtk_bicycle().benchmark_par_to_canonical({k.replace("_", ""): v for k, v in params.to_dict().items()})
     for name, mine, theirs in zip(("M", "C1", "K0", "K2"), (ours.M, ours.C1, ours.K0, ours.K2), reference, strict=True):
         _assert_entries_close(mine, theirs, name)

@@ -7,12 +7,11 @@ import math
 import numpy as np
 import pinocchio as pin
 import pytest
+from helpers.dtk_reference import dtk_bicycle
 
 from wip_pin.bicycle import WhippleParameters, load_whipple
 from wip_pin.engine.rolling import compute_contact_heights, constraint_matrix
 from wip_pin.exceptions import StateError
-
-dtk_bicycle = pytest.importorskip("dtk.bicycle", reason="dynamicisttoolkit is a test dependency")
 
 #: Basu-Mandal, Chatterjee & Papadopoulos 2007, Table 1, print 12-14 significant digits of accelerations of
 #: order 1-8: the last printed digit is ~1e-12 [m/s^2, rad/s^2].
@@ -114,27 +113,27 @@ def test_moore_state_is_on_the_contact_manifold(bike):
 
 def test_pitch_agrees_with_dynamicisttoolkit(bike):
     d1, d2, d3 = bike.params.moore_geometry()
-    reference = dtk_bicycle.benchmark_to_moore(dtk_bicycle.benchmark_parameters())
+    reference = dtk_bicycle().benchmark_to_moore(dtk_bicycle().benchmark_parameters())
     assert (d1, d2, d3) == pytest.approx((reference["d1"], reference["d2"], reference["d3"]), abs=1e-15)
     for roll, steer in [(0.0, 0.0), (0.3, 0.5), (-0.6, 0.2), (0.1, -1.0)]:
         data = bike.create_data()
         pitch = bike.solve_pitch(data, 0.0, roll, steer)
-        expected = dtk_bicycle.pitch_from_roll_and_steer(roll, steer, 0.35, 0.3, d1, d2, d3)
+        expected = dtk_bicycle().pitch_from_roll_and_steer(roll, steer, 0.35, 0.3, d1, d2, d3)
         assert pitch == pytest.approx(expected, abs=1e-12)
 
 
 def test_basu_mandal_table_one(bike):
     """The nonlinear accelerations at Basu-Mandal et al.'s state (large roll, steer and rates), 12-14 digits."""
     lam, r_R = bike.params.lam, bike.params.r_R
-    moore = dtk_bicycle.basu_to_moore_input(dtk_bicycle.basu_table_one_input(), r_R, lam)
+    moore = dtk_bicycle().basu_to_moore_input(dtk_bicycle().basu_table_one_input(), r_R, lam)
     q, u, u_dot = bike.moore_state(moore["q3"], moore["q4"], moore["q7"], moore["u4"], moore["u6"], moore["u7"])
     assert q[4] == pytest.approx(moore["q5"], abs=1e-12)
     for i in (1, 3, 5, 8):  # the dependent rates (u2 is Basu-Mandal's lateral velocity, ~1e-14 there)
         assert u[i - 1] == pytest.approx(moore[f"u{i}"], abs=1e-12), f"u{i}"
     moore.update({f"u{i + 1}p": float(u_dot[i]) for i in range(8)})
     moore["q2"] = 0.0  # moore_state puts the rear contact at the origin; accelerations do not depend on it
-    ours = dtk_bicycle.moore_to_basu(moore, r_R, lam)
-    for name, expected in dtk_bicycle.basu_table_one_output().items():
+    ours = dtk_bicycle().moore_to_basu(moore, r_R, lam)
+    for name, expected in dtk_bicycle().basu_table_one_output().items():
         assert ours[name] == pytest.approx(expected, abs=BASU_MANDAL_ATOL), name
 
 

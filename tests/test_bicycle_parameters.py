@@ -7,6 +7,7 @@ import math
 import numpy as np
 import pinocchio as pin
 import pytest
+from helpers.dtk_reference import dtk_bicycle
 
 from wip_pin.bicycle import (
     WhippleParameters,
@@ -17,8 +18,6 @@ from wip_pin.bicycle import (
 )
 from wip_pin.bicycle.urdf import FRONT_WHEEL_JOINT, REAR_WHEEL_JOINT, STEER_JOINT
 from wip_pin.exceptions import ParameterError, ParameterFileError, UrdfError
-
-dtk_bicycle = pytest.importorskip("dtk.bicycle", reason="dynamicisttoolkit is a test dependency")
 
 #: Pinocchio's kinematics of the URDF against the benchmark geometry: sums of a
 #: few terms of order 1 m, so a few ulps [m].
@@ -37,7 +36,7 @@ def _random_bicycle(rng: np.random.Generator) -> WhippleParameters:
 
 
 def test_benchmark_is_table_one_of_dynamicisttoolkit():
-    reference = dtk_bicycle.benchmark_parameters()
+    reference = dtk_bicycle().benchmark_parameters()
     ours = WhippleParameters.benchmark().to_dict()
     assert len(ours) == 26
     for name, value in ours.items():

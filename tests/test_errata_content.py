@@ -10,7 +10,6 @@ import re
 
 import numpy as np
 import pytest
-import sympy as sp
 
 import wip_pin
 from wip_pin.engine.dynamics import compute_constrained_dynamics
@@ -143,6 +142,8 @@ def test_case1_coefficients_need_the_corrected_yaw_inertia():
 
 def test_euler_lagrange_is_minus_what_the_papers_own_equation_gives():
     """With the printed A, -dL/ds_dot^b B^b_{phi1 phi2} phi2_dot of eq:2:2 is minus the printed right side of (13)."""
+    import sympy as sp  # here, not at collection: every xdist worker collects the module, one runs this
+
     th, al, thd, ald, p1d, p2d, xd, yd = sp.symbols("theta alpha thetadot alphadot phi1dot phi2dot xdot ydot")
     r, d, mb, b, m = sp.symbols("r d m_b b m", positive=True)
     A = {  # printed ehresmann_connection: A[s][phi_i]
