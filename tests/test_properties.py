@@ -70,6 +70,11 @@ def signed(smallest: float, largest: float):
     return st.one_of(st.just(0.0), magnitude, magnitude.map(lambda x: -x))
 
 
+#: The rates nu of a state, built once: hypothesis validates a strategy object at its first draw, which cost
+#: more than the rest of a state's draws when a new one was built for each rate.
+RATES = signed(SMALLEST_RATE, 3.0)
+
+
 def assert_agree(x, y, scale: float, tolerance: float) -> None:
     """|x - y| <= tolerance * max(|x|, |y|, scale): relative, with a floor at the size of the terms.
 
@@ -102,11 +107,15 @@ def parameters(draw) -> wip_pin.WipParameters:
     )
 
 
+#: How a drawn robot is made non-symmetric, if at all (built once, as :data:`RATES`).
+ROBOT_KINDS = st.sampled_from(["symmetric", "products_of_inertia", "com_off_axis", "unequal_wheels"])
+
+
 @st.composite
 def robots(draw) -> wip_pin.WipModel:
     """A robot of :func:`parameters`, symmetric or made non-symmetric through its URDF."""
     params = draw(parameters())
-    kind = draw(st.sampled_from(["symmetric", "products_of_inertia", "com_off_axis", "unequal_wheels"]))
+    kind = draw(ROBOT_KINDS)
     if kind == "symmetric":
         return wip_pin.load_wip(params)
     if kind == "products_of_inertia":
@@ -130,7 +139,7 @@ def states(draw, wip: wip_pin.WipModel):
         phi_left=draw(angle),
         phi_right=draw(angle),
     )
-    nu = np.array([draw(signed(SMALLEST_RATE, 3.0)) for _ in range(3)])
+    nu = np.array([draw(RATES) for _ in range(3)])
     S = wip_pin.compute_distribution_basis(wip, q, "body")
     structure = wip.structure
     gravity_torque = structure.body.mass * wip.gravity * float(np.linalg.norm(structure.body.com))
