@@ -174,3 +174,12 @@ def test_a_trajectory_stored_by_simulate_still_replays_within_the_limits(tmp_pat
     result = run_wip_pin(wip_pin_processes, ["replay", str(run), "--html", str(out)], subprocess.PIPE, tmp_path)
     assert result.returncode == 0, result.stderr
     assert out.read_bytes().startswith(b"<!DOCTYPE html>") or b"<html" in out.read_bytes()[:200]
+
+
+def test_the_forked_processes_run_under_the_memory_limit(tmp_path, wip_pin_processes):
+    """The limit is the child's own: at 100 MB of address space (less than the imports inherited from the
+    server map, about 400 MB) a plain ``params`` fails at its first allocation; at the corpus's limit it runs."""
+    starved = wip_pin_processes.run(["params"], subprocess.PIPE, tmp_path, 100_000 * 1024, PROCESS_TIMEOUT)
+    assert starved.returncode != 0 and "MemoryError" in starved.stderr, (starved.returncode, starved.stderr)
+    result = run_wip_pin(wip_pin_processes, ["params"], subprocess.PIPE, tmp_path)
+    assert result.returncode == 0 and result.stdout.startswith("# wip_pin robot parameters"), result.stderr
