@@ -177,9 +177,12 @@ def test_a_trajectory_stored_by_simulate_still_replays_within_the_limits(tmp_pat
 
 
 def test_the_forked_processes_run_under_the_memory_limit(tmp_path, wip_pin_processes):
-    """The limit is the child's own: at 100 MB of address space (less than the imports inherited from the
-    server map, about 400 MB) a plain ``params`` fails at its first allocation; at the corpus's limit it runs."""
-    starved = wip_pin_processes.run(["params"], subprocess.PIPE, tmp_path, 100_000 * 1024, PROCESS_TIMEOUT)
-    assert starved.returncode != 0 and "MemoryError" in starved.stderr, (starved.returncode, starved.stderr)
+    """The limit is the child's own: a check of one chunk of states (16,384: about 620 MB resident, see the
+    README's "Limits on inputs") runs out of memory under 500 MB of address space, whatever the server's heap
+    holds; ``params`` runs at the corpus's limit."""
+    argv = ["check", "--states", "16384", "--json", str(tmp_path / "report.json")]
+    starved = wip_pin_processes.run(argv, subprocess.PIPE, tmp_path, 500_000 * 1024, PROCESS_TIMEOUT)
+    assert starved.returncode == 2 and "out of memory" in starved.stderr, (starved.returncode, starved.stderr)
+    assert not (tmp_path / "report.json").exists()
     result = run_wip_pin(wip_pin_processes, ["params"], subprocess.PIPE, tmp_path)
     assert result.returncode == 0 and result.stdout.startswith("# wip_pin robot parameters"), result.stderr
