@@ -69,6 +69,11 @@ class ForkedWipPin:
         text_out = captured_out.read_text() if stdout is subprocess.PIPE else None
         return subprocess.CompletedProcess(["wip-pin", *argv], returncode, text_out, captured_err.read_text())
 
+    def server_address_space_kib(self) -> int:
+        """The server's address space (VmSize) [KiB]: what every child has mapped when it starts."""
+        with open(f"/proc/{self._server.pid}/status") as status:
+            return next(int(line.split()[1]) for line in status if line.startswith("VmSize:"))
+
     def close(self) -> None:
         """End the server (it stops when its standard input closes) and remove the scratch files."""
         if self._server.stdin is not None:
