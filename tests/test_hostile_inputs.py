@@ -33,7 +33,7 @@ from wip_pin.simulation.simulate import DEFAULT_DT
 #: Longest time one hostile case may take (import, building a bomb is outside) [s].
 PROCESS_TIMEOUT = 180.0
 #: Address space left to a starved check beyond what its process inherits [KiB]: room for the command's start
-#: (a few MB), not for one chunk of states (hundreds of MB).
+#: (a few MB), not for the states of an equation file held at once (hundreds of MB).
 STARVED_HEADROOM_KIB = 150_000
 #: The issue asks for this many hostile cases at least (its list and 20 more).
 MIN_CASES = 45
@@ -180,13 +180,15 @@ def test_a_trajectory_stored_by_simulate_still_replays_within_the_limits(tmp_pat
 
 
 def test_the_forked_processes_run_under_the_memory_limit(tmp_path, wip_pin_processes):
-    """The limit is the child's own: a check of one chunk of states (16,384: about 430 MB above a plain
-    command's 185 MB resident, see the README's "Limits on inputs") runs out of memory with 150 MB of address
-    space to spare beyond what the child inherits, and ``params`` runs at the corpus's limit."""
-    argv = ["check", "--states", "16384", "--json", str(tmp_path / "report.json")]
+    """The limit is the child's own: a check of an equation file at 20,000 states (held at once, about 17 kB
+    each: some 340 MB, see the README's "Limits on inputs") runs out of memory with 150 MB of address space to
+    spare beyond what the child inherits, and ``params`` runs at the corpus's limit."""
+    # params first: the server answers once its imports are done, so its address space is measured complete
+    result = run_wip_pin(wip_pin_processes, ["params"], subprocess.PIPE, tmp_path)
+    assert result.returncode == 0 and result.stdout.startswith("# wip_pin robot parameters"), result.stderr
+    equations = Path(__file__).resolve().parents[1] / "examples" / "equations" / "paper_case2.py"
+    argv = ["check", "--equations", str(equations), "--states", "20000", "--json", str(tmp_path / "report.json")]
     limit = (wip_pin_processes.server_address_space_kib() + STARVED_HEADROOM_KIB) * 1024
     starved = wip_pin_processes.run(argv, subprocess.PIPE, tmp_path, limit, PROCESS_TIMEOUT)
     assert starved.returncode == 2 and "out of memory" in starved.stderr, (starved.returncode, starved.stderr)
     assert not (tmp_path / "report.json").exists()
-    result = run_wip_pin(wip_pin_processes, ["params"], subprocess.PIPE, tmp_path)
-    assert result.returncode == 0 and result.stdout.startswith("# wip_pin robot parameters"), result.stderr
