@@ -170,3 +170,17 @@ def test_a_failure_of_the_parent_work_terminates_every_worker(tmp_path):
         list(map_in_workers(pid_to_file, [0, 1], 2, while_waiting=fail_once_both_workers_run))
     _wait_until_gone({int(name) for name in os.listdir(tmp_path)})
     assert time.monotonic() - start < 30.0  # nobody waited for the 60 s sleeps
+
+
+class _PicklesButDoesNotLoad(Exception):
+    def __init__(self, a, b):  # the default pickling passes the message alone back: loading it fails
+        super().__init__(f"{a} and {b}")
+
+
+def _raise_one_way_picklable(x: int) -> int:
+    raise _PicklesButDoesNotLoad(x, "back")
+
+
+def test_an_exception_that_pickles_but_cannot_be_read_back_becomes_a_worker_error_with_its_text():
+    with pytest.raises(WorkerError, match=r"_PicklesButDoesNotLoad: [01] and back"):
+        list(map_in_workers(_raise_one_way_picklable, [0, 1], 2))

@@ -29,6 +29,7 @@ from __future__ import annotations
 import gc
 import multiprocessing
 import os
+import pickle
 import signal
 from collections.abc import Callable, Generator, Sequence
 from multiprocessing.connection import Connection, wait
@@ -87,8 +88,9 @@ def _worker(function: Callable[[Any], Any], items: Sequence[tuple[int, Any]], co
         connection.send(("done",))
     except BaseException as exc:  # noqa: BLE001 - every failure goes to the parent, none to stderr
         try:
+            pickle.loads(pickle.dumps(exc))  # what the parent will read back, tried here where it can be mended
             connection.send(("error", exc))
-        except Exception:  # noqa: BLE001 - an exception pickle cannot carry
+        except Exception:  # noqa: BLE001 - an exception pickle cannot carry, there or back
             connection.send(("error", WorkerError(f"a worker failed: {type(exc).__name__}: {exc}")))
     finally:
         connection.close()
@@ -123,16 +125,18 @@ def map_in_workers(
         return
     context = multiprocessing.get_context("fork")
     workers: list[tuple[Any, Connection]] = []
-    gc.freeze()  # the inherited objects out of the workers' collections: no copy-on-write of their pages
     try:
-        for k in range(jobs):
-            receiver, sender = context.Pipe(duplex=False)
-            share = [(index, items[index]) for index in range(k, len(items), jobs)]
-            process = context.Process(target=_worker, args=(function, share, sender), daemon=True)
-            process.start()
-            sender.close()  # the worker holds the only writing end: its death closes the pipe
-            workers.append((process, receiver))
-        gc.unfreeze()
+        gc.freeze()  # the inherited objects out of the workers' collections: no copy-on-write of their pages
+        try:
+            for k in range(jobs):
+                receiver, sender = context.Pipe(duplex=False)
+                share = [(index, items[index]) for index in range(k, len(items), jobs)]
+                process = context.Process(target=_worker, args=(function, share, sender), daemon=True)
+                process.start()
+                sender.close()  # the worker holds the only writing end: its death closes the pipe
+                workers.append((process, receiver))
+        finally:
+            gc.unfreeze()
         if while_waiting is not None:
             while_waiting()
         running = {receiver: process for process, receiver in workers}
