@@ -258,7 +258,7 @@ def bench_check_throughput(wip: WipModel, quick: bool = False) -> list[BenchRow]
             "states/s",
             f">= {CHECK_THROUGHPUT_TARGET:,.0f}",
             _verdict(throughput >= CHECK_THROUGHPUT_TARGET, quick),
-            f"{elapsed:.3f} s (median of {repeats}) in {workers} worker process(es); in one process "
+            f"{elapsed:.3f} s (median of {repeats}) in {workers} process(es); in one process "
             f"{states / one_process:,.0f} states/s ({one_process:.3f} s), one state costing "
             f"{one_process / states / aba:.0f} pin.aba ({_us(aba)})",
         )

@@ -10,7 +10,7 @@ import textwrap
 from wip_pin.cli.common import add_robot_options, check_output_targets, load_robot, write_text_output
 from wip_pin.exceptions import ChoiceError
 from wip_pin.progress import ProgressBar
-from wip_pin.workers import check_jobs, usable_cpus
+from wip_pin.workers import check_jobs
 
 
 def add_parser(subparsers) -> None:
@@ -79,7 +79,8 @@ def run(args: argparse.Namespace) -> int:
         sys.stdout.write(entry_listing())
         return 0
     check_sizes(args.states, args.seed)
-    jobs = usable_cpus() if args.jobs is None else check_jobs(args.jobs)
+    if args.jobs is not None:  # refused before the long run; the default is run_check's
+        check_jobs(args.jobs)
     check_output_targets(args, {"--json": args.json, "--markdown": args.markdown})  # before the long run
     entries = None
     if args.only:
@@ -97,7 +98,7 @@ def run(args: argparse.Namespace) -> int:
                 seed=args.seed,
                 entries=entries,
                 progress=lambda d, t: bar.update(d),
-                jobs=jobs,
+                jobs=args.jobs,
             )
     except CheckError as exc:  # a NaN or a broken entry: a bug of ours, never a verdict
         print(f"wip-pin check: internal error (a bug of wip_pin, please report it): {exc}", file=sys.stderr)
