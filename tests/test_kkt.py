@@ -14,9 +14,10 @@ from wip_pin.engine.dynamics import compute_constrained_dynamics, compute_kkt_dy
 KKT_AGREEMENT = 1e-12
 
 
-def _solves(wip, rng):
-    data = wip.model.createData()
-    for _ in range(50):
+def _solves(wip, rng, data=None, count=50):
+    """(data, B tau, A, drift) at ``count`` random states, M and h computed into ``data`` (a fresh one by default)."""
+    data = wip.model.createData() if data is None else data
+    for _ in range(count):
         q, v, tau = random_state(wip, rng)
         A = compute_constraint_matrix(wip, q)
         drift = compute_constraint_drift(wip, q, v)
@@ -90,12 +91,6 @@ def test_the_bound_solve_is_the_constrained_accelerations(wip, rng, monkeypatch,
         monkeypatch.setattr(kkt, "_KKT", None)
     data = wip.model.createData()
     solve = kkt.bind_constrained_accelerations(wip.model, data)
-    for _ in range(20):
-        q, v, tau = random_state(wip, rng)
-        A = compute_constraint_matrix(wip, q)
-        drift = compute_constraint_drift(wip, q, v)
-        generalized = wip.actuation_matrix() @ tau
-        pin.crba(wip.model, data, q)
-        pin.nonLinearEffects(wip.model, data, q, v)
+    for _, generalized, A, drift in _solves(wip, rng, data, count=20):
         projected = kkt.compute_projected_accelerations(wip.model, data, generalized, A, drift)
         assert relative_difference(solve(generalized, A, drift), projected) < KKT_AGREEMENT
